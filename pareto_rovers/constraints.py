@@ -1,0 +1,110 @@
+"""Constraints of the mission as pymoo conventions: ``G <= 0`` inequalities, ``H == 0`` rows."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .design import DesignLayout
+from .scenario import Scenario
+from .swarm import Trajectory
+
+__all__ = ["Constraints", "constraints", "constraint_names", "ROW_SUM_TOL"]
+
+#: Largest ``|sum_j w_ij - 1|`` a feasible design may have.
+ROW_SUM_TOL = 1e-9
+
+
+@dataclasses.dataclass(frozen=True)
+class Constraints:
+    """Constraint values of a batch of designs.
+
+    Attributes
+    ----------
+    G : numpy.ndarray
+        ``(n, n_ieq)`` inequalities, feasible when ``<= 0``; columns named by
+        :func:`constraint_names`.
+    H : numpy.ndarray
+        ``(n, m-1)`` row sums minus one, feasible when ``|H| <= ROW_SUM_TOL``.
+    bounds_ok : numpy.ndarray
+        ``(n,)`` bool, every weight within ``[weight_min, weight_max]`` and every heading
+        within ``[-pi, pi]``.
+    """
+
+    G: np.ndarray
+    H: np.ndarray
+    bounds_ok: np.ndarray
+
+    @property
+    def feasible(self) -> np.ndarray:
+        """``(n,)`` bool: every constraint holds (the toolkit's one feasibility rule)."""
+        return (
+            np.all(self.G <= 0, axis=1)
+            & np.all(np.abs(self.H) <= ROW_SUM_TOL, axis=1)
+            & self.bounds_ok
+        )
+
+    @property
+    def violation(self) -> np.ndarray:
+        """``(n,)`` total violation: sum of positive ``G``, ``|H|`` beyond its tolerance."""
+        g = np.clip(self.G, 0, None).sum(axis=1)
+        h = np.clip(np.abs(self.H) - ROW_SUM_TOL, 0, None).sum(axis=1)
+        return g + h
+
+
+def constraint_names(scenario: Scenario) -> tuple[str, ...]:
+    """Names of the ``G`` columns, in order.
+
+    ``target_x``, ``target_y``; then for every ``t = 1 .. T`` and follower ``i``:
+    ``min_spacing_t<t>_a<i>`` (Euclidean) or ``min_spacing_x_t<t>_a<i>`` and
+    ``min_spacing_y_t<t>_a<i>`` (``spacing_norm = "axis"``); then ``max_spacing_x_t<t>_a<i>``
+    and ``max_spacing_y_t<t>_a<i>``. The spacing blocks are each ordered time-major.
+    """
+    T, f = scenario.steps, scenario.n_followers
+    ta = [(t, i) for t in range(1, T + 1) for i in range(f)]
+    names = ["target_x", "target_y"]
+    if scenario.spacing_norm == "euclidean":
+        names += [f"min_spacing_t{t}_a{i}" for t, i in ta]
+    else:
+        names += [f"min_spacing_x_t{t}_a{i}" for t, i in ta]
+        names += [f"min_spacing_y_t{t}_a{i}" for t, i in ta]
+    names += [f"max_spacing_x_t{t}_a{i}" for t, i in ta]
+    names += [f"max_spacing_y_t{t}_a{i}" for t, i in ta]
+    return tuple(names)
+
+
+def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Constraints:
+    """Evaluate every constraint.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission.
+    trajectory : Trajectory
+        ``simulate(scenario, X)``.
+    X : numpy.ndarray
+        The designs (for the weight rows and bounds).
+
+    Returns
+    -------
+    Constraints
+    """
+    layout = DesignLayout(scenario)
+    X = layout.as_batch(X)
+    n, L = X.shape[0], scenario.leader
+    P = trajectory.positions
+    end = P[:, -1, L]
+    target = np.abs(end - scenario.target_array) - scenario.target_tol
+    d = P[:, 1:, :L] - P[:, 1:, L : L + 1]  # (n, T, m-1, 2) follower minus leader
+    adx, ady = np.abs(d[..., 0]).reshape(n, -1), np.abs(d[..., 1]).reshape(n, -1)
+    if scenario.spacing_norm == "euclidean":
+        lo = [scenario.min_spacing - np.hypot(d[..., 0], d[..., 1]).reshape(n, -1)]
+    else:
+        lo = [scenario.min_spacing - adx, scenario.min_spacing - ady]
+    hi = [adx - scenario.max_spacing, ady - scenario.max_spacing]
+    G = np.concatenate([target, *lo, *hi], axis=1)
+    W = trajectory.weights
+    H = W.sum(axis=2) - 1.0
+    bounds_ok = np.all((X >= layout.lower) & (X <= layout.upper), axis=1)
+    return Constraints(G=G, H=H, bounds_ok=bounds_ok)

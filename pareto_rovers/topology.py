@@ -1,0 +1,88 @@
+"""Communication graphs: who each follower hears, and whether the leader reaches everyone.
+
+Agents are ``0 .. m-1``; agent ``m-1`` is the leader. ``neighbours[i, j]`` is True when agent
+``i`` hears agent ``j``; the diagonal is always True (every follower weighs its own heading) and
+the leader's row is ignored (the leader listens to no one).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+__all__ = ["NAMED_TOPOLOGIES", "neighbour_matrix", "unreachable_followers"]
+
+NAMED_TOPOLOGIES = ("complete", "ring", "line", "star")
+
+
+def neighbour_matrix(topology: str | Sequence[Sequence[int]], m: int) -> np.ndarray:
+    """Return the ``(m, m)`` boolean matrix of who hears whom.
+
+    Parameters
+    ----------
+    topology : str or m x m nested sequence of 0/1
+        ``"complete"`` (every follower hears every agent, the leader included), ``"ring"``
+        (agents ``i-1`` and ``i+1`` modulo ``m``), ``"line"`` (``i-1`` and ``i+1`` where they
+        exist), ``"star"`` (each follower hears only the leader), or an explicit matrix whose
+        row ``i`` lists whom agent ``i`` hears.
+    m : int
+        Number of agents.
+
+    Returns
+    -------
+    numpy.ndarray
+        Boolean ``(m, m)`` matrix with a True diagonal; the leader's row holds only its
+        diagonal.
+    """
+    if isinstance(topology, str):
+        a = np.zeros((m, m), dtype=bool)
+        idx = np.arange(m)
+        if topology == "complete":
+            a[:] = True
+        elif topology == "ring":
+            a[idx, (idx - 1) % m] = True
+            a[idx, (idx + 1) % m] = True
+        elif topology == "line":
+            a[idx[1:], idx[:-1]] = True
+            a[idx[:-1], idx[1:]] = True
+        elif topology == "star":
+            a[:, m - 1] = True
+        else:
+            raise ValueError(f"unknown topology {topology!r}")
+    else:
+        a = np.asarray(topology, dtype=bool).copy()
+        if a.shape != (m, m):
+            raise ValueError(f"topology matrix must be {m} x {m}, got shape {a.shape}")
+    a[m - 1, :] = False
+    np.fill_diagonal(a, True)
+    return a
+
+
+def unreachable_followers(neighbours: np.ndarray) -> list[int]:
+    """Followers that no chain of "hears" links connects to the leader.
+
+    Information flows from ``j`` to ``i`` when ``i`` hears ``j``. A follower the leader's
+    heading cannot reach is steered by the others alone and never follows the leader.
+
+    Parameters
+    ----------
+    neighbours : numpy.ndarray
+        Output of :func:`neighbour_matrix`.
+
+    Returns
+    -------
+    list of int
+        Indices of unreachable followers, ascending (empty when all are reached).
+    """
+    m = neighbours.shape[0]
+    reached = np.zeros(m, dtype=bool)
+    reached[m - 1] = True
+    frontier = [m - 1]
+    while frontier:
+        j = frontier.pop()
+        for i in np.flatnonzero(neighbours[:, j]):
+            if not reached[i]:
+                reached[i] = True
+                frontier.append(int(i))
+    return [int(i) for i in np.flatnonzero(~reached)]
