@@ -92,19 +92,19 @@ def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Co
     """
     layout = DesignLayout(scenario)
     X = layout.as_batch(X)
-    n, L = X.shape[0], scenario.leader
-    P = trajectory.positions
-    end = P[:, -1, L]
-    target = np.abs(end - scenario.target_array) - scenario.target_tol
-    d = P[:, 1:, :L] - P[:, 1:, L : L + 1]  # (n, T, m-1, 2) follower minus leader
-    adx, ady = np.abs(d[..., 0]).reshape(n, -1), np.abs(d[..., 1]).reshape(n, -1)
+    tr, L = trajectory, scenario.leader
+    tx, ty = scenario.target
+    tol = scenario.target_tol
+    rows = [np.abs(tr.x[-1, L] - tx)[None] - tol, np.abs(tr.y[-1, L] - ty)[None] - tol]
+    dx = (tr.x[1:, :L] - tr.x[1:, L, None]).reshape(-1, tr.n)  # (T (m-1), n), time-major
+    dy = (tr.y[1:, :L] - tr.y[1:, L, None]).reshape(-1, tr.n)
+    adx, ady = np.abs(dx), np.abs(dy)
     if scenario.spacing_norm == "euclidean":
-        lo = [scenario.min_spacing - np.hypot(d[..., 0], d[..., 1]).reshape(n, -1)]
+        rows.append(scenario.min_spacing - np.hypot(dx, dy))
     else:
-        lo = [scenario.min_spacing - adx, scenario.min_spacing - ady]
-    hi = [adx - scenario.max_spacing, ady - scenario.max_spacing]
-    G = np.concatenate([target, *lo, *hi], axis=1)
-    W = trajectory.weights
-    H = W.sum(axis=2) - 1.0
+        rows += [scenario.min_spacing - adx, scenario.min_spacing - ady]
+    rows += [adx - scenario.max_spacing, ady - scenario.max_spacing]
+    G = np.ascontiguousarray(np.concatenate(rows, axis=0).T)
+    H = tr.weights.sum(axis=2) - 1.0
     bounds_ok = np.all((X >= layout.lower) & (X <= layout.upper), axis=1)
     return Constraints(G=G, H=H, bounds_ok=bounds_ok)

@@ -9,7 +9,7 @@ import numpy as np
 from .scenario import Scenario
 from .swarm import Trajectory
 
-__all__ = ["Objectives", "objectives", "cell_indices", "count_cells"]
+__all__ = ["Objectives", "objectives", "boundary_margin", "cell_indices", "count_cells"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -71,7 +71,11 @@ def count_cells(cells: np.ndarray) -> np.ndarray:
     numpy.ndarray
         ``(n,)`` int64 counts.
     """
-    cx, cy = cells[..., 0], cells[..., 1]
+    return _count_distinct(cells[..., 0], cells[..., 1])
+
+
+def _count_distinct(cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
+    """Distinct ``(cx, cy)`` pairs per row of two ``(n, k)`` integer arrays."""
     span_y = int(cy.max() - cy.min()) + 1 if cy.size else 1
     keys = (cx - cx.min()) * span_y + (cy - cy.min())
     keys.sort(axis=1)
@@ -92,16 +96,40 @@ def objectives(scenario: Scenario, trajectory: Trajectory) -> Objectives:
     -------
     Objectives
     """
-    P = trajectory.positions
-    n = P.shape[0]
-    flat = P.reshape(n, -1, 2)
-    extent = flat.max(axis=1) - flat.min(axis=1)
-    area = extent[:, 0] * extent[:, 1]
-    n_cells = count_cells(cell_indices(scenario, flat))
-    h = trajectory.headings[:, 1:]
-    f2 = np.sum((h[:, :, :-1] - h[:, :, -1:]) ** 2, axis=(1, 2))
-    scaled = P[:, 1:] / scenario.cell_size
-    dist = np.abs(scaled - np.round(scaled))
-    moved = P[:, 1:] != P[:, :-1]
-    margin = np.where(moved, dist, np.inf).reshape(n, -1).min(axis=1)
-    return Objectives(f1=area * n_cells, f2=f2, area=area, n_cells=n_cells, boundary_margin=margin)
+    tr = trajectory
+    n = tr.n
+    xs, ys = tr.x.reshape(-1, n), tr.y.reshape(-1, n)  # (K, n), K = (T+1) m
+    area = (xs.max(axis=0) - xs.min(axis=0)) * (ys.max(axis=0) - ys.min(axis=0))
+    cs = scenario.cell_size
+    cx = np.floor(xs / cs).astype(np.int64).T
+    cy = np.floor(ys / cs).astype(np.int64).T
+    n_cells = _count_distinct(np.ascontiguousarray(cx), np.ascontiguousarray(cy))
+    d = tr.h[1:, :-1] - tr.h[1:, -1:]
+    f2 = np.sum(d * d, axis=(0, 1))
+    return Objectives(
+        f1=area * n_cells,
+        f2=f2,
+        area=area,
+        n_cells=n_cells,
+        boundary_margin=boundary_margin(scenario, tr),
+    )
+
+
+def boundary_margin(scenario: Scenario, trajectory: Trajectory) -> np.ndarray:
+    """Smallest distance (cells) from a cell boundary of any coordinate a non-zero step made.
+
+    Coordinates that never moved (the start, or steps of exactly zero) are exact and do not
+    count. Below about ``1e-9`` the cell count depends on the last bits of the arithmetic.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n,)``; ``inf`` when nothing moved.
+    """
+    out = np.full(trajectory.n, np.inf)
+    for c in (trajectory.x, trajectory.y):
+        scaled = c / scenario.cell_size
+        dist = np.abs(scaled[1:] - np.round(scaled[1:]))
+        moved = c[1:] != c[:-1]
+        out = np.minimum(out, np.where(moved, dist, np.inf).reshape(-1, trajectory.n).min(axis=0))
+    return out

@@ -8,7 +8,13 @@ from pymoo.core.repair import Repair
 from .design import DesignLayout
 from .scenario import Scenario
 
-__all__ = ["project_capped_simplex", "repair_weights", "WeightRepair"]
+__all__ = [
+    "project_capped_simplex",
+    "repair_weights",
+    "close_leader_path",
+    "WeightRepair",
+    "RoverRepair",
+]
 
 
 def project_capped_simplex(V: np.ndarray, lower: float, upper: float) -> np.ndarray:
@@ -73,6 +79,67 @@ def repair_weights(scenario: Scenario, X: np.ndarray) -> np.ndarray:
     return out[0] if single else out
 
 
+def _wrap(a: np.ndarray) -> np.ndarray:
+    """Angles wrapped to ``[-pi, pi)``."""
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def close_leader_path(scenario: Scenario, X: np.ndarray) -> np.ndarray:
+    """Re-plan the end of each leader path so that it ends exactly on the target.
+
+    Two unit steps of length ``alpha`` sum to any residual ``r`` with ``|r| <= 2 alpha``: their
+    headings are ``phi +- delta`` with ``phi`` the heading of ``r`` and
+    ``cos(delta) = |r| / (2 alpha)``. For each design the smallest ``k >= 2`` whose residual
+    from position ``T - k`` is within ``k * alpha`` is used: headings ``T-k+1 .. T-2`` point
+    straight at the target, the last two close the path in closed form (of the two mirror
+    solutions, the one nearer the old last two headings). A path that already ends on the
+    target keeps its headings up to rounding. Weights are untouched.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies start, target and step length (its validation guarantees ``k = T`` works).
+    X : numpy.ndarray
+        ``(n, n_var)`` designs or one ``(n_var,)`` vector.
+
+    Returns
+    -------
+    numpy.ndarray
+        Same shape as ``X``.
+    """
+    layout = DesignLayout(scenario)
+    single = np.ndim(X) == 1
+    out = layout.as_batch(X).copy()
+    n, T, a = out.shape[0], scenario.steps, scenario.step_length
+    h = out[:, layout.n_weights :]
+    step = a * np.stack([np.sin(h), np.cos(h)], axis=-1)
+    start = np.broadcast_to(scenario.start_array[scenario.leader], (n, 1, 2))
+    P = np.cumsum(np.concatenate([start, step], axis=1), axis=1)  # (n, T+1, 2)
+    ks = np.arange(2, T + 1)
+    R = scenario.target_array - P[:, T - ks]  # residual from position T-k, (n, T-1, 2)
+    dist = np.hypot(R[..., 0], R[..., 1])
+    reach = dist <= ks * a * (1 + 1e-12)
+    reach[:, -1] = True  # k = T: guaranteed by the scenario's reachability rule
+    ki = np.argmax(reach, axis=1)
+    k = ks[ki]
+    r, d = R[np.arange(n), ki], dist[np.arange(n), ki]
+    phi = np.arctan2(r[:, 0], r[:, 1])
+    rem = np.clip(d - (k - 2) * a, 0.0, 2 * a)
+    delta = np.arccos(rem / (2 * a))
+    t = np.arange(1, T + 1)[None, :]
+    straight = (t > T - k[:, None]) & (t <= T - 2)
+    h_new = np.where(straight, phi[:, None], h)
+    old = h[:, -2:]
+    cand = [np.stack([phi + s * delta, phi - s * delta], axis=1) for s in (1.0, -1.0)]
+    cost = [np.abs(_wrap(c - old)).sum(axis=1) for c in cand]
+    last2 = np.where((cost[0] <= cost[1])[:, None], cand[0], cand[1])
+    h_new[:, -2:] = _wrap(last2)
+    # keep the old headings where the re-planned ones are the same angle (avoids -pi/pi flips)
+    same = np.abs(_wrap(h_new - h)) == 0
+    out[:, layout.n_weights :] = np.where(same, h, h_new)
+    return out[0] if single else out
+
+
 class WeightRepair(Repair):
     """pymoo repair: project each weight row onto ``{weight_min <= w <= weight_max, sum = 1}``.
 
@@ -88,3 +155,23 @@ class WeightRepair(Repair):
 
     def _do(self, problem, X, **kwargs):  # noqa: D102 - pymoo hook
         return repair_weights(self.scenario, X)
+
+
+class RoverRepair(Repair):
+    """pymoo repair that makes rows and target hold by construction.
+
+    Projects every weight row (:func:`repair_weights`), then closes the leader's path on the
+    target (:func:`close_leader_path`). Spacing is left to the constraints.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission whose designs are repaired.
+    """
+
+    def __init__(self, scenario: Scenario) -> None:
+        super().__init__()
+        self.scenario = scenario
+
+    def _do(self, problem, X, **kwargs):  # noqa: D102 - pymoo hook
+        return close_leader_path(self.scenario, repair_weights(self.scenario, X))

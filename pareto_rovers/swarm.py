@@ -16,25 +16,42 @@ __all__ = ["Trajectory", "simulate"]
 class Trajectory:
     """Headings and positions of every agent for a batch of ``n`` designs.
 
+    The fields are time-major, batch-last arrays (fast reductions per design); the
+    properties give the batch-first views of the public API.
+
     Attributes
     ----------
-    headings : numpy.ndarray
-        ``(n, T+1, m)`` radians; ``headings[:, 0] == 0`` (every agent starts at heading 0).
-    positions : numpy.ndarray
-        ``(n, T+1, m, 2)``, ``[..., 0]`` is X and ``[..., 1]`` is Y; ``positions[:, 0]`` is the
-        scenario's ``start``.
+    h : numpy.ndarray
+        ``(T+1, m, n)`` headings in radians; ``h[0] == 0`` (every agent starts at heading 0).
+    x, y : numpy.ndarray
+        ``(T+1, m, n)`` coordinates; ``[0]`` is the scenario's ``start``.
     weights : numpy.ndarray
         ``(n, m-1, m)`` follower weight matrices the headings were computed with.
     """
 
-    headings: np.ndarray
-    positions: np.ndarray
+    h: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
     weights: np.ndarray
 
     @property
     def n(self) -> int:
         """Batch size."""
-        return self.headings.shape[0]
+        return self.h.shape[2]
+
+    def end(self, agent: int) -> np.ndarray:
+        """``(n, 2)`` final position of one agent."""
+        return np.column_stack([self.x[-1, agent], self.y[-1, agent]])
+
+    @property
+    def headings(self) -> np.ndarray:
+        """``(n, T+1, m)`` headings."""
+        return np.ascontiguousarray(self.h.transpose(2, 0, 1))
+
+    @property
+    def positions(self) -> np.ndarray:
+        """``(n, T+1, m, 2)`` positions; ``[..., 0]`` is X, ``[..., 1]`` is Y."""
+        return np.stack([self.x, self.y], axis=-1).transpose(2, 0, 1, 3).copy()
 
 
 def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
@@ -60,18 +77,22 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     X = layout.as_batch(X)
     n, T, m = X.shape[0], scenario.steps, scenario.n_agents
     W = layout.weights(X)
-    headings = np.zeros((n, T + 1, m))
-    headings[:, 1:, m - 1] = layout.headings(X)
+    w_by_j = [np.ascontiguousarray(W[:, :, j].T) for j in range(m)]  # m x (m-1, n)
+    h = np.zeros((T + 1, m, n))
+    h[1:, m - 1] = layout.headings(X).T
     for t in range(T):
-        prev = headings[:, t, :]
-        acc = W[:, :, 0] * prev[:, None, 0]
-        for j in range(1, m):
-            acc = acc + W[:, :, j] * prev[:, None, j]
-        headings[:, t + 1, : m - 1] = acc
+        prev = h[t]
+        acc = w_by_j[0] * prev[0]
+        for j in range(1, m):  # agent order, left to right
+            acc += w_by_j[j] * prev[j]
+        h[t + 1, : m - 1] = acc
+    start = scenario.start_array
     alpha = scenario.step_length
-    step = np.stack([alpha * np.sin(headings[:, 1:]), alpha * np.cos(headings[:, 1:])], axis=-1)
-    positions = np.empty((n, T + 1, m, 2))
-    positions[:, 0] = scenario.start_array
-    for t in range(T):
-        positions[:, t + 1] = positions[:, t] + step[:, t]
-    return Trajectory(headings=headings, positions=positions, weights=W)
+    coords = []
+    for k, trig in ((0, np.sin), (1, np.cos)):
+        inc = np.empty((T + 1, m, n))
+        inc[0] = start[:, k, None]
+        inc[1:] = alpha * trig(h[1:])
+        # cumsum is a strictly sequential add.accumulate: P(t+1) = P(t) + step, in time order
+        coords.append(np.cumsum(inc, axis=0))
+    return Trajectory(h=h, x=coords[0], y=coords[1], weights=W)

@@ -1,0 +1,129 @@
+"""Epsilon-constraint fronts: the best f2 subject to f1 at least epsilon, by multistart SLSQP.
+
+Unlike a weighted sum, an epsilon constraint reaches points in non-convex parts of a front.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from pymoo.core.problem import Problem
+from scipy.optimize import OptimizeResult
+
+from ..front import Front
+from ..scenario import Scenario
+from .payoff import PayoffTable, payoff_table
+from .search import SearchModel, search_model
+from .slsqp import multistart
+from .starts import make_starts
+
+__all__ = ["solve_epsilon", "epsilon_constraint_front"]
+
+_STAGE_EPS = 1000
+
+
+def solve_epsilon(
+    target: Scenario | Problem | SearchModel,
+    eps: float,
+    *,
+    payoff: PayoffTable,
+    x0: np.ndarray | None = None,
+    starts: int = 4,
+    seed: int = 0,
+    stage: int = _STAGE_EPS,
+) -> OptimizeResult:
+    """Best f2 subject to f1 at least as good as ``eps`` (natural units).
+
+    For rovers: minimize the consensus error subject to an explored area ``f1 >= eps``;
+    for generic problems: minimize ``F2`` subject to ``F1 <= eps``. Both objectives are
+    scaled by the payoff table's ranges.
+
+    Parameters
+    ----------
+    target : Scenario, pymoo Problem or SearchModel
+        The problem.
+    eps : float
+        The bound on f1, natural units.
+    payoff : PayoffTable
+        Supplies the scales.
+    x0 : numpy.ndarray, optional
+        Replaces the first start (a warm start).
+    starts : int
+        Number of starts.
+    seed : int
+        Seed of the random starts.
+    stage : int
+        Stream index of the random starts.
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
+        As :func:`~pareto_rovers.solvers.slsqp.multistart`, plus ``eps``; ``extra_ok`` says
+        whether the exact f1 meets ``eps``.
+    """
+    model = search_model(target)
+    sign = -1.0 if model.senses[0] == "max" else 1.0
+    bound = sign * eps  # minimized units: F1 <= bound
+    span = np.abs(np.asarray(payoff.nadir, float) - np.asarray(payoff.ideal, float))
+    span = np.where(span > 0, span, 1.0)
+
+    def scalar(F):
+        return F[:, 1] / span[1]
+
+    def extra(F):
+        return ((bound - F[:, 0]) / span[0])[:, None]
+
+    res = multistart(model, make_starts(model, starts, seed, stage, x0=x0), scalar, extra)
+    res.eps = float(eps)
+    return res
+
+
+def epsilon_constraint_front(
+    target: Scenario | Problem | SearchModel,
+    *,
+    n_points: int = 21,
+    starts: int = 4,
+    seed: int = 0,
+    payoff: PayoffTable | None = None,
+) -> Front:
+    """A front from epsilon-constraint solves with ``eps`` over the payoff table's f1 range.
+
+    ``eps`` runs from the f1 nadir (f1 at the f2 optimum) to the f1 ideal in ``n_points``
+    steps; each solve is warm-started from the previous answer, then ``starts - 1`` seeded
+    random starts. The payoff optima are candidates too.
+
+    Returns
+    -------
+    Front
+        Feasible non-dominated points; ``meta`` records options, the payoff table, every
+        ``eps``, evaluations and seconds.
+    """
+    t0 = time.perf_counter()
+    model = search_model(target)
+    if n_points < 2:
+        raise ValueError(f"n_points must be >= 2, got {n_points}")
+    if payoff is None:
+        payoff = payoff_table(model, starts=starts, seed=seed)
+    nfev = payoff.nfev
+    X, prev = [payoff.x_f1, payoff.x_f2], payoff.x_f2
+    grid = np.linspace(payoff.nadir[0], payoff.ideal[0], n_points)
+    for k, eps in enumerate(grid):
+        res = solve_epsilon(
+            model, float(eps), payoff=payoff, x0=prev, starts=starts, seed=seed,
+            stage=_STAGE_EPS + 1 + k,
+        )  # fmt: skip
+        nfev += res.nfev
+        X.append(res.x)
+        prev = res.x if res.feasible else prev
+    meta = {
+        "options": {"n_points": n_points, "starts": starts},
+        "payoff": payoff.to_dict(),
+        "eps": [float(e) for e in grid],
+        "evaluations": int(nfev),
+        "seconds": time.perf_counter() - t0,
+    }
+    front = model.front(np.array(X), method="epsilon-constraint", seed=seed, meta=meta)
+    if len(front) == 0:
+        front.meta["message"] = "no feasible point found"
+    return front

@@ -1,0 +1,132 @@
+"""The payoff table: each objective optimized alone under every constraint."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from typing import Any
+
+import numpy as np
+from pymoo.core.problem import Problem
+
+from ..scenario import Scenario
+from .search import SearchModel, search_model
+from .slsqp import multistart, slsqp_run
+from .starts import make_starts
+
+__all__ = ["PayoffTable", "payoff_table"]
+
+_STAGE_F1, _STAGE_F2 = 0, 1
+
+
+@dataclasses.dataclass(frozen=True)
+class PayoffTable:
+    """Ideal and nadir points of a two-objective problem, natural units.
+
+    Attributes
+    ----------
+    ideal : tuple of float
+        ``(f1*, f2*)``: best f1 alone (largest area for rovers), best f2 alone.
+    nadir : tuple of float
+        ``(f1 at the f2 optimum, f2 at the f1 optimum)``.
+    x_f1, x_f2 : numpy.ndarray
+        Designs of the two optima.
+    feasible : tuple of bool
+        Whether each optimum is feasible.
+    nfev : int
+        Designs simulated.
+    seconds : float
+        Wall time.
+    senses : tuple of str
+        Senses of the objectives.
+    """
+
+    ideal: tuple[float, float]
+    nadir: tuple[float, float]
+    x_f1: np.ndarray
+    x_f2: np.ndarray
+    feasible: tuple[bool, bool]
+    nfev: int
+    seconds: float
+    senses: tuple[str, str]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (without the designs)."""
+        return {
+            "ideal": list(self.ideal),
+            "nadir": list(self.nadir),
+            "feasible": list(self.feasible),
+            "nfev": self.nfev,
+            "seconds": self.seconds,
+            "senses": list(self.senses),
+        }
+
+
+def payoff_table(
+    target: Scenario | Problem | SearchModel, *, starts: int = 8, seed: int = 0
+) -> PayoffTable:
+    """Optimize f1 alone and f2 alone (multistart SLSQP), then refine lexicographically.
+
+    Each single-objective optimum is refined once: at the f1 optimum, f2 is minimized subject
+    to keeping f1 at least as good; at the f2 optimum, f1 is optimized subject to f2 within
+    ``1e-6`` (relative) of its optimum. Degenerate optima thus give the nadir a fair value.
+
+    Parameters
+    ----------
+    target : Scenario, pymoo Problem or SearchModel
+        The problem.
+    starts : int
+        Starts per objective (the first is the dithered initial guess).
+    seed : int
+        Seed of the random starts.
+
+    Returns
+    -------
+    PayoffTable
+    """
+    t0 = time.perf_counter()
+    model = search_model(target)
+    nfev = 0
+    best = []
+    for k, stage in ((0, _STAGE_F1), (1, _STAGE_F2)):
+        xs = make_starts(model, starts, seed, stage)
+        scale = _scale(model, xs[0], k)
+        res = multistart(model, xs, lambda F, k=k, s=scale: F[:, k] / s)
+        nfev += res.nfev
+        # lexicographic refinement: optimize the other objective, keep this one
+        o = 1 - k
+        Fk = model.minimized(np.array([[res.f1, res.f2]]))[0, k]
+        slack = 0.0 if k == 0 else 1e-6 * max(1.0, abs(Fk))
+        o_scale = _scale(model, res.x, o)
+        ref = slsqp_run(
+            model,
+            res.x,
+            lambda F, o=o, s=o_scale: F[:, o] / s,
+            lambda F, k=k, b=Fk + slack, s=scale: ((b - F[:, k]) / s)[:, None],
+        )
+        nfev += ref.nfev
+        Fr = model.minimized(np.array([[ref.f1, ref.f2]]))[0]
+        if (
+            ref.feasible
+            and ref.extra_ok
+            and Fr[o] < model.minimized(np.array([[res.f1, res.f2]]))[0, o]
+        ):
+            res = ref
+        best.append(res)
+    r1, r2 = best
+    return PayoffTable(
+        ideal=(r1.f1, r2.f2),
+        nadir=(r2.f1, r1.f2),
+        x_f1=np.asarray(r1.x),
+        x_f2=np.asarray(r2.x),
+        feasible=(bool(r1.feasible), bool(r2.feasible)),
+        nfev=int(nfev),
+        seconds=time.perf_counter() - t0,
+        senses=model.senses,
+    )
+
+
+def _scale(model: SearchModel, x: np.ndarray, k: int) -> float:
+    """Magnitude of minimized objective ``k`` near ``x`` (at least 1) to condition SLSQP."""
+    F = model.values(np.asarray(x, float)[None]).F
+    return float(max(1.0, abs(F[0, k])))

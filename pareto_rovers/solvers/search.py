@@ -1,0 +1,281 @@
+"""What gradient solvers see of a problem: batched values, smooth parts, polish, feasibility.
+
+A :class:`SearchModel` evaluates a batch of designs once and returns everything SLSQP needs:
+exact minimized objectives, a smooth version of them for finite differences, equality and
+inequality constraints. Two kinds exist: :class:`RoverSearchModel` (the mission; f1's cell
+count is held at the base design's value for derivatives, the target is an equality) and
+:class:`PymooSearchModel` (any 2-objective pymoo ``Problem``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+from pymoo.core.problem import Problem
+
+from ..design import DesignLayout
+from ..front import MIN_SENSES, ROVER_SENSES, Front
+from ..problem import RoverProblem, evaluate_designs
+from ..repair import close_leader_path, repair_weights
+from ..scenario import Scenario
+
+__all__ = [
+    "SearchValues",
+    "SearchModel",
+    "RoverSearchModel",
+    "PymooSearchModel",
+    "search_model",
+    "TARGET_EXACT_TOL",
+    "SPACING_MARGIN",
+]
+
+#: A returned rover design ends this close to the target, per axis.
+TARGET_EXACT_TOL = 1e-6
+#: SLSQP keeps rover spacing constraints this far (length units) inside their bounds, so that
+#: its answers, which meet active constraints only to about 1e-10, are exactly feasible.
+SPACING_MARGIN = 1e-7
+
+
+@dataclasses.dataclass(frozen=True)
+class SearchValues:
+    """One batch evaluation as a gradient solver uses it.
+
+    Attributes
+    ----------
+    F : numpy.ndarray
+        ``(n, 2)`` exact minimized objectives.
+    F_smooth : numpy.ndarray
+        ``(n, 2)`` objectives whose differences against row 0 are usable derivatives; row 0
+        equals ``F[0]``.
+    eq : numpy.ndarray
+        ``(n, n_eq)`` equality constraints, wanted ``= 0``.
+    ineq : numpy.ndarray
+        ``(n, n_ineq)`` inequality constraints, wanted ``>= 0`` (scipy's sign).
+    """
+
+    F: np.ndarray
+    F_smooth: np.ndarray
+    eq: np.ndarray
+    ineq: np.ndarray
+
+
+class SearchModel:
+    """Interface of a problem as seen by the gradient solvers."""
+
+    #: Sense of (f1, f2) in natural units.
+    senses: tuple[str, str] = MIN_SENSES
+    name: str = "problem"
+    names: tuple[str, ...] = ()
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @property
+    def n_var(self) -> int:
+        """Number of design variables."""
+        return len(self.lower)
+
+    def values(self, X: np.ndarray, anchor: Any = None) -> SearchValues:
+        """Evaluate a batch; row 0 is the base point for ``F_smooth``.
+
+        ``anchor`` (from :meth:`anchor`) holds the non-smooth parts fixed for one SLSQP round.
+        """
+        raise NotImplementedError
+
+    def anchor(self, x: np.ndarray) -> Any:
+        """State that makes the objectives smooth near ``x`` for one round (None: none)."""
+        return None
+
+    def polish(self, x: np.ndarray) -> np.ndarray:
+        """Make a solver's output exactly feasible where that is cheap (bounds, repairs)."""
+        return np.clip(x, self.lower, self.upper)
+
+    def exact(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Natural-unit ``f1``, ``f2`` and the feasibility mask of a batch."""
+        raise NotImplementedError
+
+    def natural(self, F: np.ndarray) -> np.ndarray:
+        """Minimized ``(n, 2)`` objectives back to natural senses."""
+        s = np.array([-1.0 if k == "max" else 1.0 for k in self.senses])
+        return np.asarray(F, float) * s
+
+    def minimized(self, f: np.ndarray) -> np.ndarray:
+        """Natural ``(..., 2)`` objectives to minimized ones (the same sign flip)."""
+        return self.natural(f)
+
+    def random_starts(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """``n`` random start designs."""
+        return rng.uniform(self.lower, self.upper, size=(n, self.n_var))
+
+    def initial_guess(self, rng: np.random.Generator) -> np.ndarray:
+        """A deterministic-looking first start (middle of the box, slightly dithered)."""
+        mid = 0.5 * (self.lower + self.upper)
+        span = self.upper - self.lower
+        return np.clip(mid + 1e-3 * span * rng.standard_normal(self.n_var), self.lower, self.upper)
+
+    def front(self, X, *, method: str, seed: int, meta: dict[str, Any] | None = None) -> Front:
+        """The feasible non-dominated front of candidate designs ``X``."""
+        X = np.asarray(X, float).reshape(-1, self.n_var)
+        f1, f2, ok = self.exact(X) if len(X) else (np.zeros(0), np.zeros(0), np.zeros(0, bool))
+        return Front.from_points(
+            X, f1, f2, ok, names=self.names, scenario=self.name, method=method, seed=seed,
+            senses=self.senses, meta=meta,
+        )  # fmt: skip
+
+    def describe(self, x: np.ndarray) -> dict[str, Any]:
+        """Extra fields a solve result reports for design ``x``."""
+        return {}
+
+
+class RoverSearchModel(SearchModel):
+    """The rover mission for gradient solvers.
+
+    Derivatives: f1 = area * N_cells with N_cells piecewise constant; finite differences
+    across a cell boundary are spurious. Each SLSQP round therefore optimizes the smooth
+    ``area * N`` with ``N`` the cell count where the round starts (:meth:`anchor`); rounds
+    repeat from the answer while the count changes, and the exact f1 decides between them.
+    Constraints: row sums and the target as equalities, spacing as inequalities (kept
+    ``SPACING_MARGIN`` inside their bounds). :meth:`polish` projects the weight rows and
+    snaps the leader's last two headings onto the target in closed form.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission.
+    """
+
+    senses = ROVER_SENSES
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.scenario = scenario
+        self.layout = DesignLayout(scenario)
+        self.name = scenario.name
+        self.names = self.layout.names
+        self.lower = self.layout.lower
+        self.upper = self.layout.upper
+
+    def anchor(self, x: np.ndarray) -> int:
+        """The cell count at ``x``: held fixed in f1 for one SLSQP round."""
+        return int(evaluate_designs(self.scenario, x).objectives.n_cells[0])
+
+    def values(self, X: np.ndarray, anchor: int | None = None) -> SearchValues:  # noqa: D102
+        ev = evaluate_designs(self.scenario, X)
+        ob, c = ev.objectives, ev.constraints
+        if anchor is None:  # exact values, derivatives with the base design's cell count
+            F = ev.F
+            F_smooth = np.column_stack([-ob.area * ob.n_cells[0], ob.f2])
+            F_smooth[0] = F[0]
+        else:  # one round of the cell-count continuation: f1 = area * anchor, smooth
+            F = F_smooth = np.column_stack([-ob.area * anchor, ob.f2])
+        end = ev.trajectory.end(self.scenario.leader)
+        eq = np.concatenate([c.H, end - self.scenario.target_array], axis=1)
+        return SearchValues(F=F, F_smooth=F_smooth, eq=eq, ineq=-c.G[:, 2:] - SPACING_MARGIN)
+
+    def polish(self, x: np.ndarray) -> np.ndarray:  # noqa: D102
+        x = np.clip(x, self.lower, self.upper)
+        return close_leader_path(self.scenario, repair_weights(self.scenario, x))
+
+    def exact(self, X):  # noqa: D102
+        ev = evaluate_designs(self.scenario, X)
+        end = ev.trajectory.end(self.scenario.leader)
+        close = np.all(np.abs(end - self.scenario.target_array) <= TARGET_EXACT_TOL, axis=1)
+        return ev.f1, ev.f2, ev.feasible & close
+
+    def initial_guess(self, rng: np.random.Generator) -> np.ndarray:
+        """The paper's guess (equal weights, headings 0), headings dithered by N(0, 0.01)."""
+        nb = self.scenario.neighbours[: self.scenario.n_followers]
+        W = nb / nb.sum(axis=1, keepdims=True)
+        x = self.layout.encode(W, 0.01 * rng.standard_normal(self.scenario.steps))
+        return repair_weights(self.scenario, x)
+
+    def random_starts(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """Random weights (projected) and a wandering leader path closed on the target.
+
+        Headings are the target bearing plus a random walk whose step scale is drawn per
+        start; :func:`close_leader_path` then makes each path end on the target.
+        """
+        s = self.scenario
+        X = rng.uniform(self.lower, self.upper, size=(n, self.n_var))
+        bearing = np.arctan2(*(s.target_array - s.start_array[s.leader]))
+        scale = rng.uniform(0.05, 0.6, size=(n, 1))
+        walk = np.cumsum(scale * rng.standard_normal((n, s.steps)), axis=1)
+        X[:, self.layout.n_weights :] = np.clip(bearing + walk, -np.pi, np.pi)
+        return close_leader_path(s, repair_weights(s, X))
+
+    def describe(self, x: np.ndarray) -> dict[str, Any]:
+        """Weights, headings, target error and smallest spacing slack of ``x``."""
+        ev = evaluate_designs(self.scenario, x)
+        end = ev.trajectory.end(self.scenario.leader)[0]
+        return {
+            "weights": self.layout.weights(x)[0],
+            "headings": self.layout.headings(x)[0],
+            "target_error": float(np.max(np.abs(end - self.scenario.target_array))),
+            "spacing_slack": float(np.min(-ev.constraints.G[0, 2:])),
+            "n_cells": int(ev.objectives.n_cells[0]),
+            "area": float(ev.objectives.area[0]),
+        }
+
+
+class PymooSearchModel(SearchModel):
+    """Any pymoo ``Problem`` with two objectives, for the gradient solvers.
+
+    Parameters
+    ----------
+    problem : pymoo.core.problem.Problem
+        ``n_obj == 2``; finite bounds ``xl``, ``xu``.
+    name : str, optional
+        Name used in fronts; defaults to the class name in lower case.
+    eq_tol : float
+        ``|H|`` allowed in a feasible point.
+    """
+
+    senses = MIN_SENSES
+
+    def __init__(self, problem: Problem, name: str | None = None, eq_tol: float = 1e-6) -> None:
+        if problem.n_obj != 2:
+            name = type(problem).__name__
+            raise ValueError(f"need a 2-objective problem, {name} has {problem.n_obj}")
+        self.problem = problem
+        self.name = name or type(problem).__name__.lower()
+        self.names = tuple(f"x_{k}" for k in range(problem.n_var))
+        self.lower = np.asarray(problem.xl, float)
+        self.upper = np.asarray(problem.xu, float)
+        if not (np.all(np.isfinite(self.lower)) and np.all(np.isfinite(self.upper))):
+            raise ValueError("the problem needs finite bounds xl and xu")
+        self.eq_tol = eq_tol
+
+    def _raw(self, X):
+        out = self.problem.evaluate(np.atleast_2d(X), return_as_dictionary=True)
+        n = len(np.atleast_2d(X))
+        G = out.get("G")
+        H = out.get("H")
+        G = np.zeros((n, 0)) if G is None else np.asarray(G, float).reshape(n, -1)
+        H = np.zeros((n, 0)) if H is None else np.asarray(H, float).reshape(n, -1)
+        return np.asarray(out["F"], float).reshape(n, 2), G, H
+
+    def values(self, X: np.ndarray, anchor: Any = None) -> SearchValues:  # noqa: D102
+        F, G, H = self._raw(X)
+        return SearchValues(F=F, F_smooth=F, eq=H, ineq=-G)
+
+    def exact(self, X):  # noqa: D102
+        F, G, H = self._raw(X)
+        ok = np.all(G <= 0, axis=1) & np.all(np.abs(H) <= self.eq_tol, axis=1)
+        ok &= np.all((X >= self.lower) & (X <= self.upper), axis=1)
+        return F[:, 0], F[:, 1], ok
+
+
+def search_model(target: Scenario | Problem | SearchModel, name: str | None = None) -> SearchModel:
+    """The search model of a scenario, a pymoo problem, or a model passed through.
+
+    A :class:`~pareto_rovers.problem.RoverProblem` is recognised and treated as its scenario.
+    """
+    if isinstance(target, SearchModel):
+        return target
+    if isinstance(target, Scenario):
+        return RoverSearchModel(target)
+    if isinstance(target, RoverProblem):
+        return RoverSearchModel(target.scenario)
+    if isinstance(target, Problem):
+        return PymooSearchModel(target, name=name)
+    raise TypeError(f"cannot optimize a {type(target).__name__}: need a Scenario or pymoo Problem")

@@ -1,0 +1,231 @@
+"""SLSQP on a search model: one simulation per design, batched finite differences, multistart.
+
+scipy's SLSQP asks for the objective, its gradient, the constraints and their Jacobians at
+the same points. :class:`BatchedProblem` answers all of them from one batch evaluation per
+point: the base design alone for values, the base plus its ``n_var`` forward-perturbed copies
+(one vectorized call) for every derivative at once.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+from scipy.optimize import OptimizeResult, minimize
+
+from .search import SearchModel, SearchValues
+
+__all__ = ["BatchedProblem", "slsqp_run", "multistart", "child_rng", "SLSQP_OPTIONS"]
+
+#: Objective of minimized objectives: ``(n, 2) -> (n,)``.
+Scalar = Callable[[np.ndarray], np.ndarray]
+#: Extra inequalities on minimized objectives: ``(n, 2) -> (n, q)``, wanted ``>= 0``.
+Extra = Callable[[np.ndarray], np.ndarray]
+
+SLSQP_OPTIONS = {"maxiter": 300, "ftol": 1e-9}
+_FD_REL = np.sqrt(np.finfo(float).eps)
+
+
+def child_rng(seed: int, *path: int) -> np.random.Generator:
+    """A generator determined by ``seed`` and a path of integers (stage, index, ...).
+
+    Independent of the order in which subproblems run, so results do not depend on it.
+    """
+    return np.random.default_rng(np.random.SeedSequence([int(seed), *map(int, path)]))
+
+
+class BatchedProblem:
+    """Objective, constraints and their derivatives for SLSQP from shared batch evaluations.
+
+    Parameters
+    ----------
+    model : SearchModel
+        The problem.
+    scalar : callable
+        Minimized objectives ``(n, 2)`` to the scalar to minimize ``(n,)``.
+    extra : callable, optional
+        Extra inequality constraints on the objectives (epsilon constraints), ``>= 0``.
+    """
+
+    def __init__(
+        self, model: SearchModel, scalar: Scalar, extra: Extra | None = None, anchor=None
+    ) -> None:
+        self.model = model
+        self.anchor = anchor
+        self.scalar = scalar
+        self.extra = extra
+        self.n_designs = 0
+        self.n_batches = 0
+        self._base_key: bytes | None = None
+        self._base: SearchValues | None = None
+        self._jac_key: bytes | None = None
+        self._jac: dict[str, np.ndarray] = {}
+
+    def _evaluate(self, X: np.ndarray) -> SearchValues:
+        self.n_designs += len(X)
+        self.n_batches += 1
+        return self.model.values(X, self.anchor)
+
+    def _extra(self, F: np.ndarray) -> np.ndarray:
+        return np.zeros((len(F), 0)) if self.extra is None else self.extra(F)
+
+    def base(self, x: np.ndarray) -> SearchValues:
+        """Values at ``x`` (cached for the last point)."""
+        key = np.asarray(x, float).tobytes()
+        if key != self._base_key:
+            self._base = self._evaluate(np.asarray(x, float)[None])
+            self._base_key = key
+        return self._base
+
+    def _jacobians(self, x: np.ndarray) -> dict[str, np.ndarray]:
+        x = np.asarray(x, float)
+        key = x.tobytes()
+        if key == self._jac_key:
+            return self._jac
+        hi = self.model.upper
+        h = _FD_REL * np.maximum(1.0, np.abs(x))
+        h = np.where(x + h > hi, -h, h)
+        X = np.vstack([x, x + np.diag(h)])
+        v = self._evaluate(X)
+        self._base, self._base_key = SearchValues(v.F[:1], v.F[:1], v.eq[:1], v.ineq[:1]), key
+        s = self.scalar(v.F_smooth)
+        ineq = np.concatenate([v.ineq, self._extra(v.F_smooth)], axis=1)
+        self._jac = {
+            "fun": (s[1:] - s[0]) / h,
+            "eq": ((v.eq[1:] - v.eq[0]) / h[:, None]).T,
+            "ineq": ((ineq[1:] - ineq[0]) / h[:, None]).T,
+        }
+        self._jac_key = key
+        return self._jac
+
+    def fun(self, x: np.ndarray) -> float:
+        """Scalar objective at ``x``."""
+        return float(self.scalar(self.base(x).F)[0])
+
+    def grad(self, x: np.ndarray) -> np.ndarray:
+        """Gradient of the objective (from the smooth objectives)."""
+        return self._jacobians(x)["fun"]
+
+    def eq(self, x: np.ndarray) -> np.ndarray:
+        """Equality constraints at ``x``."""
+        return self.base(x).eq[0]
+
+    def eq_jac(self, x: np.ndarray) -> np.ndarray:
+        """Jacobian of the equality constraints."""
+        return self._jacobians(x)["eq"]
+
+    def ineq(self, x: np.ndarray) -> np.ndarray:
+        """Inequality constraints (``>= 0``) at ``x``, the extra ones last."""
+        b = self.base(x)
+        return np.concatenate([b.ineq[0], self._extra(b.F)[0]])
+
+    def ineq_jac(self, x: np.ndarray) -> np.ndarray:
+        """Jacobian of the inequality constraints."""
+        return self._jacobians(x)["ineq"]
+
+    def constraints(self, x0: np.ndarray) -> list[dict]:
+        """The constraint dictionaries scipy's SLSQP takes (empty kinds left out)."""
+        probe = self.base(x0)
+        out = []
+        if probe.eq.shape[1]:
+            out.append({"type": "eq", "fun": self.eq, "jac": self.eq_jac})
+        if probe.ineq.shape[1] or self.extra is not None:
+            out.append({"type": "ineq", "fun": self.ineq, "jac": self.ineq_jac})
+        return out
+
+
+def slsqp_run(
+    model: SearchModel,
+    x0: np.ndarray,
+    scalar: Scalar,
+    extra: Extra | None = None,
+    *,
+    options: dict | None = None,
+    max_rounds: int = 4,
+) -> OptimizeResult:
+    """SLSQP from ``x0`` in rounds, each answer polished and evaluated exactly.
+
+    Each round holds the model's non-smooth parts at their value where the round starts
+    (:meth:`SearchModel.anchor`; the rover cell count) so SLSQP sees a smooth problem; the
+    next round starts from the polished answer, until the anchor repeats or ``max_rounds``.
+    Models without an anchor run one round. The best round on the exact objectives wins.
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
+        ``x`` (polished), ``fun`` (exact scalar at ``x``), ``f1``, ``f2`` (natural units),
+        ``feasible``, ``extra_ok``, ``success``, ``message``, ``nit``, ``nfev`` (designs
+        simulated), ``nbatch`` (vectorized calls), ``rounds``, ``seconds``.
+    """
+    t0 = time.perf_counter()
+    opts = dict(SLSQP_OPTIONS, **(options or {}))
+    x = np.clip(np.asarray(x0, float), model.lower, model.upper)
+    bounds = list(zip(model.lower, model.upper, strict=True))
+    best, nit, nfev, nbatch, seen = None, 0, 0, 0, []
+    for _ in range(max_rounds):
+        anchor = model.anchor(x)
+        seen.append(anchor)
+        bp = BatchedProblem(model, scalar, extra, anchor)
+        res = minimize(
+            bp.fun, x, jac=bp.grad, method="SLSQP", bounds=bounds,
+            constraints=bp.constraints(x), options=opts,
+        )  # fmt: skip
+        x = model.polish(res.x)
+        f1, f2, ok = model.exact(x[None])
+        F = model.minimized(np.column_stack([f1, f2]))
+        ok_extra = extra is None or bool(np.all(extra(F)[0] >= -1e-9))
+        cand = OptimizeResult(
+            x=x, fun=float(scalar(F)[0]), f1=float(f1[0]), f2=float(f2[0]),
+            feasible=bool(ok[0]), extra_ok=ok_extra, success=bool(res.success),
+            status=int(res.status), message=str(res.message),
+        )  # fmt: skip
+        nit += int(res.nit)
+        nfev += bp.n_designs + 1  # + the exact evaluation of the answer
+        nbatch += bp.n_batches + 1
+        if best is None or _rank(cand) < _rank(best):
+            best = cand
+        if anchor is None or model.anchor(x) in seen:
+            break
+    best.update(nit=nit, nfev=nfev, nbatch=nbatch, rounds=len(seen))
+    best.seconds = time.perf_counter() - t0
+    return best
+
+
+def _rank(r: OptimizeResult) -> tuple:
+    """Sort key: feasible and meeting the extra constraints first, then the exact scalar."""
+    return (not (r.feasible and r.extra_ok), not r.feasible, r.fun)
+
+
+def multistart(
+    model: SearchModel,
+    starts: Sequence[np.ndarray],
+    scalar: Scalar,
+    extra: Extra | None = None,
+    *,
+    options: dict | None = None,
+) -> OptimizeResult:
+    """Run :func:`slsqp_run` from every start and keep the best.
+
+    The best is the feasible run (also meeting ``extra``) with the lowest exact scalar;
+    failing that, the feasible run with the lowest scalar; failing that, the lowest scalar.
+    Ties go to the earlier start, so the choice is deterministic.
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
+        The best run's fields, with ``nfev``, ``nit``, ``seconds`` summed over all runs and
+        ``runs`` (every run) and ``best_start`` (its index) added.
+    """
+    runs = [slsqp_run(model, x0, scalar, extra, options=options) for x0 in starts]
+    if not runs:
+        raise ValueError("multistart needs at least one start")
+
+    best = min(range(len(runs)), key=lambda i: (*_rank(runs[i]), i))
+    out = OptimizeResult(runs[best])
+    out.runs = runs
+    out.best_start = best
+    out.nfev = int(sum(r.nfev for r in runs))
+    out.nit_total = int(sum(r.nit for r in runs))
+    out.seconds = float(sum(r.seconds for r in runs))
+    return out
