@@ -8,9 +8,16 @@ disagreement (minimized). See ``docs/model.md`` for every convention.
 from .constraints import Constraints, constraint_names, constraints
 from .design import DesignLayout
 from .errors import InputError
+from .front import Front
 from .objectives import Objectives, objectives
 from .problem import Evaluation, RoverProblem, evaluate_designs
-from .repair import WeightRepair, project_capped_simplex, repair_weights
+from .repair import (
+    RoverRepair,
+    WeightRepair,
+    close_leader_path,
+    project_capped_simplex,
+    repair_weights,
+)
 from .scenario import Scenario, load_scenario, parse_scenario
 from .swarm import Trajectory, simulate
 
@@ -19,13 +26,16 @@ __version__ = "0.1.0"
 __all__ = [
     "Constraints",
     "DesignLayout",
+    "Front",
     "Evaluation",
     "InputError",
     "Objectives",
     "RoverProblem",
+    "RoverRepair",
     "Scenario",
     "Trajectory",
     "WeightRepair",
+    "close_leader_path",
     "constraint_names",
     "constraints",
     "evaluate_designs",

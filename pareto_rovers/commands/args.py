@@ -1,0 +1,92 @@
+"""Argument types that refuse bad values with a reason (argparse turns them into errors)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Sequence
+
+__all__ = ["unit_interval", "positive_int", "nonnegative_int", "choice", "int_list", "name_list"]
+
+
+def _float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return v
+
+
+def _int(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+
+
+def unit_interval(text: str) -> float:
+    """A finite number in ``[0, 1]``."""
+    v = _float(text)
+    if not 0.0 <= v <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
+    return v
+
+
+def positive_int(text: str) -> int:
+    """An integer ``>= 1``."""
+    v = _int(text)
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text}")
+    return v
+
+
+def nonnegative_int(text: str) -> int:
+    """An integer ``>= 0``."""
+    v = _int(text)
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return v
+
+
+def choice(options: Sequence[str]):
+    """A type accepting one of ``options``."""
+
+    def parse(text: str) -> str:
+        if text not in options:
+            raise argparse.ArgumentTypeError(
+                f"unknown value {text!r} (choose from {', '.join(options)})"
+            )
+        return text
+
+    parse.__name__ = "choice"
+    return parse
+
+
+def int_list(text: str) -> list[int]:
+    """Comma-separated integers ``>= 0``, at least one, no repeats."""
+    items = [t.strip() for t in text.split(",")]
+    if not items or any(not t for t in items):
+        raise argparse.ArgumentTypeError(f"must be a comma-separated list, got {text!r}")
+    values = [nonnegative_int(t) for t in items]
+    if len(set(values)) != len(values):
+        raise argparse.ArgumentTypeError(f"has repeated values: {text!r}")
+    return values
+
+
+def name_list(options: Sequence[str]):
+    """A type accepting comma-separated names from ``options``, at least one, no repeats."""
+    one = choice(options)
+
+    def parse(text: str) -> list[str]:
+        items = [t.strip() for t in text.split(",")]
+        if any(not t for t in items):
+            raise argparse.ArgumentTypeError(f"must be a comma-separated list, got {text!r}")
+        values = [one(t) for t in items]
+        if len(set(values)) != len(values):
+            raise argparse.ArgumentTypeError(f"has repeated values: {text!r}")
+        return values
+
+    parse.__name__ = "list"
+    return parse

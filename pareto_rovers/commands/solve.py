@@ -1,0 +1,133 @@
+"""``pareto-rovers solve SCENARIO``: one weighted-sum SLSQP solve, the paper's method."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..scenario import Scenario, load_scenario
+from ..solvers.scalarize import SCALARIZATIONS
+from ..storage import versions, write_json, write_parquet
+from .args import choice, nonnegative_int, positive_int, unit_interval
+
+NAME = "solve"
+HELP = "solve one weighted sum with multistart SLSQP (the paper's method) and save it"
+
+#: What the paper reports for each of its runs.
+PAPER_FIGURES = "paper: > 50 iterations, > 3000 function evaluations, < 1 s"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Add the command's arguments."""
+    p.add_argument("scenario", metavar="SCENARIO.toml", help="scenario file")
+    p.add_argument("--a1", type=unit_interval, help="weight of explored area (default: file's)")
+    p.add_argument("--starts", type=positive_int, default=8, help="SLSQP starts (default 8)")
+    p.add_argument("--seed", type=nonnegative_int, default=0, help="seed (default 0)")
+    p.add_argument(
+        "--scalarization",
+        type=choice(SCALARIZATIONS),
+        default="normalized",
+        help="normalized (default) or paper",
+    )
+    p.add_argument("--out", type=Path, help="output folder (default results/solve/<name>)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate, solve, print the report, write solution.json and solution.parquet."""
+    from ..solvers import payoff_table, solve_weighted_sum
+
+    scenario = load_scenario(args.scenario)
+    out = args.out if args.out is not None else Path("results") / "solve" / scenario.name
+    payoff = payoff_table(scenario, starts=args.starts, seed=args.seed)
+    res = solve_weighted_sum(
+        scenario,
+        args.a1,
+        payoff=payoff,
+        starts=args.starts,
+        seed=args.seed,
+        scalarization=args.scalarization,
+    )
+    print(report(scenario, res, payoff))
+    row, record = solution_records(scenario, res, args)
+    record["payoff"] = payoff.to_dict()
+    write_parquet(out / "solution.parquet", row, meta={k: record[k] for k in _META_KEYS})
+    write_json(out / "solution.json", record)
+    print(f"wrote {out / 'solution.json'} and {out / 'solution.parquet'}")
+    return 0
+
+
+_META_KEYS = ("scenario", "scenario_toml", "method", "options", "seed", "versions", "seconds")
+
+
+def solution_records(scenario: Scenario, res, args) -> tuple[pd.DataFrame, dict]:
+    """The one-row table and the JSON record of a solve."""
+    from ..design import DesignLayout
+
+    names = DesignLayout(scenario).names
+    head = {
+        "scenario": scenario.name,
+        "method": "weighted-sum",
+        "seed": int(args.seed),
+        "a1": float(res.a1),
+        "f1": float(res.f1),
+        "f2": float(res.f2),
+        "feasible": bool(res.feasible),
+    }
+    row = pd.DataFrame([{**head, **dict(zip(names, map(float, res.x), strict=True))}])
+    record = {
+        **head,
+        "scenario_toml": scenario.to_toml(),
+        "options": {
+            "starts": args.starts,
+            "scalarization": args.scalarization,
+            "a1": float(res.a1),
+        },
+        "fun": res.fun,
+        "success": res.success,
+        "message": res.message,
+        "nit": res.nit,
+        "nfev": res.nfev,
+        "seconds": res.seconds,
+        "ideal": res.ideal,
+        "nadir": res.nadir,
+        "target_error": res.target_error,
+        "spacing_slack": res.spacing_slack,
+        "n_cells": res.n_cells,
+        "area": res.area,
+        "weights": np.asarray(res.weights),
+        "headings": np.asarray(res.headings),
+        "design": dict(zip(names, map(float, res.x), strict=True)),
+        "versions": versions(),
+    }
+    return row, record
+
+
+def weight_table(W: np.ndarray) -> str:
+    """A follower weight matrix laid out like the paper's (rows: followers; cols: agents)."""
+    f, m = W.shape
+    head = "          " + "".join(f"{'agent ' + str(j):>9}" for j in range(m))
+    rows = [f"  agent {i}:" + "".join(f"{w:9.4f}" for w in W[i]) for i in range(f)]
+    return "\n".join([head, *rows])
+
+
+def report(scenario: Scenario, res, payoff) -> str:
+    """The short text report of a solve."""
+    verdict = "feasible" if res.feasible else "NOT feasible"
+    lines = [
+        f"{scenario.name}: weighted sum, a1 = {res.a1:g}, {res.scalarization} scalarization",
+        f"  f1 (explored area)   {res.f1:.6g}   (area {res.area:.6g} x {res.n_cells} cells)",
+        f"  f2 (consensus error) {res.f2:.6g}",
+        f"  {verdict}: target error {res.target_error:.2e}, smallest spacing slack "
+        f"{res.spacing_slack:.4g}",
+        f"  payoff: ideal (f1, f2) = ({payoff.ideal[0]:.6g}, {payoff.ideal[1]:.6g}), "
+        f"nadir = ({payoff.nadir[0]:.6g}, {payoff.nadir[1]:.6g})",
+        f"  weights (leader = agent {scenario.leader}; the paper numbers agents from 1):",
+        weight_table(np.asarray(res.weights)),
+        f"  best start {res.best_start} of {len(res.runs)}: nit {res.nit}, rounds "
+        f"{res.rounds}; all starts: nfev {res.nfev}, {res.seconds:.2f} s ({PAPER_FIGURES})",
+        f"  SLSQP: {res.message}",
+    ]
+    return "\n".join(lines)
