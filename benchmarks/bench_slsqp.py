@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 from scipy.optimize import minimize
+from threadpoolctl import threadpool_limits
 
 from pareto_rovers import evaluate_designs, load_scenario
 from pareto_rovers.solvers import payoff_table
@@ -52,7 +53,14 @@ def baseline(scenario, x0, scalar):
         return -ev(x).constraints.G[0, 2:]
 
     t0 = time.perf_counter()
-    res = minimize(
+    with threadpool_limits(limits=1, user_api="blas"):  # same BLAS setting as the toolkit
+        res = _minimize(fun, x0, model, eq, ineq)
+    seconds = time.perf_counter() - t0
+    return _score(res, seconds, model, scalar, calls)
+
+
+def _minimize(fun, x0, model, eq, ineq):
+    return minimize(
         fun,
         x0,
         method="SLSQP",
@@ -60,7 +68,9 @@ def baseline(scenario, x0, scalar):
         constraints=[{"type": "eq", "fun": eq}, {"type": "ineq", "fun": ineq}],
         options={"maxiter": 300, "ftol": 1e-9},
     )
-    seconds = time.perf_counter() - t0
+
+
+def _score(res, seconds, model, scalar, calls):
     f1, f2, ok = model.exact(res.x[None])
     F = model.minimized(np.column_stack([f1, f2]))
     return {

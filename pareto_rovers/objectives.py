@@ -104,8 +104,9 @@ def objectives(scenario: Scenario, trajectory: Trajectory) -> Objectives:
     cx = np.floor(xs / cs).astype(np.int64).T
     cy = np.floor(ys / cs).astype(np.int64).T
     n_cells = _count_distinct(np.ascontiguousarray(cx), np.ascontiguousarray(cy))
-    d = tr.h[1:, :-1] - tr.h[1:, -1:]
-    f2 = np.sum(d * d, axis=(0, 1))
+    d = (tr.h[1:, :-1] - tr.h[1:, -1:]).reshape(-1, n)
+    # reduce each design along a contiguous row: the same summation order whatever the batch
+    f2 = np.ascontiguousarray((d * d).T).sum(axis=1)
     return Objectives(
         f1=area * n_cells,
         f2=f2,

@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 from scipy.optimize import OptimizeResult, minimize
+from threadpoolctl import threadpool_limits
 
 from .search import SearchModel, SearchValues
 
@@ -167,10 +168,13 @@ def slsqp_run(
         anchor = model.anchor(x)
         seen.append(anchor)
         bp = BatchedProblem(model, scalar, extra, anchor)
-        res = minimize(
-            bp.fun, x, jac=bp.grad, method="SLSQP", bounds=bounds,
-            constraints=bp.constraints(x), options=opts,
-        )  # fmt: skip
+        # SLSQP's subproblems call BLAS; threaded BLAS both thrashes on these tiny matrices
+        # and changes the summation order, so results would depend on the thread count.
+        with threadpool_limits(limits=1, user_api="blas"):
+            res = minimize(
+                bp.fun, x, jac=bp.grad, method="SLSQP", bounds=bounds,
+                constraints=bp.constraints(x), options=opts,
+            )  # fmt: skip
         x = model.polish(res.x)
         f1, f2, ok = model.exact(x[None])
         F = model.minimized(np.column_stack([f1, f2]))
