@@ -8,7 +8,7 @@ from pymoo.problems import get_problem
 from reference_model import reference_evaluate
 
 from pareto_rovers import DesignLayout, evaluate_designs, load_scenario
-from pareto_rovers.front import nondominated_mask
+from pareto_rovers.front import KEY_COLUMNS, nondominated_mask
 from pareto_rovers.solvers import (
     epsilon_constraint_front,
     payoff_table,
@@ -110,14 +110,7 @@ def test_rover_fronts_are_feasible_and_nondominated(sim1, payoff1):
         assert len(front) >= 2
         assert front.data["feasible"].all()
         assert nondominated_mask(front.F).all()
-        assert list(front.data.columns[:6]) == [
-            "scenario",
-            "method",
-            "seed",
-            "f1",
-            "f2",
-            "feasible",
-        ]
+        assert list(front.data.columns[:6]) == list(KEY_COLUMNS)
         assert front.design_columns == list(DesignLayout(sim1).names)
         for x in front.X:
             assert_exactly_feasible(sim1, x)
