@@ -95,16 +95,21 @@ def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Co
     tr, L = trajectory, scenario.leader
     tx, ty = scenario.target
     tol = scenario.target_tol
-    rows = [np.abs(tr.x[-1, L] - tx)[None] - tol, np.abs(tr.y[-1, L] - ty)[None] - tol]
-    dx = (tr.x[1:, :L] - tr.x[1:, L, None]).reshape(-1, tr.n)  # (T (m-1), n), time-major
-    dy = (tr.y[1:, :L] - tr.y[1:, L, None]).reshape(-1, tr.n)
+    k = scenario.steps * L
+    dx = (tr.x[1:, :L] - tr.x[1:, L, None]).reshape(k, tr.n)  # (T (m-1), n), time-major
+    dy = (tr.y[1:, :L] - tr.y[1:, L, None]).reshape(k, tr.n)
     adx, ady = np.abs(dx), np.abs(dy)
+    blocks = []
     if scenario.spacing_norm == "euclidean":
-        rows.append(scenario.min_spacing - np.hypot(dx, dy))
+        blocks.append(scenario.min_spacing - np.sqrt(dx * dx + dy * dy))
     else:
-        rows += [scenario.min_spacing - adx, scenario.min_spacing - ady]
-    rows += [adx - scenario.max_spacing, ady - scenario.max_spacing]
-    G = np.ascontiguousarray(np.concatenate(rows, axis=0).T)
+        blocks += [scenario.min_spacing - adx, scenario.min_spacing - ady]
+    blocks += [adx - scenario.max_spacing, ady - scenario.max_spacing]
+    G = np.empty((tr.n, 2 + k * len(blocks)))
+    G[:, 0] = np.abs(tr.x[-1, L] - tx) - tol
+    G[:, 1] = np.abs(tr.y[-1, L] - ty) - tol
+    for b, block in enumerate(blocks):
+        G[:, 2 + b * k : 2 + (b + 1) * k] = block.T
     H = tr.weights.sum(axis=2) - 1.0
     bounds_ok = np.all((X >= layout.lower) & (X <= layout.upper), axis=1)
     return Constraints(G=G, H=H, bounds_ok=bounds_ok)

@@ -27,17 +27,17 @@ class Objectives:
         ``(n,)`` bounding box ``(max X - min X) * (max Y - min Y)`` of all positions.
     n_cells : numpy.ndarray
         ``(n,)`` int, distinct grid cells holding at least one position.
-    boundary_margin : numpy.ndarray
-        ``(n,)`` smallest distance, in cells, from a cell boundary of any coordinate that a
-        non-zero step produced. Below about ``1e-9`` the cell count depends on the last bits
-        of the arithmetic (see ``docs/model.md``).
+    boundary_margin : numpy.ndarray or None
+        ``(n,)`` smallest distance, in cells, from a cell boundary of any coordinate that went
+        through a turn (see :func:`boundary_margin`); ``None`` when not asked for. Below about
+        ``1e-9`` the cell count depends on the last bits of the arithmetic.
     """
 
     f1: np.ndarray
     f2: np.ndarray
     area: np.ndarray
     n_cells: np.ndarray
-    boundary_margin: np.ndarray
+    boundary_margin: np.ndarray | None
 
 
 def cell_indices(scenario: Scenario, positions: np.ndarray) -> np.ndarray:
@@ -82,7 +82,22 @@ def _count_distinct(cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
     return 1 + np.count_nonzero(np.diff(keys, axis=1), axis=1)
 
 
-def objectives(scenario: Scenario, trajectory: Trajectory) -> Objectives:
+def _count_cells_time_major(xs: np.ndarray, ys: np.ndarray, cell_size: float) -> np.ndarray:
+    """Distinct cells per column of two ``(K, n)`` coordinate arrays.
+
+    Cell indices stay float64 (exact integers far below 2**53) and are folded into one key
+    per position before a single transpose and sort.
+    """
+    cx = np.floor(xs if cell_size == 1.0 else xs / cell_size)
+    cy = np.floor(ys if cell_size == 1.0 else ys / cell_size)
+    cy_min = cy.min()
+    span = cy.max() - cy_min + 1.0
+    keys = np.ascontiguousarray(((cx - cx.min()) * span + (cy - cy_min)).T)
+    keys.sort(axis=1)
+    return 1 + np.count_nonzero(np.diff(keys, axis=1), axis=1)
+
+
+def objectives(scenario: Scenario, trajectory: Trajectory, *, margin: bool = True) -> Objectives:
     """Compute f1, f2 and their parts.
 
     Parameters
@@ -91,6 +106,8 @@ def objectives(scenario: Scenario, trajectory: Trajectory) -> Objectives:
         The mission (``cell_size``).
     trajectory : Trajectory
         Output of :func:`~pareto_rovers.swarm.simulate`.
+    margin : bool
+        Also compute :func:`boundary_margin` (solvers skip it; it is then ``None``).
 
     Returns
     -------
@@ -98,13 +115,15 @@ def objectives(scenario: Scenario, trajectory: Trajectory) -> Objectives:
     """
     tr = trajectory
     n = tr.n
-    xs, ys = tr.x.reshape(-1, n), tr.y.reshape(-1, n)  # (K, n), K = (T+1) m
-    area = (xs.max(axis=0) - xs.min(axis=0)) * (ys.max(axis=0) - ys.min(axis=0))
-    cs = scenario.cell_size
-    cx = np.floor(xs / cs).astype(np.int64).T
-    cy = np.floor(ys / cs).astype(np.int64).T
-    n_cells = _count_distinct(np.ascontiguousarray(cx), np.ascontiguousarray(cy))
-    d = (tr.h[1:, :-1] - tr.h[1:, -1:]).reshape(-1, n)
+    K = tr.x.shape[0] * tr.x.shape[1]  # (T+1) m positions per design
+    xs, ys = tr.x.reshape(K, n), tr.y.reshape(K, n)
+    if n == 0:
+        area, n_cells = np.zeros(0), np.zeros(0, dtype=np.int64)
+    else:
+        area = (xs.max(axis=0) - xs.min(axis=0)) * (ys.max(axis=0) - ys.min(axis=0))
+        n_cells = _count_cells_time_major(xs, ys, scenario.cell_size)
+    d = tr.h[1:, :-1] - tr.h[1:, -1:]
+    d = d.reshape(d.shape[0] * d.shape[1], n)
     # reduce each design along a contiguous row: the same summation order whatever the batch
     f2 = np.ascontiguousarray((d * d).T).sum(axis=1)
     return Objectives(
@@ -112,25 +131,29 @@ def objectives(scenario: Scenario, trajectory: Trajectory) -> Objectives:
         f2=f2,
         area=area,
         n_cells=n_cells,
-        boundary_margin=boundary_margin(scenario, tr),
+        boundary_margin=boundary_margin(scenario, tr) if margin else None,
     )
 
 
 def boundary_margin(scenario: Scenario, trajectory: Trajectory) -> np.ndarray:
-    """Smallest distance (cells) from a cell boundary of any coordinate a non-zero step made.
+    """Smallest distance (cells) from a cell boundary of any coordinate a turn produced.
 
-    Coordinates that never moved (the start, or steps of exactly zero) are exact and do not
-    count. Below about ``1e-9`` the cell count depends on the last bits of the arithmetic.
+    A coordinate is exact, and does not count, while its agent's headings so far are all
+    exactly 0: ``sin(0) = 0`` and ``cos(0) = 1`` in every implementation, and the time-ordered
+    sum of exact steps is fixed by the convention. Every other coordinate went through a sine
+    or cosine of a non-zero angle; below about ``1e-9`` cells from a boundary its cell can
+    differ between correct implementations.
 
     Returns
     -------
     numpy.ndarray
-        ``(n,)``; ``inf`` when nothing moved.
+        ``(n,)``; ``inf`` when no coordinate went through a turn.
     """
-    out = np.full(trajectory.n, np.inf)
-    for c in (trajectory.x, trajectory.y):
+    tr = trajectory
+    turned = np.logical_or.accumulate(tr.h != 0.0, axis=0)  # (T+1, m, n)
+    out = np.full(tr.n, np.inf)
+    for c in (tr.x, tr.y):
         scaled = c / scenario.cell_size
-        dist = np.abs(scaled[1:] - np.round(scaled[1:]))
-        moved = c[1:] != c[:-1]
-        out = np.minimum(out, np.where(moved, dist, np.inf).reshape(-1, trajectory.n).min(axis=0))
+        dist = np.abs(scaled - np.round(scaled))
+        out = np.minimum(out, np.where(turned, dist, np.inf).min(axis=(0, 1)))
     return out

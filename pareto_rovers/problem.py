@@ -55,7 +55,7 @@ class Evaluation:
         return self.constraints.feasible
 
 
-def evaluate_designs(scenario: Scenario, X: np.ndarray) -> Evaluation:
+def evaluate_designs(scenario: Scenario, X: np.ndarray, *, margin: bool = True) -> Evaluation:
     """Simulate once and compute objectives and constraints of every design.
 
     Parameters
@@ -64,6 +64,8 @@ def evaluate_designs(scenario: Scenario, X: np.ndarray) -> Evaluation:
         The mission.
     X : numpy.ndarray
         ``(n, n_var)`` designs or one ``(n_var,)`` vector.
+    margin : bool
+        Also compute the cell-boundary margin (``Objectives.boundary_margin``).
 
     Returns
     -------
@@ -74,7 +76,7 @@ def evaluate_designs(scenario: Scenario, X: np.ndarray) -> Evaluation:
     return Evaluation(
         X=X,
         trajectory=traj,
-        objectives=objectives(scenario, traj),
+        objectives=objectives(scenario, traj, margin=margin),
         constraints=constraints(scenario, traj, X),
     )
 
@@ -117,7 +119,7 @@ class RoverProblem(Problem):
         return self.layout.names
 
     def _evaluate(self, x, out, *args, **kwargs):  # noqa: D102 - pymoo hook
-        ev = evaluate_designs(self.scenario, x)
+        ev = evaluate_designs(self.scenario, x, margin=False)
         out["F"] = ev.F
         out["G"] = ev.constraints.G
         out["H"] = ev.constraints.H

@@ -53,7 +53,8 @@ def project_capped_simplex(V: np.ndarray, lower: float, upper: float) -> np.ndar
     nfree = free.sum(axis=1)
     resid = 1.0 - W.sum(axis=1)
     adjust = np.where(nfree > 0, resid / np.maximum(nfree, 1), 0.0)
-    return np.where(free, W + adjust[:, None], W)
+    # the residue is a few ulps; clipping again keeps a corner solution inside the box
+    return np.clip(np.where(free, W + adjust[:, None], W), lower, upper)
 
 
 def repair_weights(scenario: Scenario, X: np.ndarray) -> np.ndarray:

@@ -45,7 +45,7 @@ SCENARIO_KEYS: dict[str, Any] = {
 }
 REQUIRED_KEYS = tuple(k for k, v in SCENARIO_KEYS.items() if v is None)
 SPACING_NORMS = ("euclidean", "axis")
-_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+_NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -248,7 +248,7 @@ def parse_scenario(data: Mapping[str, Any], *, source: str = "<dict>") -> Scenar
     get = {k: data.get(k, d) for k, d in SCENARIO_KEYS.items()}
 
     name = get["name"]
-    if not isinstance(name, str) or not _NAME_RE.match(name):
+    if not isinstance(name, str) or not _NAME_RE.fullmatch(name):
         raise err("name", "must be a non-empty string of letters, digits, '_', '.', '-'")
     m = _integer(get["n_agents"], "n_agents", err, minimum=2)
     steps = _integer(get["steps"], "steps", err, minimum=2)

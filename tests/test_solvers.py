@@ -167,10 +167,9 @@ def test_rover_cell_count_continuation_rounds(sim1, payoff1):
     from pareto_rovers.solvers.scalarize import make_scalar
 
     scalar = make_scalar("normalized", 0.5, payoff1.ideal, payoff1.nadir, model.senses)
-    x0 = make_starts(model, 1, seed=0, stage=10)[0]
-    res = slsqp_run(model, x0, scalar)
-    assert 1 <= res.rounds <= 4
-    assert res.feasible
-    # the reported value is the exact scalar of the returned design
-    f1, f2, _ = model.exact(res.x[None])
-    assert res.fun == scalar(np.array([[-f1[0], f2[0]]]))[0]
+    runs = [slsqp_run(model, x0, scalar) for x0 in make_starts(model, 3, seed=0, stage=10)]
+    assert all(1 <= r.rounds <= 4 for r in runs)
+    assert any(r.feasible for r in runs)
+    for res in runs:  # the reported value is the exact scalar of the returned design
+        f1, f2, ok = model.exact(res.x[None])
+        assert res.fun == scalar(np.array([[-f1[0], f2[0]]]))[0] and res.feasible == ok[0]

@@ -157,10 +157,10 @@ class RoverSearchModel(SearchModel):
 
     def anchor(self, x: np.ndarray) -> int:
         """The cell count at ``x``: held fixed in f1 for one SLSQP round."""
-        return int(evaluate_designs(self.scenario, x).objectives.n_cells[0])
+        return int(evaluate_designs(self.scenario, x, margin=False).objectives.n_cells[0])
 
     def values(self, X: np.ndarray, anchor: int | None = None) -> SearchValues:  # noqa: D102
-        ev = evaluate_designs(self.scenario, X)
+        ev = evaluate_designs(self.scenario, X, margin=False)
         ob, c = ev.objectives, ev.constraints
         if anchor is None:  # exact values, derivatives with the base design's cell count
             F = ev.F
@@ -177,7 +177,7 @@ class RoverSearchModel(SearchModel):
         return close_leader_path(self.scenario, repair_weights(self.scenario, x))
 
     def exact(self, X):  # noqa: D102
-        ev = evaluate_designs(self.scenario, X)
+        ev = evaluate_designs(self.scenario, X, margin=False)
         end = ev.trajectory.end(self.scenario.leader)
         close = np.all(np.abs(end - self.scenario.target_array) <= TARGET_EXACT_TOL, axis=1)
         return ev.f1, ev.f2, ev.feasible & close

@@ -1,0 +1,37 @@
+"""Shared test setup: import paths and the hypothesis profiles."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+from hypothesis import HealthCheck, settings
+
+TESTS_DIR = Path(__file__).resolve().parent
+REPO_ROOT = TESTS_DIR.parent
+CONFIGS_DIR = REPO_ROOT / "configs"
+
+# ``import reference_model`` from the tests (and ``pareto_rovers`` without an install).
+for p in (str(TESTS_DIR), str(REPO_ROOT)):
+    if p not in sys.path:
+        sys.path.insert(0, p)
+
+# "ci" (default): deterministic, no example database written into the work tree.
+# "dev": random exploration with more examples (HYPOTHESIS_PROFILE=dev).
+settings.register_profile(
+    "ci",
+    derandomize=True,
+    database=None,
+    deadline=None,
+    max_examples=60,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.register_profile(
+    "dev",
+    database=None,
+    deadline=None,
+    max_examples=400,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
