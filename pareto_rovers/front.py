@@ -16,9 +16,17 @@ import numpy as np
 import pandas as pd
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
-__all__ = ["Front", "KEY_COLUMNS", "ROVER_SENSES", "MIN_SENSES", "nondominated_mask"]
+__all__ = ["Front", "KEY_COLUMNS", "KEY_DTYPES", "ROVER_SENSES", "MIN_SENSES", "nondominated_mask"]
 
 KEY_COLUMNS = ("scenario", "method", "seed", "f1", "f2", "feasible")
+KEY_DTYPES = {
+    "scenario": "string",
+    "method": "string",
+    "seed": "int64",
+    "f1": "float64",
+    "f2": "float64",
+    "feasible": "bool",
+}
 ROVER_SENSES = ("max", "min")
 MIN_SENSES = ("min", "min")
 
@@ -39,7 +47,7 @@ def nondominated_mask(F: np.ndarray) -> np.ndarray:
     return mask
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, eq=False)
 class Front:
     """Feasible non-dominated points of one method on one problem, and how they were made.
 
@@ -51,11 +59,19 @@ class Front:
         ``("max", "min")`` for rovers (f1 is an area), ``("min", "min")`` for generic problems.
     meta : dict
         Provenance: options, payoff table, evaluations, seconds, message. JSON-ready values.
+    trace : pandas.DataFrame, optional
+        Evolutionary runs: one row per generation (``generation``, ``evaluations``, ``hv``,
+        ``n_points``).
+    trace_points : pandas.DataFrame, optional
+        Evolutionary runs: the archive's points per generation (``generation``,
+        ``evaluations``, ``f1``, ``f2``), for convergence figures on any normalization.
     """
 
     data: pd.DataFrame
     senses: tuple[str, str] = ROVER_SENSES
     meta: dict[str, Any] = dataclasses.field(default_factory=dict)
+    trace: pd.DataFrame | None = None
+    trace_points: pd.DataFrame | None = None
 
     @classmethod
     def from_points(

@@ -19,6 +19,11 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 __all__ = [
+    "FORMAT",
+    "save_front",
+    "load_front",
+    "validate_front_table",
+    "front_csv_text",
     "atomic_write_bytes",
     "atomic_write_text",
     "write_json",
@@ -26,9 +31,12 @@ __all__ = [
     "read_parquet_with_meta",
     "versions",
     "to_jsonable",
+    "save_figure",
 ]
 
 META_KEY = b"pareto_rovers"
+#: Format tag stored in every front file's metadata.
+FORMAT = "pareto_rovers.front/1"
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
@@ -110,15 +118,26 @@ def read_parquet_with_meta(path: str | Path) -> tuple[pd.DataFrame, dict[str, An
     try:
         table = pq.read_table(path)
     except (pa.ArrowInvalid, OSError) as e:
-        raise ValueError(f"not a readable parquet file ({e})") from None
+        raise ValueError(f"{path}: not a readable parquet file ({e})") from None
     raw = (table.schema.metadata or {}).get(META_KEY)
     if raw is None:
-        raise ValueError("parquet file has no pareto_rovers metadata (written by another tool?)")
+        raise ValueError(f"{path}: no pareto_rovers metadata (written by another tool?)")
     try:
         meta = json.loads(raw)
     except json.JSONDecodeError as e:
-        raise ValueError(f"corrupt pareto_rovers metadata ({e})") from None
+        raise ValueError(f"{path}: corrupt pareto_rovers metadata ({e})") from None
     return table.to_pandas(), meta
+
+
+def save_figure(fig, path: str | Path, dpi: int | None = None) -> Path:
+    """Save a matplotlib Figure atomically; the format follows the file's extension."""
+    import io
+
+    path = Path(path)
+    buf = io.BytesIO()
+    kwargs = {"dpi": dpi} if dpi else {}
+    fig.savefig(buf, format=path.suffix.lstrip(".") or "png", **kwargs)
+    return atomic_write_bytes(path, buf.getvalue())
 
 
 def versions() -> dict[str, str]:
@@ -136,3 +155,76 @@ def versions() -> dict[str, str]:
         "pandas": pd.__version__,
         "pyarrow": pa.__version__,
     }
+
+
+def validate_front_table(df: pd.DataFrame, source: str = "<table>") -> None:
+    """Check that a table has the front schema; raise ``ValueError`` saying what is wrong.
+
+    The schema: ``scenario`` and ``method`` strings, ``seed`` integer, ``f1`` and ``f2``
+    floats, ``feasible`` boolean, in that order, then float design columns.
+    """
+    from .front import KEY_COLUMNS
+
+    cols = list(df.columns)
+    missing = [c for c in KEY_COLUMNS if c not in cols]
+    if missing:
+        raise ValueError(f"{source}: not a front table: missing column(s) {missing}")
+    if cols[: len(KEY_COLUMNS)] != list(KEY_COLUMNS):
+        raise ValueError(f"{source}: front columns must start with {list(KEY_COLUMNS)}")
+    checks = {
+        "scenario": pd.api.types.is_string_dtype,
+        "method": pd.api.types.is_string_dtype,
+        "seed": pd.api.types.is_integer_dtype,
+        "f1": pd.api.types.is_float_dtype,
+        "f2": pd.api.types.is_float_dtype,
+        "feasible": pd.api.types.is_bool_dtype,
+    }
+    for col, ok in checks.items():
+        if not ok(df[col]):
+            raise ValueError(f"{source}: column {col!r} has the wrong type ({df[col].dtype})")
+    for col in cols[len(KEY_COLUMNS) :]:
+        if not pd.api.types.is_float_dtype(df[col]):
+            raise ValueError(f"{source}: design column {col!r} is not float ({df[col].dtype})")
+
+
+def save_front(path: str | Path, front, meta: Mapping[str, Any] | None = None) -> Path:
+    """Write a :class:`~pareto_rovers.front.Front` as parquet with its provenance.
+
+    The metadata holds the front's ``meta`` (options, evaluations, seconds, ...), its
+    ``senses``, the package versions and the format tag, plus ``meta`` given here (e.g.
+    the scenario's TOML text).
+    """
+    full = {
+        "format": FORMAT,
+        "senses": list(front.senses),
+        **to_jsonable(front.meta),
+        **to_jsonable(dict(meta or {})),
+        "versions": versions(),
+    }
+    return write_parquet(path, front.data, full)
+
+
+def load_front(path: str | Path):
+    """Read a front file written by :func:`save_front`, validating schema and metadata.
+
+    Raises
+    ------
+    ValueError
+        Not parquet, not written by this toolkit, another format version, or a table that
+        does not have the front schema; the message says which.
+    """
+    from .front import Front
+
+    df, meta = read_parquet_with_meta(path)
+    if meta.get("format") != FORMAT:
+        raise ValueError(f"{path}: not a pareto_rovers front file (format {meta.get('format')!r})")
+    validate_front_table(df, str(path))
+    senses = tuple(meta.get("senses", ()))
+    if senses not in (("max", "min"), ("min", "min")):
+        raise ValueError(f"{path}: bad senses {senses!r} in metadata")
+    return Front(data=df, senses=senses, meta=meta)
+
+
+def front_csv_text(df: pd.DataFrame) -> str:
+    """CSV text of a front table; floats written so that they read back exactly."""
+    return df.to_csv(index=False, float_format="%.17g", lineterminator="\n")

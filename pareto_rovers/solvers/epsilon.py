@@ -21,6 +21,11 @@ from .starts import make_starts
 __all__ = ["solve_epsilon", "epsilon_constraint_front"]
 
 _STAGE_EPS = 1000
+#: Relative margin by which a rover search overshoots its f1 bound (see solve_epsilon).
+EPS_SLACK = 0.02
+#: Epsilon solves converge or give up sooner than weighted sums: most iterations beyond
+#: these are spent on bounds that cannot be met.
+EPS_OPTIONS = {"maxiter": 150}
 
 
 def solve_epsilon(
@@ -32,6 +37,8 @@ def solve_epsilon(
     starts: int = 4,
     seed: int = 0,
     stage: int = _STAGE_EPS,
+    options: dict | None = None,
+    max_rounds: int = 3,
 ) -> OptimizeResult:
     """Best f2 subject to f1 at least as good as ``eps`` (natural units).
 
@@ -46,7 +53,7 @@ def solve_epsilon(
     eps : float
         The bound on f1, natural units.
     payoff : PayoffTable
-        Supplies the scales.
+        Supplies the scales (only its ``ideal`` and ``nadir`` are used).
     x0 : numpy.ndarray, optional
         Replaces the first start (a warm start).
     starts : int
@@ -55,6 +62,9 @@ def solve_epsilon(
         Seed of the random starts.
     stage : int
         Stream index of the random starts.
+    options, max_rounds
+        Passed to :func:`~pareto_rovers.solvers.slsqp.slsqp_run` (default
+        ``EPS_OPTIONS``, 3 rounds).
 
     Returns
     -------
@@ -67,14 +77,24 @@ def solve_epsilon(
     bound = sign * eps  # minimized units: F1 <= bound
     span = np.abs(np.asarray(payoff.nadir, float) - np.asarray(payoff.ideal, float))
     span = np.where(span > 0, span, 1.0)
+    # With a cell-count anchor the search meets its bound on area * N0; the exact count of the
+    # answer may be a cell or two lower, so the search aims EPS_SLACK (relative) higher.
+    xs = make_starts(model, starts, seed, stage, x0=x0)
+    slack = EPS_SLACK * abs(bound) if model.anchor(xs[0]) is not None else 0.0
 
     def scalar(F):
         return F[:, 1] / span[1]
 
-    def extra(F):
+    def aim(F):
+        return ((bound - slack - F[:, 0]) / span[0])[:, None]
+
+    def check(F):
         return ((bound - F[:, 0]) / span[0])[:, None]
 
-    res = multistart(model, make_starts(model, starts, seed, stage, x0=x0), scalar, extra)
+    res = multistart(
+        model, xs, scalar, aim, options=options or EPS_OPTIONS, max_rounds=max_rounds,
+        extra_check=check,
+    )  # fmt: skip
     res.eps = float(eps)
     return res
 
@@ -115,7 +135,7 @@ def epsilon_constraint_front(
         )  # fmt: skip
         nfev += res.nfev
         X.append(res.x)
-        prev = res.x if res.feasible else prev
+        prev = res.x if res.feasible else prev  # the nearest answer, even if short of eps
     meta = {
         "options": {"n_points": n_points, "starts": starts},
         "payoff": payoff.to_dict(),

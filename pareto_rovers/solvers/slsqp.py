@@ -144,6 +144,7 @@ def slsqp_run(
     *,
     options: dict | None = None,
     max_rounds: int = 4,
+    extra_check: Extra | None = None,
 ) -> OptimizeResult:
     """SLSQP from ``x0`` in rounds, each answer polished and evaluated exactly.
 
@@ -151,12 +152,15 @@ def slsqp_run(
     (:meth:`SearchModel.anchor`; the rover cell count) so SLSQP sees a smooth problem; the
     next round starts from the polished answer, until the anchor repeats or ``max_rounds``.
     Models without an anchor run one round. The best round on the exact objectives wins.
+    ``extra_check`` (default ``extra``) judges the exact answer against the extra constraints;
+    a search may use a tighter ``extra`` than the one it is judged by.
 
     Returns
     -------
     scipy.optimize.OptimizeResult
         ``x`` (polished), ``fun`` (exact scalar at ``x``), ``f1``, ``f2`` (natural units),
-        ``feasible``, ``extra_ok``, ``success``, ``message``, ``nit``, ``nfev`` (designs
+        ``feasible``, ``extra_ok``, ``extra_violation`` (how far the exact answer misses the
+        extra constraints, 0 when met), ``success``, ``message``, ``nit``, ``nfev`` (designs
         simulated), ``nbatch`` (vectorized calls), ``rounds``, ``seconds``.
     """
     t0 = time.perf_counter()
@@ -178,10 +182,12 @@ def slsqp_run(
         x = model.polish(res.x)
         f1, f2, ok = model.exact(x[None])
         F = model.minimized(np.column_stack([f1, f2]))
-        ok_extra = extra is None or bool(np.all(extra(F)[0] >= -1e-9))
+        check = extra_check or extra
+        miss = 0.0 if check is None else float(max(0.0, -np.min(check(F)[0], initial=0.0)))
         cand = OptimizeResult(
             x=x, fun=float(scalar(F)[0]), f1=float(f1[0]), f2=float(f2[0]),
-            feasible=bool(ok[0]), extra_ok=ok_extra, success=bool(res.success),
+            feasible=bool(ok[0]), extra_ok=miss <= 1e-9, extra_violation=miss,
+            success=bool(res.success),
             status=int(res.status), message=str(res.message),
         )  # fmt: skip
         nit += int(res.nit)
@@ -197,8 +203,12 @@ def slsqp_run(
 
 
 def _rank(r: OptimizeResult) -> tuple:
-    """Sort key: feasible and meeting the extra constraints first, then the exact scalar."""
-    return (not (r.feasible and r.extra_ok), not r.feasible, r.fun)
+    """Sort key: feasible first, then the smallest miss of the extra constraints, then fun.
+
+    An epsilon solve that cannot reach its bound thus keeps the nearest answer, not the one
+    that gave up the most f1.
+    """
+    return (not r.feasible, 0.0 if r.extra_ok else r.extra_violation, r.fun)
 
 
 def multistart(
@@ -208,12 +218,14 @@ def multistart(
     extra: Extra | None = None,
     *,
     options: dict | None = None,
+    max_rounds: int = 4,
+    extra_check: Extra | None = None,
 ) -> OptimizeResult:
     """Run :func:`slsqp_run` from every start and keep the best.
 
-    The best is the feasible run (also meeting ``extra``) with the lowest exact scalar;
-    failing that, the feasible run with the lowest scalar; failing that, the lowest scalar.
-    Ties go to the earlier start, so the choice is deterministic.
+    The best is the feasible run meeting the extra constraints with the lowest exact scalar;
+    failing that, the feasible run that misses them least; failing that, the infeasible run
+    ranked the same way. Ties go to the earlier start, so the choice is deterministic.
 
     Returns
     -------
@@ -221,7 +233,18 @@ def multistart(
         The best run's fields, with ``nfev``, ``nit``, ``seconds`` summed over all runs and
         ``runs`` (every run) and ``best_start`` (its index) added.
     """
-    runs = [slsqp_run(model, x0, scalar, extra, options=options) for x0 in starts]
+    runs = [
+        slsqp_run(
+            model,
+            x0,
+            scalar,
+            extra,
+            options=options,
+            max_rounds=max_rounds,
+            extra_check=extra_check,
+        )  # fmt: skip
+        for x0 in starts
+    ]
     if not runs:
         raise ValueError("multistart needs at least one start")
 

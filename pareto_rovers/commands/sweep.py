@@ -1,0 +1,63 @@
+"""``pareto-rovers sweep SPEC``: run a resumable sweep of methods x seeds x problems."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..sweep.spec import METHODS
+from .args import int_list, name_list, positive_int
+
+NAME = "sweep"
+HELP = "run every method and seed on every problem of a sweep (or scenario) file"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Add the command's arguments."""
+    p.add_argument("spec", metavar="SPEC.toml", help="sweep file or scenario file")
+    p.add_argument("--out", type=Path, help="output folder (default results/<spec name>)")
+    p.add_argument("--methods", type=name_list(METHODS), help="comma-separated methods")
+    p.add_argument("--seeds", type=int_list, help="comma-separated seeds, e.g. 0,1,2")
+    p.add_argument("--workers", type=positive_int, default=1, help="local processes (default 1)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler")
+    p.add_argument("--resume", action="store_true", help="skip finished tasks in --out")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate everything, connect, run, report; exit 1 if a task failed."""
+    from tqdm import tqdm
+
+    from ..sweep.executors import make_executor
+    from ..sweep.runner import check_output_dir, run_sweep
+    from ..sweep.spec import load_plan
+
+    plan = load_plan(args.spec, methods=args.methods, seeds=args.seeds)
+    out = args.out if args.out is not None else Path("results") / plan.name
+    check_output_dir(out, plan, args.resume)
+    executor = make_executor(args.workers, args.scheduler)
+    bar = tqdm(total=len(plan.tasks), unit="task", desc=plan.name, file=sys.stderr,
+               disable=args.quiet, dynamic_ncols=True)  # fmt: skip
+
+    def started(total: int, finished: int) -> None:
+        bar.update(finished)
+
+    def done(outcome) -> None:
+        bar.set_postfix_str(f"{outcome.task.task_id}: {outcome.status}", refresh=False)
+        bar.update(1)
+
+    try:
+        result = run_sweep(plan, out, executor, on_start=started, on_done=done)
+    finally:
+        bar.close()
+        executor.close()
+    runs = result.runs
+    print(f"{plan.name}: {len(runs)} tasks on {executor.description} ({result.ran} run now, "
+          f"{result.skipped} already finished, {result.failed} failed) -> {out}")  # fmt: skip
+    for row in runs.itertuples():
+        print(f"  {row.task_id:<48} {row.status:<7} {row.n_points:>4} points "
+              f"{row.evaluations:>9} evaluations {row.seconds:8.1f} s")  # fmt: skip
+    for row in runs[runs["status"] == "failed"].itertuples():
+        print(f"error: task {row.task_id} failed: {row.message}", file=sys.stderr)
+    return 1 if result.failed else 0

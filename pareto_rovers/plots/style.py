@@ -1,0 +1,101 @@
+"""One place for colours, markers, sizes and fonts of every figure.
+
+Colours are the Okabe-Ito palette (safe for the common colour-vision deficiencies); each
+method also has its own marker, so figures survive grey-scale printing.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import Any
+
+import matplotlib as mpl
+from matplotlib.figure import Figure
+
+__all__ = [
+    "METHOD_STYLE",
+    "method_style",
+    "agent_color",
+    "styled",
+    "new_figure",
+    "DPI",
+    "COLUMN_WIDTH",
+    "PAGE_WIDTH",
+]
+
+#: Print resolution of PNG output.
+DPI = 200
+#: Width of one column of a two-column paper, inches.
+COLUMN_WIDTH = 3.5
+#: Width of a full page of text, inches.
+PAGE_WIDTH = 7.0
+
+_OKABE_ITO = {
+    "black": "#000000",
+    "orange": "#E69F00",
+    "sky": "#56B4E9",
+    "green": "#009E73",
+    "yellow": "#F0E442",
+    "blue": "#0072B2",
+    "vermillion": "#D55E00",
+    "purple": "#CC79A7",
+    "grey": "#999999",
+}
+METHOD_STYLE: dict[str, dict[str, Any]] = {
+    "weighted-sum": {"color": _OKABE_ITO["blue"], "marker": "o", "label": "weighted sum"},
+    "epsilon-constraint": {"color": _OKABE_ITO["orange"], "marker": "s", "label": "ε-constraint"},
+    "nsga2": {"color": _OKABE_ITO["green"], "marker": "^", "label": "NSGA-II"},
+    "hybrid": {"color": _OKABE_ITO["vermillion"], "marker": "D", "label": "hybrid"},
+    "nsga3": {"color": _OKABE_ITO["purple"], "marker": "v", "label": "NSGA-III"},
+    "moead": {"color": _OKABE_ITO["sky"], "marker": "P", "label": "MOEA/D"},
+    "smsemoa": {"color": _OKABE_ITO["grey"], "marker": "X", "label": "SMS-EMOA"},
+    "agemoea2": {"color": _OKABE_ITO["black"], "marker": "*", "label": "AGE-MOEA2"},
+}
+AGENT_COLORS = [_OKABE_ITO[k] for k in ("blue", "orange", "green", "purple", "sky", "grey")]
+LEADER_COLOR = _OKABE_ITO["vermillion"]
+RC = {
+    "font.size": 8,
+    "axes.titlesize": 9,
+    "axes.labelsize": 8,
+    "legend.fontsize": 7,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "grid.linewidth": 0.5,
+    "lines.linewidth": 1.2,
+    "savefig.dpi": DPI,
+}
+
+
+def method_style(method: str) -> dict[str, Any]:
+    """Colour, marker and legend label of a method (grey circle for unknown names)."""
+    return METHOD_STYLE.get(method, {"color": _OKABE_ITO["grey"], "marker": "o", "label": method})
+
+
+def agent_color(i: int, leader: int) -> str:
+    """Colour of agent ``i``; the leader always gets vermillion."""
+    return LEADER_COLOR if i == leader else AGENT_COLORS[i % len(AGENT_COLORS)]
+
+
+def styled(draw: Callable) -> Callable:
+    """Run a draw function under the toolkit's rc settings (fonts, grid, line widths)."""
+
+    @functools.wraps(draw)
+    def wrapper(*args: Any, **kwargs: Any):
+        with mpl.rc_context(RC):
+            return draw(*args, **kwargs)
+
+    return wrapper
+
+
+def new_figure(width: float = COLUMN_WIDTH, height: float = 2.6, **subplots: Any):
+    """A constrained-layout Figure (no pyplot) and its axes; call inside :func:`styled`.
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, Axes or array of Axes)
+    """
+    fig = Figure(figsize=(width, height), layout="constrained")
+    return fig, fig.subplots(**subplots)

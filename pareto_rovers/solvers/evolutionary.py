@@ -1,0 +1,211 @@
+"""Evolutionary fronts with pymoo: NSGA-II and friends, an archive, a convergence trace.
+
+On rovers the weight rows and the target hold by construction (:class:`RoverRepair`), so
+every point the archive keeps is exactly feasible once its spacing constraints hold. The front
+of a run is the feasible non-dominated set of *every* design the run evaluated (an external
+archive), not only of its last population.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from pymoo.algorithms.moo.moead import MOEAD
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.algorithms.moo.nsga3 import NSGA3
+from pymoo.algorithms.moo.sms import SMSEMOA
+from pymoo.core.callback import Callback
+from pymoo.core.population import Population
+from pymoo.core.problem import Problem
+from pymoo.optimize import minimize
+from pymoo.util.ref_dirs import get_reference_directions
+
+from ..front import Front, nondominated_mask
+from ..indicators import bounds_of, hypervolume
+from ..problem import RoverProblem
+from ..repair import RoverRepair
+from ..scenario import Scenario
+from .search import RoverSearchModel, SearchModel, search_model
+from .slsqp import child_rng
+
+__all__ = ["ALGORITHMS", "evolve_front"]
+
+ALGORITHMS = ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
+_STAGE_POP = 2000
+#: Penalty factor on constraint violation for algorithms without constraint handling.
+MOEAD_PENALTY = 1e3
+
+
+def evolve_front(
+    target: Scenario | Problem | SearchModel,
+    *,
+    algorithm: str = "nsga2",
+    pop_size: int = 100,
+    n_gen: int = 200,
+    seed: int = 0,
+    initial: np.ndarray | None = None,
+    method: str | None = None,
+) -> Front:
+    """Run a pymoo algorithm and return the feasible non-dominated front it found.
+
+    Parameters
+    ----------
+    target : Scenario, pymoo Problem or SearchModel
+        The problem (rovers get :class:`~pareto_rovers.repair.RoverRepair`).
+    algorithm : {"nsga2", "nsga3", "moead", "smsemoa", "agemoea2"}
+        pymoo algorithm. MOEA/D has no constraint handling in pymoo; on constrained problems
+        it runs on a penalized copy (``F + MOEAD_PENALTY * CV * (1 + |F|)``) and the archive
+        keeps only truly feasible points.
+    pop_size : int
+        Population size (``>= 4``).
+    n_gen : int
+        Generations (``>= 1``).
+    seed : int
+        Seed of the initial population and of pymoo's own generator.
+    initial : numpy.ndarray, optional
+        Designs placed first in the initial population (the hybrid's seeds); the rest is
+        sampled (rovers: random weights and a random-walk leader path closed on the target).
+    method : str, optional
+        Method name stored in the front (defaults to ``algorithm``).
+
+    Returns
+    -------
+    Front
+        With ``meta`` (options, evaluations, seconds, message) and ``trace``: one row per
+        generation with ``generation``, ``evaluations``, ``hv`` (hypervolume of the archive
+        so far, normalized by the final archive's ideal and nadir, reference 1.1),
+        ``n_points``; and ``trace_points``: the archive's points at every generation.
+    """
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"unknown algorithm {algorithm!r} (choose from {', '.join(ALGORITHMS)})")
+    if int(pop_size) != pop_size or pop_size < 4:
+        raise ValueError(f"pop_size must be an integer >= 4, got {pop_size}")
+    if int(n_gen) != n_gen or n_gen < 1:
+        raise ValueError(f"n_gen must be an integer >= 1, got {n_gen}")
+    t0 = time.perf_counter()
+    model = search_model(target)
+    problem, repair = _pymoo_problem(model, target)
+    X0 = _initial_population(model, int(pop_size), seed, initial)
+    penalized = algorithm == "moead" and problem.has_constraints()
+    run_problem = _Penalized(problem) if penalized else problem
+    algo = _make_algorithm(algorithm, int(pop_size), X0, repair)
+    archive = _Archive(model)
+    res = minimize(
+        run_problem, algo, ("n_gen", int(n_gen)), seed=int(seed), callback=archive,
+        verbose=False, copy_algorithm=False,
+    )  # fmt: skip
+    n_eval = int(res.algorithm.evaluator.n_eval)
+    meta: dict[str, Any] = {
+        "options": {"algorithm": algorithm, "pop_size": int(pop_size), "n_gen": int(n_gen)},
+        "evaluations": n_eval,
+        "seconds": time.perf_counter() - t0,
+        "penalized": penalized,
+    }
+    if initial is not None:
+        meta["options"]["n_initial"] = int(len(np.atleast_2d(initial)))
+    front = model.front(archive.X, method=method or algorithm, seed=seed, meta=meta)
+    if len(front) == 0:
+        front.meta["message"] = f"no feasible point found in {n_eval} evaluations"
+    else:
+        front.meta["message"] = f"{len(front)} feasible non-dominated points"
+    trace, points = archive.tables(model)
+    return Front(
+        data=front.data, senses=front.senses, meta=front.meta, trace=trace, trace_points=points
+    )
+
+
+def _pymoo_problem(model: SearchModel, target) -> tuple[Problem, Any]:
+    if isinstance(model, RoverSearchModel):
+        return RoverProblem(model.scenario), RoverRepair(model.scenario)
+    return model.problem, None
+
+
+def _initial_population(model: SearchModel, n: int, seed: int, initial) -> np.ndarray:
+    seeds = np.zeros((0, model.n_var)) if initial is None else np.atleast_2d(initial)[:n]
+    rest = model.random_starts(n - len(seeds), child_rng(seed, _STAGE_POP))
+    return np.vstack([seeds, rest]) if len(rest) else np.asarray(seeds, float)
+
+
+def _make_algorithm(name: str, pop_size: int, X0: np.ndarray, repair):
+    common: dict[str, Any] = {"sampling": X0}
+    if repair is not None:
+        common["repair"] = repair
+    if name == "nsga2":
+        return NSGA2(pop_size=pop_size, eliminate_duplicates=True, **common)
+    if name == "smsemoa":
+        return SMSEMOA(pop_size=pop_size, eliminate_duplicates=True, **common)
+    if name == "agemoea2":
+        try:
+            from pymoo.algorithms.moo.age2 import AGEMOEA2
+        except Exception as e:  # pymoo raises a bare Exception when numba is missing
+            raise ValueError("agemoea2 needs numba: pip install 'pareto-rovers[agemoea2]'") from e
+        return AGEMOEA2(pop_size=pop_size, eliminate_duplicates=True, **common)
+    ref_dirs = get_reference_directions("das-dennis", 2, n_partitions=pop_size - 1)
+    if name == "nsga3":
+        return NSGA3(ref_dirs=ref_dirs, pop_size=pop_size, eliminate_duplicates=True, **common)
+    return MOEAD(ref_dirs=ref_dirs, n_neighbors=min(15, pop_size - 1), **common)
+
+
+class _Penalized(Problem):
+    """An unconstrained copy of a problem: objectives plus a constraint-violation penalty."""
+
+    def __init__(self, inner: Problem) -> None:
+        super().__init__(n_var=inner.n_var, n_obj=inner.n_obj, xl=inner.xl, xu=inner.xu)
+        self.inner = inner
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        r = self.inner.evaluate(x, return_as_dictionary=True)
+        cv = np.zeros(len(x))
+        if r.get("G") is not None:
+            cv += np.clip(r["G"], 0, None).sum(axis=1)
+        if r.get("H") is not None:
+            cv += np.abs(r["H"]).sum(axis=1)
+        F = np.asarray(r["F"], float)
+        out["F"] = F + MOEAD_PENALTY * cv[:, None] * (1.0 + np.abs(F))
+
+
+class _Archive(Callback):
+    """Every generation: fold the evaluated designs into a feasible non-dominated archive."""
+
+    def __init__(self, model: SearchModel) -> None:
+        super().__init__()
+        self.model = model
+        self.X = np.zeros((0, model.n_var))
+        self.F = np.zeros((0, 2))
+        self.rows: list[tuple[int, int, np.ndarray]] = []
+
+    def notify(self, algorithm) -> None:  # noqa: D102 - pymoo hook
+        off = algorithm.off
+        parts = [algorithm.pop] + ([off] if isinstance(off, Population) else [])
+        X = np.vstack([p.get("X") for p in parts if len(p)])
+        f1, f2, ok = self.model.exact(X)
+        F = self.model.minimized(np.column_stack([f1, f2]))[ok]
+        X = np.vstack([self.X, X[ok]])
+        F = np.vstack([self.F, F])
+        keep = nondominated_mask(F)
+        self.X, self.F = X[keep], F[keep]
+        self.rows.append((int(algorithm.n_iter), int(algorithm.evaluator.n_eval), self.F.copy()))
+
+    def tables(self, model: SearchModel) -> tuple[pd.DataFrame, pd.DataFrame]:
+        """Per-generation summary and per-generation archive points (natural units)."""
+        gens = [g for g, _, _ in self.rows]
+        evals = [e for _, e, _ in self.rows]
+        sizes = [len(F) for _, _, F in self.rows]
+        if len(self.F):
+            ideal, nadir = bounds_of(self.F)
+            hv = [hypervolume(F, ideal, nadir) if len(F) else 0.0 for _, _, F in self.rows]
+        else:
+            hv = [0.0] * len(self.rows)
+        trace = pd.DataFrame(
+            {"generation": gens, "evaluations": evals, "hv": hv, "n_points": sizes}
+        ).astype({"generation": "int64", "evaluations": "int64", "n_points": "int64"})
+        pts = [
+            (g, e, *model.natural(F[k : k + 1])[0]) for g, e, F in self.rows for k in range(len(F))
+        ]
+        points = pd.DataFrame(pts, columns=["generation", "evaluations", "f1", "f2"]).astype(
+            {"generation": "int64", "evaluations": "int64", "f1": "float64", "f2": "float64"}
+        )
+        return trace, points

@@ -1,0 +1,365 @@
+"""Sweep specifications: from a sweep or scenario file to a validated list of tasks.
+
+A sweep file::
+
+    [sweep]
+    scenarios = ["sim1.toml", "pymoo:zdt1"]   # paths relative to this file, or problems
+    methods = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
+    seeds = [0, 1, 2]
+
+    [grid]                      # optional: every combination overrides the scenarios' keys
+    min_spacing = [0.1, 0.2]
+
+    [methods.nsga2]             # options per method, validated
+    pop_size = 100
+
+A scenario file is a one-scenario sweep whose methods and seeds come from the command line.
+Everything is checked here, before any task runs; problems raise ``InputError``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import itertools
+import tomllib
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ..scenario import Scenario, load_scenario, parse_scenario
+from ..solvers.evolutionary import ALGORITHMS
+from ..solvers.scalarize import SCALARIZATIONS
+
+__all__ = [
+    "METHODS",
+    "DEFAULT_METHODS",
+    "METHOD_OPTIONS",
+    "TaskSpec",
+    "SweepPlan",
+    "load_plan",
+    "validate_options",
+]
+
+DEFAULT_METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
+METHODS = ("weighted-sum", "epsilon-constraint", *ALGORITHMS, "hybrid")
+
+
+def _int_at_least(lo: int) -> Callable[[Any], str | None]:
+    def check(v: Any) -> str | None:
+        if isinstance(v, bool) or not isinstance(v, int):
+            return f"must be an integer, got {type(v).__name__} {v!r}"
+        return None if v >= lo else f"must be >= {lo}, got {v}"
+
+    return check
+
+
+def _one_of(options: Sequence[str]) -> Callable[[Any], str | None]:
+    def check(v: Any) -> str | None:
+        return None if v in options else f"must be one of {', '.join(options)}, got {v!r}"
+
+    return check
+
+
+_EVO = {"pop_size": _int_at_least(4), "n_gen": _int_at_least(1)}
+#: Allowed options per method and their checks.
+METHOD_OPTIONS: dict[str, dict[str, Callable[[Any], str | None]]] = {
+    "weighted-sum": {
+        "n_weights": _int_at_least(2),
+        "starts": _int_at_least(1),
+        "scalarization": _one_of(SCALARIZATIONS),
+    },
+    "epsilon-constraint": {"n_points": _int_at_least(2), "starts": _int_at_least(1)},
+    **{name: dict(_EVO) for name in ALGORITHMS},
+    "hybrid": {**_EVO, "n_polish": _int_at_least(0)},
+}
+
+
+def validate_options(method: str, options: Mapping[str, Any], source: str) -> dict[str, Any]:
+    """Check one method's options; return them as a plain dict.
+
+    Raises
+    ------
+    InputError
+        Unknown method, unknown option, or bad value.
+    """
+    key = f"methods.{method}"
+    if method not in METHOD_OPTIONS:
+        raise InputError(source, key, f"unknown method (choose from {', '.join(METHODS)})")
+    if not isinstance(options, Mapping):
+        raise InputError(source, key, "must be a table of options")
+    allowed = METHOD_OPTIONS[method]
+    for name, value in options.items():
+        if name not in allowed:
+            raise InputError(
+                source, f"{key}.{name}", f"unknown option (allowed: {', '.join(allowed)})"
+            )
+        why = allowed[name](value)
+        if why:
+            raise InputError(source, f"{key}.{name}", why)
+    return dict(options)
+
+
+@dataclasses.dataclass(frozen=True)
+class TaskSpec:
+    """One task: a problem, a method with its options, a seed. Picklable, self-contained.
+
+    Attributes
+    ----------
+    task_id : str
+        ``<scenario>__<method>__seed<k>``; names the task's files.
+    scenario : str
+        Scenario or problem label.
+    kind : {"rover", "pymoo", "import"}
+        How ``ref`` is resolved.
+    ref : str
+        The scenario's TOML text (rovers), a pymoo problem name, or ``module:attr``.
+    method : str
+        One of :data:`METHODS`.
+    seed : int
+        Seed of the run.
+    options : dict
+        The method's options.
+    stage_options : dict
+        For the hybrid: the weighted-sum and epsilon-constraint options it reuses.
+    """
+
+    task_id: str
+    scenario: str
+    kind: str
+    ref: str
+    method: str
+    seed: int
+    options: dict = dataclasses.field(default_factory=dict)
+    stage_options: dict = dataclasses.field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (the plan file and the stored metadata)."""
+        return dataclasses.asdict(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepPlan:
+    """A validated sweep: its name, source and tasks in canonical order."""
+
+    name: str
+    source: str
+    tasks: tuple[TaskSpec, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form, written as ``plan.json`` and compared on ``--resume``."""
+        return {
+            "name": self.name,
+            "source": self.source,
+            "tasks": [t.to_dict() for t in self.tasks],
+        }
+
+
+def load_plan(
+    path: str | Path,
+    *,
+    methods: Sequence[str] | None = None,
+    seeds: Sequence[int] | None = None,
+) -> SweepPlan:
+    """Read a sweep file or a scenario file and expand it into tasks.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A TOML file with a ``[sweep]`` table, or a scenario file.
+    methods, seeds : sequence, optional
+        Override the file's lists (for a scenario file they are the only source; defaults:
+        :data:`DEFAULT_METHODS` and ``[0]``).
+
+    Raises
+    ------
+    InputError
+        Anything wrong, naming the file and the key.
+    """
+    path = Path(path)
+    src = str(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError(src, None, "no such file") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(src, None, f"cannot read file ({e})") from None
+    except tomllib.TOMLDecodeError as e:
+        raise InputError(src, None, f"malformed TOML ({e})") from None
+    if "sweep" not in data:
+        scenario = parse_scenario(data, source=src)
+        problems = [("rover", scenario.name, scenario)]
+        grid: dict[str, list] = {}
+        method_opts: dict[str, dict] = {}
+        file_methods, file_seeds, name = None, None, scenario.name
+    else:
+        problems, grid, method_opts, file_methods, file_seeds = _parse_sweep(data, path)
+        name = path.stem
+    use_methods = list(methods) if methods is not None else (file_methods or DEFAULT_METHODS)
+    use_seeds = list(seeds) if seeds is not None else (file_seeds or [0])
+    problems = _expand_grid(problems, grid, src)
+    labels = [label for _, label, _ in problems]
+    dup = {x for x in labels if labels.count(x) > 1}
+    if dup:
+        raise InputError(src, "sweep.scenarios", f"two problems share the name {sorted(dup)[0]!r}")
+    stage = {
+        "weighted_sum": method_opts.get("weighted-sum", {}),
+        "epsilon": method_opts.get("epsilon-constraint", {}),
+    }
+    tasks = []
+    for kind, label, obj in problems:
+        ref = obj.to_toml() if kind == "rover" else obj
+        for method, seed in itertools.product(use_methods, use_seeds):
+            tasks.append(
+                TaskSpec(
+                    task_id=f"{label}__{method}__seed{seed}",
+                    scenario=label,
+                    kind=kind,
+                    ref=ref,
+                    method=method,
+                    seed=int(seed),
+                    options=dict(method_opts.get(method, {})),
+                    stage_options=stage if method == "hybrid" else {},
+                )
+            )
+    return SweepPlan(name=name, source=src, tasks=tuple(tasks))
+
+
+def _parse_sweep(data: dict, path: Path):
+    src = str(path)
+    unknown = [k for k in data if k not in ("sweep", "grid", "methods")]
+    if unknown:
+        raise InputError(src, unknown[0], "unknown table (allowed: sweep, grid, methods)")
+    sweep = data["sweep"]
+    if not isinstance(sweep, dict):
+        raise InputError(src, "sweep", "must be a table")
+    bad = [k for k in sweep if k not in ("scenarios", "methods", "seeds")]
+    if bad:
+        raise InputError(src, f"sweep.{bad[0]}", "unknown key (allowed: scenarios, methods, seeds)")
+    if "scenarios" not in sweep:
+        raise InputError(src, "sweep.scenarios", "required key is missing")
+    refs = _nonempty_list(sweep["scenarios"], src, "sweep.scenarios", str)
+    methods = None
+    if "methods" in sweep:
+        methods = _nonempty_list(sweep["methods"], src, "sweep.methods", str)
+        for m in methods:
+            if m not in METHODS:
+                raise InputError(
+                    src, "sweep.methods", f"unknown method {m!r} (choose from {', '.join(METHODS)})"
+                )
+    seeds = None
+    if "seeds" in sweep:
+        seeds = _nonempty_list(sweep["seeds"], src, "sweep.seeds", int)
+        if any(isinstance(s, bool) or s < 0 for s in seeds):
+            raise InputError(src, "sweep.seeds", "seeds must be integers >= 0")
+    for key, lst in (("sweep.methods", methods), ("sweep.seeds", seeds), ("sweep.scenarios", refs)):
+        if lst is not None and len(set(lst)) != len(lst):
+            raise InputError(src, key, "has repeated entries")
+    grid = data.get("grid", {})
+    if not isinstance(grid, dict):
+        raise InputError(src, "grid", "must be a table of key = [values]")
+    for key, values in grid.items():
+        _nonempty_list(values, src, f"grid.{key}", None)
+    method_opts = data.get("methods", {})
+    if not isinstance(method_opts, dict):
+        raise InputError(src, "methods", "must be a table of [methods.<name>] tables")
+    method_opts = {m: validate_options(m, o, src) for m, o in method_opts.items()}
+    problems = [_resolve(ref, path) for ref in refs]
+    return problems, grid, method_opts, methods, seeds
+
+
+def _nonempty_list(v: Any, src: str, key: str, kind) -> list:
+    if not isinstance(v, list) or not v:
+        raise InputError(src, key, "must be a non-empty list")
+    if kind is not None and not all(isinstance(x, kind) for x in v):
+        raise InputError(src, key, f"entries must be {kind.__name__}s")
+    return v
+
+
+def _resolve(ref: str, spec_path: Path) -> tuple[str, str, Any]:
+    """A scenario path (relative to the spec), ``pymoo:NAME`` or ``module:attr``."""
+    src, key = str(spec_path), "sweep.scenarios"
+    if ref.startswith("pymoo:"):
+        name = ref.split(":", 1)[1]
+        problem = _pymoo_problem(name, src, key)
+        _check_two_objectives(problem, ref, src, key)
+        return "pymoo", name, name
+    if ":" in ref and not ref.endswith(".toml"):
+        problem = import_problem(ref, src, key)
+        return "import", ref.split(":", 1)[1].lower(), ref
+    scenario_path = (spec_path.parent / ref).resolve()
+    if not scenario_path.exists():
+        raise InputError(src, key, f"scenario file {ref!r} not found (looked in {scenario_path})")
+    scenario = load_scenario(scenario_path)
+    return "rover", scenario.name, scenario
+
+
+def _pymoo_problem(name: str, src: str = "<task>", key: str = "scenario"):
+    from pymoo.problems import get_problem
+
+    try:
+        return get_problem(name)
+    except Exception as e:  # pymoo raises a bare Exception for unknown names
+        raise InputError(src, key, f"unknown pymoo problem {name!r} ({e})") from None
+
+
+def import_problem(ref: str, src: str = "<task>", key: str = "scenario"):
+    """Resolve ``package.module:attr`` to a pymoo Problem (a class is instantiated)."""
+    from pymoo.core.problem import Problem
+
+    module_name, _, attr = ref.partition(":")
+    try:
+        obj = getattr(importlib.import_module(module_name), attr)
+    except (ImportError, AttributeError) as e:
+        raise InputError(src, key, f"cannot import {ref!r} ({e})") from None
+    if isinstance(obj, type):
+        try:
+            obj = obj()
+        except Exception as e:
+            raise InputError(src, key, f"cannot instantiate {ref!r} ({e})") from None
+    if not isinstance(obj, Problem):
+        raise InputError(src, key, f"{ref!r} is not a pymoo Problem")
+    _check_two_objectives(obj, ref, src, key)
+    return obj
+
+
+def _check_two_objectives(problem, ref: str, src: str, key: str) -> None:
+    if problem.n_obj != 2:
+        raise InputError(src, key, f"{ref!r} has {problem.n_obj} objectives; need 2")
+
+
+def _expand_grid(problems, grid: dict[str, list], src: str):
+    if not grid:
+        return problems
+    keys = list(grid)
+    out = []
+    for kind, label, obj in problems:
+        if kind != "rover":
+            out.append((kind, label, obj))  # grids override scenario keys only
+            continue
+        for combo in itertools.product(*(grid[k] for k in keys)):
+            suffix = "-".join(f"{k}-{_label_value(v)}" for k, v in zip(keys, combo, strict=True))
+            changes = dict(zip(keys, combo, strict=True))
+            changes.setdefault("name", f"{obj.name}-{suffix}")
+            try:
+                out.append(("rover", changes["name"], obj.replace(**changes)))
+            except InputError as e:
+                raise InputError(
+                    src, f"grid.{e.key}", f"{e.reason} (scenario {obj.name})"
+                ) from None
+    return out
+
+
+def _label_value(v: Any) -> str:
+    text = repr(v) if isinstance(v, float) else str(v)
+    return "".join(c if c.isalnum() or c in "._-" else "_" for c in text)
+
+
+def build_problem(task: TaskSpec) -> Scenario | Any:
+    """The Scenario or pymoo Problem a task runs on."""
+    if task.kind == "rover":
+        return parse_scenario(tomllib.loads(task.ref), source=task.task_id)
+    if task.kind == "pymoo":
+        return _pymoo_problem(task.ref)
+    return import_problem(task.ref)
