@@ -10,7 +10,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from .commands import check, compare, solve, sweep
+from .commands import animate, check, compare, plot, report, solve, sweep
 from .errors import InputError
 
 __all__ = ["main", "build_parser", "EXIT_OK", "EXIT_BAD_INPUT"]
@@ -19,7 +19,7 @@ EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 
 #: The subcommands, in help order.
-COMMANDS = (check, solve, sweep, compare)
+COMMANDS = (check, solve, sweep, compare, plot, animate, report)
 
 
 class _Parser(argparse.ArgumentParser):

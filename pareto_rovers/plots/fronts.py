@@ -88,7 +88,7 @@ def plot_front_overlay(d: FrontOverlayData, ax=None):
     matplotlib.figure.Figure
     """
     if ax is None:
-        fig, ax = new_figure(width=PAGE_WIDTH / 1.4, height=3.4)
+        fig, ax = new_figure(width=PAGE_WIDTH, height=3.4)
     else:
         fig = ax.figure
     for s in d.series:
@@ -107,5 +107,5 @@ def plot_front_overlay(d: FrontOverlayData, ax=None):
     ax.set_xlabel(d.xlabel)
     ax.set_ylabel(d.ylabel)
     ax.set_title(f"{d.scenario}: trade-off fronts")
-    ax.legend(loc="best", frameon=True, framealpha=0.9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return fig

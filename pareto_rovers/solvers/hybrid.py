@@ -126,6 +126,9 @@ def hybrid_front(
         "stages": {
             "weighted_sum_points": len(ws), "epsilon_points": len(eps),
             "nsga2_points": len(evo), "polished": len(polished),
+            "slsqp_evaluations": int(
+                ws.meta["evaluations"] + eps.meta["evaluations"] - shared_payoff
+            ),
         },
     }  # fmt: skip
     front = model.front(candidates, method="hybrid", seed=seed, meta=meta)

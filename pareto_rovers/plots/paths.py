@@ -1,0 +1,91 @@
+"""The paper's path figure: every rover's track, visited cells, bounding box, target."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from matplotlib.patches import Rectangle
+
+from ..objectives import cell_indices
+from ..problem import evaluate_designs
+from ..scenario import Scenario
+from .style import agent_color, new_figure, styled
+
+__all__ = ["PathData", "path_data", "plot_paths"]
+
+
+class PathData(NamedTuple):
+    """What the path figure draws, for one design."""
+
+    scenario: str
+    positions: np.ndarray  # (T+1, m, 2)
+    leader: int
+    target: np.ndarray  # (2,)
+    target_tol: float
+    cells: np.ndarray  # (n_cells, 2) visited cell indices
+    cell_size: float
+    bbox: tuple[float, float, float, float]  # xmin, xmax, ymin, ymax
+    f1: float
+    f2: float
+    caption: str
+
+
+def path_data(scenario: Scenario, x: np.ndarray, caption: str = "") -> PathData:
+    """Simulate design ``x`` and gather its tracks and visited cells."""
+    ev = evaluate_designs(scenario, x)
+    P = ev.trajectory.positions[0]
+    cells = np.unique(cell_indices(scenario, P.reshape(-1, 2)), axis=0)
+    flat = P.reshape(-1, 2)
+    lo, hi = flat.min(axis=0), flat.max(axis=0)
+    return PathData(
+        scenario=scenario.name, positions=P, leader=scenario.leader,
+        target=scenario.target_array, target_tol=scenario.target_tol, cells=cells,
+        cell_size=scenario.cell_size, bbox=(lo[0], hi[0], lo[1], hi[1]),
+        f1=float(ev.f1[0]), f2=float(ev.f2[0]), caption=caption,
+    )  # fmt: skip
+
+
+@styled
+def plot_paths(d: PathData, ax=None):
+    """Draw tracks (leader thick, vermillion), start formation, target, cells and box.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    xmin, xmax, ymin, ymax = d.bbox
+    width = xmax - xmin + 2 * d.cell_size
+    height = ymax - ymin + 2 * d.cell_size
+    if ax is None:
+        h = 4.2
+        fig, ax = new_figure(width=max(2.8, min(7.0, h * width / height + 1.4)), height=h)
+    else:
+        fig = ax.figure
+    c = d.cell_size
+    for cx, cy in d.cells:
+        ax.add_patch(Rectangle((cx * c, cy * c), c, c, facecolor="#56B4E9", alpha=0.18,
+                               edgecolor="#56B4E9", linewidth=0.3, zorder=0))  # fmt: skip
+    ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, linestyle="--",
+                           edgecolor="0.35", linewidth=0.8, zorder=1,
+                           label="bounding box"))  # fmt: skip
+    m = d.positions.shape[1]
+    for i in range(m):
+        track = d.positions[:, i]
+        lead = i == d.leader
+        ax.plot(track[:, 0], track[:, 1], color=agent_color(i, d.leader),
+                linewidth=2.0 if lead else 1.1, marker="o", markersize=2.2 if lead else 1.6,
+                zorder=4 if lead else 3,
+                label=f"agent {i} (leader)" if lead else f"agent {i}")  # fmt: skip
+    start = d.positions[0]
+    ax.scatter(start[:, 0], start[:, 1], s=28, facecolors="white", edgecolors="black",
+               linewidths=0.9, zorder=5, label="start")  # fmt: skip
+    ax.scatter(*d.target, marker="*", s=140, color="black", zorder=6, label="target")
+    ax.set_aspect("equal")
+    ax.set_xlim(xmin - c, xmax + c)
+    ax.set_ylim(ymin - c, ymax + c)
+    ax.set_xlabel("X")
+    ax.set_ylabel("Y")
+    ax.set_title(f"{d.scenario}: paths\nf1 = {d.f1:.0f}, f2 = {d.f2:.3g}, {len(d.cells)} cells")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    return fig
