@@ -201,6 +201,11 @@ def load_scenario(path: str | Path) -> Scenario:
     InputError
         Missing or unreadable file, malformed TOML, or any bad key (see ``docs/model.md``).
     """
+    return parse_scenario(read_toml(path), source=str(path))
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """Read a TOML file; a missing, unreadable or malformed file raises ``InputError``."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -209,10 +214,9 @@ def load_scenario(path: str | Path) -> Scenario:
     except (OSError, UnicodeDecodeError) as e:
         raise InputError(str(path), None, f"cannot read file ({e})") from None
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise InputError(str(path), None, f"malformed TOML ({e})") from None
-    return parse_scenario(data, source=str(path))
 
 
 def parse_scenario(data: Mapping[str, Any], *, source: str = "<dict>") -> Scenario:

@@ -32,17 +32,18 @@ def animation_data(path: PathData) -> AnimationData:
     seen: set[tuple[int, int]] = set()
     frames = []
     for t in range(path.positions.shape[0]):
-        c = cell_indices_at(path, t)
-        fresh = [tuple(x) for x in c if tuple(x) not in seen]
-        seen.update(fresh)
+        fresh = []
+        for cell in map(tuple, cell_indices_at(path, t)):
+            if cell not in seen:  # two rovers may enter the same new cell at once
+                seen.add(cell)
+                fresh.append(cell)
         frames.append(np.array(fresh, dtype=np.int64).reshape(-1, 2))
     return AnimationData(path, frames)
 
 
 def cell_indices_at(path: PathData, t: int) -> np.ndarray:
-    """Cells of every agent's position at time ``t``."""
-    p = path.positions[t] / path.cell_size
-    return np.floor(p).astype(np.int64)
+    """Cells of every agent's position at time ``t`` (the objectives' rule)."""
+    return np.floor(path.positions[t] / path.cell_size).astype(np.int64)
 
 
 @styled

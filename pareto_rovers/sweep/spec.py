@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..scenario import Scenario, load_scenario, parse_scenario
+from ..scenario import Scenario, load_scenario, parse_scenario, read_toml
 from ..solvers.evolutionary import ALGORITHMS
 from ..solvers.scalarize import SCALARIZATIONS
 
@@ -179,14 +179,7 @@ def load_plan(
     """
     path = Path(path)
     src = str(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError(src, None, "no such file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError(src, None, f"cannot read file ({e})") from None
-    except tomllib.TOMLDecodeError as e:
-        raise InputError(src, None, f"malformed TOML ({e})") from None
+    data = read_toml(path)
     if "sweep" not in data:
         scenario = parse_scenario(data, source=src)
         problems = [("rover", scenario.name, scenario)]

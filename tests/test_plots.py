@@ -1,0 +1,188 @@
+"""Figures, animation and report on a tiny stored sweep: the data steps and the files."""
+
+import re
+
+import numpy as np
+import pytest
+from conftest import CONFIGS_DIR
+from matplotlib.image import imread
+from PIL import Image
+
+from pareto_rovers import DesignLayout, evaluate_designs
+from pareto_rovers.cli import main
+from pareto_rovers.plots.animation import animation_data
+from pareto_rovers.plots.convergence import convergence_data
+from pareto_rovers.plots.fronts import front_overlay_data
+from pareto_rovers.plots.headings import heading_data
+from pareto_rovers.plots.paths import path_data
+from pareto_rovers.plots.weights import weights_data
+from pareto_rovers.selection import choose_point, pooled_front
+from pareto_rovers.solvers.scalarize import normalized
+from pareto_rovers.sweep.results import load_sweep
+
+SPEC = f"""
+[sweep]
+scenarios = ["{(CONFIGS_DIR / "sim1.toml").as_posix()}", "pymoo:zdt1"]
+methods = ["weighted-sum", "nsga2"]
+seeds = [0, 1]
+
+[methods.weighted-sum]
+n_weights = 3
+starts = 1
+
+[methods.nsga2]
+pop_size = 12
+n_gen = 6
+"""
+
+
+@pytest.fixture(scope="module")
+def sweep_dir(tmp_path_factory):
+    root = tmp_path_factory.mktemp("plots")
+    spec = root / "tiny.toml"
+    spec.write_text(SPEC)
+    out = root / "tiny"
+    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def data(sweep_dir):
+    return load_sweep(sweep_dir)
+
+
+def not_blank_png(path):
+    img = imread(path)
+    assert img.shape[0] > 200 and img.shape[1] > 200
+    assert img.reshape(-1, img.shape[-1]).std(axis=0).max() > 0.05  # more than one colour
+    assert path.stat().st_size > 10_000
+
+
+def test_path_data_shades_exactly_the_visited_cells(data):
+    s = data.scenario("sim1")
+    chosen = choose_point(data, "sim1")
+    d = path_data(s, chosen.x)
+    ev = evaluate_designs(s, chosen.x)
+    assert len(d.cells) == ev.objectives.n_cells[0]
+    assert d.f1 == chosen.f1 == ev.f1[0]
+    assert d.positions.shape == (s.steps + 1, s.n_agents, 2)
+    np.testing.assert_array_equal(d.positions[0], s.start_array)
+    (xmin, xmax, ymin, ymax) = d.bbox
+    assert (xmax - xmin) * (ymax - ymin) == pytest.approx(ev.objectives.area[0])
+    assert d.leader == 3
+
+
+def test_heading_and_weight_data(data):
+    s = data.scenario("sim1")
+    chosen = choose_point(data, "sim1")
+    h = heading_data(s, chosen.x)
+    assert h.degrees.shape == (s.steps + 1, 4)
+    assert np.all(h.degrees[0] == 0) and np.all(h.degrees[1, :3] == 0)  # followers start at 0
+    np.testing.assert_allclose(np.radians(h.degrees[1:, 3]), DesignLayout(s).headings(chosen.x)[0])
+    w = weights_data(s, chosen.x)
+    np.testing.assert_allclose(w.W.sum(axis=1), 1.0, atol=1e-9)
+    assert w.mask.all()  # complete topology: every edge exists
+
+
+def test_default_choice_is_the_weighted_sum_point_at_a1(data):
+    chosen = choose_point(data, "sim1")
+    assert chosen.method == "weighted-sum"
+    payoff = data.payoff("sim1")
+    rows = [data.front(t).data for t in data.task_ids("sim1")]
+    ws = [r for r in rows if (r["method"] == "weighted-sum").all() and len(r)]
+    F = np.vstack([np.column_stack([-r["f1"], r["f2"]]) for r in ws])
+    s = normalized(F, 0.5, [-payoff["ideal"][0], payoff["ideal"][1]],
+                   [-payoff["nadir"][0], payoff["nadir"][1]])  # fmt: skip
+    assert chosen.f1 == -F[np.argmin(s), 0]
+
+
+def test_point_n_indexes_the_pooled_front(data):
+    front = pooled_front(data, "sim1")
+    assert list(front["f1"]) == sorted(front["f1"])
+    last = choose_point(data, "sim1", point=len(front) - 1)
+    assert last.f1 == front["f1"].iloc[-1]
+    with pytest.raises(ValueError, match="out of range"):
+        choose_point(data, "sim1", point=len(front))
+
+
+def test_front_and_convergence_data(data):
+    d = front_overlay_data(data, "sim1")
+    assert [s.method for s in d.series] == ["weighted-sum", "nsga2"]
+    assert all(s.seeds == 2 for s in d.series)
+    for s in d.series:
+        assert set(s.nd_f1) <= set(s.f1)
+    assert d.ideal[0] == max(np.concatenate([s.f1 for s in d.series]))  # area is maximized
+    assert d.ideal[1] == min(np.concatenate([s.f2 for s in d.series]))
+    c = convergence_data(data, "sim1")
+    assert sorted((s.method, s.seed) for s in c.series) == [("nsga2", 0), ("nsga2", 1)]
+    for s in c.series:
+        assert len(s.hv) == 6 and np.all(np.diff(s.hv) >= -1e-12)  # archive never loses HV
+        assert np.all(np.diff(s.evaluations) > 0)
+
+
+def test_plot_command_writes_every_figure(sweep_dir, capsys):
+    out = sweep_dir / "figs"
+    assert main(["plot", str(sweep_dir), "--out", str(out)]) == 0
+    rover = {f"{k}_sim1.png" for k in ("paths", "headings", "fronts", "convergence", "weights")}
+    generic = {"fronts_zdt1.png", "convergence_zdt1.png"}
+    assert {p.name for p in out.iterdir()} == rover | generic
+    for p in out.iterdir():
+        not_blank_png(p)
+
+
+def test_plot_formats_and_scenario(sweep_dir):
+    out = sweep_dir / "figs_vec"
+    assert main(["plot", str(sweep_dir), "--out", str(out), "--format", "pdf,svg",
+                 "--scenario", "zdt1"]) == 0  # fmt: skip
+    names = sorted(p.name for p in out.iterdir())
+    assert names == sorted(
+        f"{k}_zdt1.{f}" for k in ("fronts", "convergence") for f in ("pdf", "svg")
+    )
+    assert (out / "fronts_zdt1.pdf").read_bytes()[:4] == b"%PDF"
+    assert b"<svg" in (out / "fronts_zdt1.svg").read_bytes()[:500]
+
+
+@pytest.mark.parametrize(
+    "argv, word",
+    [
+        (["--scenario", "nope"], "--scenario"),
+        (["--point", "100000"], "--point"),
+        (["--format", "jpg"], "--format"),
+    ],
+)
+def test_plot_bad_flags(sweep_dir, capsys, argv, word):
+    out = sweep_dir / "never"
+    assert main(["plot", str(sweep_dir), "--out", str(out), *argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and word in err[0]
+    assert not out.exists()
+
+
+def test_animate_writes_a_gif_with_t_plus_one_frames(sweep_dir, data):
+    gif = sweep_dir / "swarm.gif"
+    assert main(["animate", str(sweep_dir), "--scenario", "sim1", "--out", str(gif)]) == 0
+    with Image.open(gif) as im:
+        assert im.n_frames == data.scenario("sim1").steps + 1
+    d = animation_data(path_data(data.scenario("sim1"), choose_point(data, "sim1").x))
+    assert sum(len(c) for c in d.new_cells) == len(d.path.cells)  # every cell enters once
+
+
+def test_animate_refuses_generic_and_bad_names(sweep_dir, capsys):
+    assert main(["animate", str(sweep_dir), "--scenario", "zdt1"]) == 2
+    assert main(["animate", str(sweep_dir), "--scenario", "sim1", "--out", "x.png"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2
+
+
+def test_report_references_only_files_that_exist(sweep_dir):
+    assert main(["report", str(sweep_dir)]) == 0
+    page = (sweep_dir / "report.html").read_text()
+    srcs = re.findall(r"<img src='([^']+)'", page)
+    assert len(srcs) >= 7
+    for src in srcs:
+        assert not src.startswith(("http:", "https:", "/"))
+        assert (sweep_dir / src).exists(), src
+    assert "http://" not in page and "https://" not in page  # nothing from the network
+    for section in ("Runs", "Comparison", "Payoff tables", "beside the paper", "Settings"):
+        assert section in page
+    assert "0.7000" in page  # the paper's Simulation I weights are shown
