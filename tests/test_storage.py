@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import io
 import json
+import os
+import stat
 
 import numpy as np
 import pandas as pd
@@ -135,9 +137,10 @@ def test_round_trip_awkward_floats_and_big_seed(tmp_path, awkward_front):
     assert back.data["seed"].tolist() == [2**40] * 6
     # -0.0 keeps its sign bit
     assert np.signbit(back.data["x_1"].to_numpy()).sum() >= 1
-    assert np.signbit(back.data["x_1"].to_numpy()).tolist() == np.signbit(
-        awkward_front.data["x_1"].to_numpy()
-    ).tolist()
+    assert (
+        np.signbit(back.data["x_1"].to_numpy()).tolist()
+        == np.signbit(awkward_front.data["x_1"].to_numpy()).tolist()
+    )
 
 
 def test_round_trip_empty_front(tmp_path):
@@ -157,6 +160,14 @@ def test_save_is_atomic_no_temp_files_left(tmp_path, real_front):
     save_front(tmp_path / "f.parquet", real_front)
     save_front(tmp_path / "f.parquet", real_front)  # overwrite in place
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f.parquet"]
+
+
+def test_saved_files_get_the_usual_permissions(tmp_path, real_front):
+    """Atomic writes must not leave results readable by their owner only (mkstemp's 0600)."""
+    umask = os.umask(0o022)
+    os.umask(umask)
+    path = save_front(tmp_path / "f.parquet", real_front)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
 
 
 # ---------------------------------------------------------------------------------------

@@ -86,10 +86,13 @@ def hybrid_front(
     model = search_model(target)
     ws_opts = {"n_weights": 21, "starts": 4, **(weighted_sum or {})}
     eps_opts = {"n_points": 21, "starts": 4, **(epsilon or {})}
+    # each stage computes its payoff table as the pure method does (with its own starts)
+    same_payoff = ws_opts["starts"] == eps_opts["starts"]
     if stages is None:
         payoff = payoff_table(model, starts=ws_opts["starts"], seed=seed)
+        eps_payoff = payoff if same_payoff else None
         ws = weighted_sum_front(model, seed=seed, payoff=payoff, **ws_opts)
-        eps = epsilon_constraint_front(model, seed=seed, payoff=payoff, **eps_opts)
+        eps = epsilon_constraint_front(model, seed=seed, payoff=eps_payoff, **eps_opts)
         bounds = payoff
     else:
         ws, eps = stages
@@ -110,7 +113,8 @@ def hybrid_front(
             polish_evals += res.nfev
             polished.append(res.x)
     candidates = np.vstack([seeds, evo.X, *([np.array(polished)] if polished else [])])
-    shared_payoff = ws.meta["payoff"]["nfev"]  # counted in both stage fronts, paid once
+    # a payoff table both stages share is counted in both fronts but paid once
+    shared_payoff = ws.meta["payoff"]["nfev"] if same_payoff else 0
     evaluations = (
         ws.meta["evaluations"] + eps.meta["evaluations"] - shared_payoff
         + evo.meta["evaluations"] + polish_evals

@@ -104,7 +104,8 @@ class DaskExecutor:
             return
         futures = [self.client.submit(run_task, t, st, key=t.task_id, pure=False) for t, st in jobs]
         try:
-            for fut in dask_completed(futures):
+            # the client is not the process default (no global state): give its loop
+            for fut in dask_completed(futures, loop=self.client.loop):
                 yield fut.result()
         except BaseException:
             self.client.cancel(futures)

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..scenario import Scenario, load_scenario, parse_scenario, read_toml
+from ..scenario import SCENARIO_KEYS, Scenario, load_scenario, parse_scenario, read_toml
 from ..solvers.evolutionary import ALGORITHMS
 from ..solvers.scalarize import SCALARIZATIONS
 
@@ -253,6 +253,9 @@ def _parse_sweep(data: dict, path: Path):
     if not isinstance(grid, dict):
         raise InputError(src, "grid", "must be a table of key = [values]")
     for key, values in grid.items():
+        if key not in SCENARIO_KEYS:
+            why = f"unknown scenario key (allowed: {', '.join(SCENARIO_KEYS)})"
+            raise InputError(src, f"grid.{key}", why)
         _nonempty_list(values, src, f"grid.{key}", None)
     method_opts = data.get("methods", {})
     if not isinstance(method_opts, dict):

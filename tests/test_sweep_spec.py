@@ -1,0 +1,341 @@
+"""Sweep specs: what a good file expands to, and every bad one refused the CLI's way.
+
+The bad-input rule: exit code 2, exactly one line on stderr naming the file (or flag), the
+key and the reason, and nothing written (no output folder, not even the default one).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tomllib
+
+import pytest
+from conftest import CONFIGS_DIR, REPO_ROOT
+
+from pareto_rovers import load_scenario, parse_scenario
+from pareto_rovers.cli import main
+from pareto_rovers.sweep.spec import DEFAULT_METHODS, METHODS, load_plan
+
+HEAD = '[sweep]\nscenarios = ["sim1.toml"]\nmethods = ["nsga2"]\nseeds = [0]\n'
+
+
+def sweep_text(scenarios='["sim1.toml"]', methods='["nsga2"]', seeds="[0]", rest=""):
+    return f"[sweep]\nscenarios = {scenarios}\nmethods = {methods}\nseeds = {seeds}\n{rest}"
+
+
+@pytest.fixture
+def folder(tmp_path, monkeypatch):
+    """A working folder holding sim1.toml; the current directory (so defaults land here)."""
+    shutil.copy(CONFIGS_DIR / "sim1.toml", tmp_path / "sim1.toml")
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def listing(folder):
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+def refuse(folder, capsys, argv, source, key=None, *fragments):
+    """Run the CLI in-process; check exit 2, one stderr line, nothing written."""
+    before = listing(folder)
+    code = main(argv)
+    captured = capsys.readouterr()
+    assert code == 2, captured
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1, captured.err
+    line = lines[0]
+    head = f"error: {source}: " + (f"{key}: " if key else "")
+    assert line.startswith(head), line
+    for frag in fragments:
+        assert frag in line, line
+    assert captured.out == ""
+    assert listing(folder) == before  # no output folder, no default results/ either
+    return line
+
+
+# ---------------------------------------------------------------------------------------
+# bad sweep files
+# ---------------------------------------------------------------------------------------
+
+M = "[methods.{}]\n{}\n"
+BAD_SPECS = [
+    # methods
+    ("unknown-method", sweep_text(methods='["nsga2", "simplex"]'), "sweep.methods",
+     "unknown method 'simplex'"),
+    ("unknown-method-table", HEAD + M.format("simplex", "pop_size = 10"), "methods.simplex",
+     "unknown method"),
+    ("unknown-option", HEAD + M.format("nsga2", "popsize = 10"), "methods.nsga2.popsize",
+     "unknown option"),
+    ("pop_size-2", HEAD + M.format("nsga2", "pop_size = 2"), "methods.nsga2.pop_size",
+     "must be >= 4, got 2"),
+    ("n_gen-0", HEAD + M.format("nsga2", "n_gen = 0"), "methods.nsga2.n_gen", "must be >= 1"),
+    ("ws-starts-0", HEAD + M.format("weighted-sum", "starts = 0"),
+     "methods.weighted-sum.starts", "must be >= 1"),
+    ("eps-starts-0", HEAD + M.format("epsilon-constraint", "starts = 0"),
+     "methods.epsilon-constraint.starts", "must be >= 1"),
+    ("eps-n_points-1", HEAD + M.format("epsilon-constraint", "n_points = 1"),
+     "methods.epsilon-constraint.n_points", "must be >= 2"),
+    ("ws-n_weights-1", HEAD + M.format("weighted-sum", "n_weights = 1"),
+     "methods.weighted-sum.n_weights", "must be >= 2"),
+    ("scalarization-x", HEAD + M.format("weighted-sum", 'scalarization = "x"'),
+     "methods.weighted-sum.scalarization", "'x'"),
+    ("pop_size-float", HEAD + M.format("nsga2", "pop_size = 20.0"), "methods.nsga2.pop_size",
+     "must be an integer"),
+    ("n_gen-bool", HEAD + M.format("smsemoa", "n_gen = true"), "methods.smsemoa.n_gen",
+     "must be an integer"),
+    ("n_gen-string", HEAD + M.format("moead", 'n_gen = "10"'), "methods.moead.n_gen",
+     "must be an integer"),
+    ("n_polish-negative", HEAD + M.format("hybrid", "n_polish = -1"),
+     "methods.hybrid.n_polish", "must be >= 0"),
+    ("hybrid-foreign-option", HEAD + M.format("hybrid", "starts = 2"),
+     "methods.hybrid.starts", "unknown option"),
+    ("method-not-a-table", HEAD + "[methods]\nnsga2 = 5\n", "methods.nsga2", "table"),
+    # tables and keys
+    ("unknown-table", HEAD + "[extra]\nx = 1\n", "extra", "unknown table"),
+    ("unknown-top-key", "verbose = true\n" + HEAD, "verbose", "unknown"),
+    ("unknown-sweep-key", HEAD + "metods = []\n", "sweep.metods", "unknown key"),
+    ("sweep-not-a-table", "sweep = 3\n", "sweep", "must be a table"),
+    ("missing-scenarios", '[sweep]\nmethods = ["nsga2"]\n', "sweep.scenarios", "missing"),
+    ("grid-not-a-table", "grid = 3\n" + HEAD, "grid", "must be a table"),
+    # lists
+    ("empty-scenarios", sweep_text(scenarios="[]"), "sweep.scenarios", "non-empty list"),
+    ("empty-methods", sweep_text(methods="[]"), "sweep.methods", "non-empty list"),
+    ("empty-seeds", sweep_text(seeds="[]"), "sweep.seeds", "non-empty list"),
+    ("scenarios-not-list", sweep_text(scenarios='"sim1.toml"'), "sweep.scenarios", "list"),
+    ("seed-negative", sweep_text(seeds="[0, -1]"), "sweep.seeds", ">= 0"),
+    ("seed-string", sweep_text(seeds='["0"]'), "sweep.seeds", "int"),
+    ("seed-float", sweep_text(seeds="[1.5]"), "sweep.seeds", "int"),
+    ("seed-bool", sweep_text(seeds="[true]"), "sweep.seeds", ""),
+    ("seeds-repeated", sweep_text(seeds="[1, 1]"), "sweep.seeds", "repeated"),
+    ("methods-repeated", sweep_text(methods='["nsga2", "nsga2"]'), "sweep.methods", "repeated"),
+    # problems
+    ("missing-scenario-file", sweep_text(scenarios='["nowhere.toml"]'), "sweep.scenarios",
+     "'nowhere.toml' not found"),
+    ("unknown-pymoo", sweep_text(scenarios='["pymoo:zdt99"]'), "sweep.scenarios",
+     "unknown pymoo problem 'zdt99'"),
+    ("pymoo-three-objectives", sweep_text(scenarios='["pymoo:dtlz2"]'), "sweep.scenarios",
+     "need 2"),
+    ("import-no-module", sweep_text(scenarios='["no_such_module_xyz:Problem"]'),
+     "sweep.scenarios", "cannot import 'no_such_module_xyz:Problem'"),
+    ("import-no-attr", sweep_text(scenarios='["pymoo.problems.multi.zdt:ZDT99"]'),
+     "sweep.scenarios", "cannot import"),
+    ("import-not-a-problem", sweep_text(scenarios='["math:pi"]'), "sweep.scenarios",
+     "not a pymoo Problem"),
+    ("scenarios-repeated", sweep_text(scenarios='["sim1.toml", "sim1.toml"]'),
+     "sweep.scenarios", "repeated"),
+    ("two-named-sim1", sweep_text(scenarios='["sim1.toml", "twin.toml"]'), "sweep.scenarios",
+     "share the name 'sim1'"),
+    ("rover-named-like-pymoo", sweep_text(scenarios='["zdt1.toml", "pymoo:zdt1"]'),
+     "sweep.scenarios", "share the name 'zdt1'"),
+    # grids
+    ("grid-unknown-key", HEAD + "[grid]\nfoo = [1, 2]\n", "grid.foo", ""),
+    ("grid-unknown-key-no-rover",
+     sweep_text(scenarios='["pymoo:zdt1"]', rest="[grid]\nfoo = [1, 2]\n"), "grid.foo", ""),
+    ("grid-bad-value", HEAD + "[grid]\nmin_spacing = [0.1, 10.0]\n", "grid.min_spacing", ""),
+    ("grid-steps-1", HEAD + "[grid]\nsteps = [1]\n", "grid.steps", ""),
+    ("grid-steps-float", HEAD + "[grid]\nsteps = [20.0]\n", "grid.steps", ""),
+    ("grid-empty", HEAD + "[grid]\nmin_spacing = []\n", "grid.min_spacing", "non-empty"),
+    ("grid-not-list", HEAD + "[grid]\nmin_spacing = 0.1\n", "grid.min_spacing", "list"),
+    ("grid-same-names", HEAD + '[grid]\nname = ["a", "a"]\n', "sweep.scenarios",
+     "share the name 'a'"),
+    # the file itself
+    ("malformed", HEAD + "[methods.nsga2\n", None, "malformed TOML"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("text", "key", "fragment"), [c[1:] for c in BAD_SPECS],
+                         ids=[c[0] for c in BAD_SPECS])  # fmt: skip
+def test_bad_spec_is_refused(folder, capsys, text, key, fragment):
+    twin = (CONFIGS_DIR / "sim1.toml").read_text(encoding="utf-8").replace("a1 = 0.5", "a1 = 0.2")
+    (folder / "twin.toml").write_text(twin, encoding="utf-8")  # another file, name "sim1"
+    zdt = twin.replace('name = "sim1"', 'name = "zdt1"')
+    (folder / "zdt1.toml").write_text(zdt, encoding="utf-8")
+    spec = folder / "bad.toml"
+    spec.write_text(text, encoding="utf-8")
+    refuse(folder, capsys, ["sweep", str(spec)], spec, key, fragment)
+    refuse(folder, capsys, ["sweep", str(spec), "--out", str(folder / "out")], spec, key)
+
+
+def test_missing_spec_file_is_refused(folder, capsys):
+    spec = folder / "absent.toml"
+    refuse(folder, capsys, ["sweep", str(spec)], spec, None, "no such file")
+
+
+def test_bad_scenario_file_in_a_sweep_names_that_file_and_key(folder, capsys):
+    bad = folder / "bad_scenario.toml"
+    bad.write_text(
+        (CONFIGS_DIR / "sim1.toml").read_text(encoding="utf-8").replace("steps = 20", "steps = 1"),
+        encoding="utf-8",
+    )
+    spec = folder / "spec.toml"
+    spec.write_text(sweep_text(scenarios='["sim1.toml", "bad_scenario.toml"]'), encoding="utf-8")
+    refuse(folder, capsys, ["sweep", str(spec)], bad.resolve(), "steps")
+
+
+def test_bad_scenario_file_as_spec_is_refused(folder, capsys):
+    bad = folder / "scen.toml"
+    bad.write_text(
+        (CONFIGS_DIR / "sim1.toml").read_text(encoding="utf-8") + "n_rovers = 4\n",
+        encoding="utf-8",
+    )
+    refuse(folder, capsys, ["sweep", str(bad)], bad, "n_rovers")
+
+
+# ---------------------------------------------------------------------------------------
+# bad flags
+# ---------------------------------------------------------------------------------------
+
+BAD_FLAGS = [
+    ("workers-0", ["--workers", "0"], "--workers", "must be >= 1"),
+    ("workers-x", ["--workers", "x"], "--workers", "integer"),
+    ("methods-foo", ["--methods", "foo"], "--methods", "unknown value 'foo'"),
+    ("methods-partly-foo", ["--methods", "nsga2,foo"], "--methods", "'foo'"),
+    ("methods-repeated", ["--methods", "nsga2,nsga2"], "--methods", "repeated"),
+    ("methods-empty-item", ["--methods", "nsga2,"], "--methods", "comma-separated"),
+    ("seeds-letters", ["--seeds", "a,b"], "--seeds", "must be an integer, got 'a'"),
+    ("seeds-repeated", ["--seeds", "1,1"], "--seeds", "repeated"),
+    ("seeds-negative", ["--seeds", "0,-1"], "--seeds", ">= 0"),
+    ("seeds-empty", ["--seeds", ""], "--seeds", "comma-separated"),
+]
+
+
+@pytest.mark.parametrize(("flags", "flag", "fragment"), [c[1:] for c in BAD_FLAGS],
+                         ids=[c[0] for c in BAD_FLAGS])  # fmt: skip
+def test_bad_flag_is_refused(folder, capsys, flags, flag, fragment):
+    spec = folder / "spec.toml"
+    spec.write_text(HEAD, encoding="utf-8")
+    line = refuse(folder, capsys, ["sweep", str(spec), *flags], "pareto-rovers sweep", None,
+                  flag, fragment)  # fmt: skip
+    assert line.count("error:") == 1
+
+
+def test_unknown_flag_is_refused(folder, capsys):
+    spec = folder / "spec.toml"
+    spec.write_text(HEAD, encoding="utf-8")
+    argv = ["sweep", str(spec), "--frobnicate"]
+    refuse(folder, capsys, argv, "pareto-rovers", None, "unrecognized arguments: --frobnicate")
+
+
+def test_missing_spec_argument_is_refused(folder, capsys):
+    refuse(folder, capsys, ["sweep"], "pareto-rovers sweep", None, "required")
+
+
+def test_bad_spec_via_a_subprocess(folder):
+    spec = folder / "bad.toml"
+    spec.write_text(HEAD + M.format("nsga2", "pop_size = 2"), encoding="utf-8")
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO_ROOT), env.get("PYTHONPATH")) if p)
+    before = listing(folder)
+    for argv in (["bad.toml", "--out", "out"], ["bad.toml", "--workers", "0"]):
+        proc = subprocess.run(
+            [sys.executable, "-m", "pareto_rovers.cli", "sweep", *argv],
+            capture_output=True, text=True, cwd=folder, env=env, timeout=120,
+        )  # fmt: skip
+        assert proc.returncode == 2, proc
+        assert proc.stdout == ""
+        lines = proc.stderr.splitlines()
+        assert len(lines) == 1, proc.stderr
+        if "--workers" in argv:
+            assert lines[0].startswith("error: pareto-rovers sweep: argument --workers: ")
+        else:
+            assert lines[0] == ("error: bad.toml: methods.nsga2.pop_size: must be >= 4, got 2"), (
+                lines[0]
+            )
+        assert listing(folder) == before
+
+
+# ---------------------------------------------------------------------------------------
+# what a good spec expands to
+# ---------------------------------------------------------------------------------------
+
+GOOD = """\
+[sweep]
+scenarios = ["sim1.toml", "pymoo:zdt1", "pymoo.problems.multi.zdt:ZDT2"]
+methods = ["weighted-sum", "nsga2", "hybrid"]
+seeds = [3, 1]
+
+[grid]
+min_spacing = [0.1, 0.3]
+
+[methods.weighted-sum]
+n_weights = 3
+starts = 2
+
+[methods.nsga2]
+pop_size = 12
+
+[methods.hybrid]
+n_polish = 1
+"""
+
+
+def test_good_spec_expands_to_the_task_product(folder):
+    spec = folder / "good.toml"
+    spec.write_text(GOOD, encoding="utf-8")
+    plan = load_plan(spec)
+    assert plan.name == "good" and plan.source == str(spec)
+    labels = ["sim1-min_spacing-0.1", "sim1-min_spacing-0.3", "zdt1", "zdt2"]
+    methods = ["weighted-sum", "nsga2", "hybrid"]
+    expected = [f"{s}__{m}__seed{k}" for s in labels for m in methods for k in (3, 1)]
+    assert [t.task_id for t in plan.tasks] == expected
+    by_id = {t.task_id: t for t in plan.tasks}
+    t = by_id["sim1-min_spacing-0.3__nsga2__seed1"]
+    assert (t.scenario, t.kind, t.method, t.seed) == ("sim1-min_spacing-0.3", "rover", "nsga2", 1)
+    assert t.options == {"pop_size": 12} and t.stage_options == {}
+    scenario = parse_scenario(tomllib.loads(t.ref))
+    sim1 = load_scenario(CONFIGS_DIR / "sim1.toml")
+    assert scenario.min_spacing == 0.3 and scenario.name == "sim1-min_spacing-0.3"
+    assert scenario.replace(name="sim1", min_spacing=0.2).to_toml() == sim1.to_toml()
+    assert by_id["zdt1__nsga2__seed3"].kind == "pymoo"
+    assert by_id["zdt1__nsga2__seed3"].ref == "zdt1"
+    z2 = by_id["zdt2__weighted-sum__seed3"]
+    assert (z2.kind, z2.ref) == ("import", "pymoo.problems.multi.zdt:ZDT2")
+    assert z2.options == {"n_weights": 3, "starts": 2}
+    h = by_id["zdt1__hybrid__seed1"]
+    assert h.options == {"n_polish": 1}
+    assert h.stage_options == {"weighted_sum": {"n_weights": 3, "starts": 2}, "epsilon": {}}
+    # JSON-ready, and the same plan every time it is read
+    assert json.loads(json.dumps(plan.to_dict())) == plan.to_dict()
+    assert load_plan(spec).to_dict() == plan.to_dict()
+
+
+def test_flags_override_methods_and_seeds(folder):
+    spec = folder / "good.toml"
+    spec.write_text(GOOD, encoding="utf-8")
+    plan = load_plan(spec, methods=["epsilon-constraint"], seeds=[7])
+    assert [t.task_id for t in plan.tasks] == [
+        "sim1-min_spacing-0.1__epsilon-constraint__seed7",
+        "sim1-min_spacing-0.3__epsilon-constraint__seed7",
+        "zdt1__epsilon-constraint__seed7",
+        "zdt2__epsilon-constraint__seed7",
+    ]
+
+
+def test_scenario_file_is_a_one_scenario_sweep(folder):
+    plan = load_plan(folder / "sim1.toml")
+    assert plan.name == "sim1"
+    assert [t.task_id for t in plan.tasks] == [f"sim1__{m}__seed0" for m in DEFAULT_METHODS]
+    assert DEFAULT_METHODS == ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
+    assert set(DEFAULT_METHODS) <= set(METHODS)
+    assert all(t.options == {} for t in plan.tasks)
+    sim1 = load_scenario(CONFIGS_DIR / "sim1.toml")
+    assert parse_scenario(tomllib.loads(plan.tasks[0].ref)).to_toml() == sim1.to_toml()
+
+
+def test_every_method_accepts_its_documented_options(folder):
+    rest = "".join(
+        M.format(m, "pop_size = 8\nn_gen = 2")
+        for m in ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
+    )
+    rest += M.format("weighted-sum", 'n_weights = 2\nstarts = 1\nscalarization = "paper"')
+    rest += M.format("epsilon-constraint", "n_points = 2\nstarts = 1")
+    rest += M.format("hybrid", "pop_size = 8\nn_gen = 2\nn_polish = 0")
+    spec = folder / "all.toml"
+    spec.write_text(sweep_text(methods=json.dumps(list(METHODS)), rest=rest), encoding="utf-8")
+    plan = load_plan(spec)
+    assert [t.method for t in plan.tasks] == list(METHODS)
+    assert plan.tasks[-1].options == {"pop_size": 8, "n_gen": 2, "n_polish": 0}
