@@ -9,9 +9,12 @@ Run from the repository root: ``python benchmarks/bench_sweep.py``.
 
 from __future__ import annotations
 
+import sys
 import tempfile
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run without installing
 
 from pareto_rovers.sweep.executors import ProcessExecutor, SerialExecutor
 from pareto_rovers.sweep.runner import run_sweep

@@ -98,18 +98,24 @@ def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Co
     k = scenario.steps * L
     dx = (tr.x[1:, :L] - tr.x[1:, L, None]).reshape(k, tr.n)  # (T (m-1), n), time-major
     dy = (tr.y[1:, :L] - tr.y[1:, L, None]).reshape(k, tr.n)
+    n_blocks = 3 if scenario.spacing_norm == "euclidean" else 4
+    # built constraint-major (contiguous per row); G is its transpose, a view
+    Gt = np.empty((2 + k * n_blocks, tr.n))
+    np.subtract(np.abs(tr.x[-1, L] - tx), tol, out=Gt[0])
+    np.subtract(np.abs(tr.y[-1, L] - ty), tol, out=Gt[1])
+    rows = iter(range(2, Gt.shape[0] + 1, k))
     adx, ady = np.abs(dx), np.abs(dy)
-    blocks = []
     if scenario.spacing_norm == "euclidean":
-        blocks.append(scenario.min_spacing - np.sqrt(dx * dx + dy * dy))
+        r = next(rows)
+        np.subtract(scenario.min_spacing, np.sqrt(dx * dx + dy * dy), out=Gt[r : r + k])
     else:
-        blocks += [scenario.min_spacing - adx, scenario.min_spacing - ady]
-    blocks += [adx - scenario.max_spacing, ady - scenario.max_spacing]
-    G = np.empty((tr.n, 2 + k * len(blocks)))
-    G[:, 0] = np.abs(tr.x[-1, L] - tx) - tol
-    G[:, 1] = np.abs(tr.y[-1, L] - ty) - tol
-    for b, block in enumerate(blocks):
-        G[:, 2 + b * k : 2 + (b + 1) * k] = block.T
+        for a in (adx, ady):
+            r = next(rows)
+            np.subtract(scenario.min_spacing, a, out=Gt[r : r + k])
+    for a in (adx, ady):
+        r = next(rows)
+        np.subtract(a, scenario.max_spacing, out=Gt[r : r + k])
+    G = Gt.T
     H = tr.weights.sum(axis=2) - 1.0
     bounds_ok = np.all((X >= layout.lower) & (X <= layout.upper), axis=1)
     return Constraints(G=G, H=H, bounds_ok=bounds_ok)

@@ -92,7 +92,13 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     for k, trig in ((0, np.sin), (1, np.cos)):
         inc = np.empty((T + 1, m, n))
         inc[0] = start[:, k, None]
-        inc[1:] = alpha * trig(h[1:])
-        # cumsum is a strictly sequential add.accumulate: P(t+1) = P(t) + step, in time order
-        coords.append(np.cumsum(inc, axis=0))
+        np.multiply(alpha, trig(h[1:]), out=inc[1:])
+        # P(t+1) = P(t) + step, accumulated in time order. Both branches do the same
+        # sequential additions (same bits); the in-place loop is faster on large batches.
+        if n >= 256:
+            for t in range(T):
+                inc[t + 1] += inc[t]
+            coords.append(inc)
+        else:
+            coords.append(np.cumsum(inc, axis=0))
     return Trajectory(h=h, x=coords[0], y=coords[1], weights=W)
