@@ -76,6 +76,7 @@ def plot_convergence(d: ConvergenceData, ax=None):
         st = method_style(s.method)
         ax.plot(s.evaluations, s.hv, color=st["color"], linestyle=styles[s.seed % len(styles)],
                 label=f"{st['label']}, seed {s.seed}")  # fmt: skip
+        ax.plot(s.evaluations[:1], s.hv[:1], color=st["color"], marker=st["marker"])  # start
     ax.set_xscale("log")
     ax.set_xlabel("evaluations (log; a hybrid's include its SLSQP stages)")
     ax.set_ylabel("hypervolume (union-normalized)")
