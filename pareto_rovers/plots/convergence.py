@@ -8,7 +8,7 @@ import numpy as np
 
 from ..indicators import bounds_of, hypervolume
 from ..sweep.results import SweepData
-from .style import COLUMN_WIDTH, method_style, new_figure, styled
+from .style import COLUMN_WIDTH, legend, method_style, new_figure, styled
 
 __all__ = ["ConvergenceSeries", "ConvergenceData", "convergence_data", "plot_convergence"]
 
@@ -67,8 +67,9 @@ def plot_convergence(d: ConvergenceData, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    if ax is None:
-        fig, ax = new_figure(width=COLUMN_WIDTH * 1.5, height=2.6)
+    own = ax is None
+    if own:
+        fig, ax = new_figure(width=COLUMN_WIDTH, height=2.9)
     else:
         fig = ax.figure
     styles = ["-", "--", ":", "-."]
@@ -78,11 +79,11 @@ def plot_convergence(d: ConvergenceData, ax=None):
                 label=f"{st['label']}, seed {s.seed}")  # fmt: skip
         ax.plot(s.evaluations[:1], s.hv[:1], color=st["color"], marker=st["marker"])  # start
     ax.set_xscale("log")
-    ax.set_xlabel("evaluations (log; a hybrid's include its SLSQP stages)")
+    ax.set_xlabel("evaluations (log scale)")
     ax.set_ylabel("hypervolume (union-normalized)")
     ax.set_title(f"{d.scenario}: convergence")
     if d.series:
-        ax.legend(loc="lower right")
+        legend(fig, ax, own, ncol=2)
     else:
         ax.text(0.5, 0.5, "no evolutionary runs stored", ha="center", transform=ax.transAxes)
     return fig

@@ -9,7 +9,7 @@ import numpy as np
 from ..front import nondominated_mask
 from ..indicators import bounds_of
 from ..sweep.results import SweepData
-from .style import PAGE_WIDTH, method_style, new_figure, styled
+from .style import COLUMN_WIDTH, legend, method_style, new_figure, styled
 
 __all__ = ["FrontSeries", "FrontOverlayData", "front_overlay_data", "plot_front_overlay"]
 
@@ -69,8 +69,8 @@ def front_overlay_data(
         ideal, nadir = tuple(lo * sign), tuple(hi * sign)
     return FrontOverlayData(
         scenario=scenario,
-        xlabel="f1, explored area (maximize)" if rover else "f1 (minimize)",
-        ylabel="f2, consensus error (minimize)" if rover else "f2 (minimize)",
+        xlabel="f1: explored area (maximize)" if rover else "f1 (minimize)",
+        ylabel="f2: consensus error (minimize)" if rover else "f2 (minimize)",
         series=series,
         ideal=ideal,
         nadir=nadir,
@@ -87,8 +87,9 @@ def plot_front_overlay(d: FrontOverlayData, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    if ax is None:
-        fig, ax = new_figure(width=PAGE_WIDTH, height=3.4)
+    own = ax is None
+    if own:
+        fig, ax = new_figure(width=COLUMN_WIDTH, height=3.9)
     else:
         fig = ax.figure
     for s in d.series:
@@ -107,5 +108,5 @@ def plot_front_overlay(d: FrontOverlayData, ax=None):
     ax.set_xlabel(d.xlabel)
     ax.set_ylabel(d.ylabel)
     ax.set_title(f"{d.scenario}: trade-off fronts")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    legend(fig, ax, own, ncol=2)
     return fig

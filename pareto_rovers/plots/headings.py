@@ -8,7 +8,7 @@ import numpy as np
 
 from ..scenario import Scenario
 from ..swarm import simulate
-from .style import COLUMN_WIDTH, agent_color, new_figure, styled
+from .style import COLUMN_WIDTH, agent_color, legend, new_figure, styled
 
 __all__ = ["HeadingData", "heading_data", "plot_headings"]
 
@@ -36,8 +36,9 @@ def plot_headings(d: HeadingData, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    if ax is None:
-        fig, ax = new_figure(width=COLUMN_WIDTH * 1.6, height=2.6)
+    own = ax is None
+    if own:
+        fig, ax = new_figure(width=COLUMN_WIDTH, height=2.8)
     else:
         fig = ax.figure
     for i in range(d.degrees.shape[1]):
@@ -49,5 +50,5 @@ def plot_headings(d: HeadingData, ax=None):
     ax.set_xlabel("time step t")
     ax.set_ylabel("heading (degrees)")
     ax.set_title(f"{d.scenario}: headings")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    legend(fig, ax, own, ncol=2)
     return fig

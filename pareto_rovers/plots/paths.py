@@ -10,7 +10,7 @@ from matplotlib.patches import Rectangle
 from ..objectives import cell_indices
 from ..problem import evaluate_designs
 from ..scenario import Scenario
-from .style import agent_color, new_figure, styled
+from .style import COLUMN_WIDTH, agent_color, legend, new_figure, styled
 
 __all__ = ["PathData", "path_data", "plot_paths"]
 
@@ -57,9 +57,11 @@ def plot_paths(d: PathData, ax=None):
     xmin, xmax, ymin, ymax = d.bbox
     width = xmax - xmin + 2 * d.cell_size
     height = ymax - ymin + 2 * d.cell_size
-    if ax is None:
-        h = 4.2
-        fig, ax = new_figure(width=max(2.8, min(7.0, h * width / height + 1.4)), height=h)
+    own = ax is None
+    if own:  # one column wide at most; tall missions get a narrower figure
+        h = 4.6
+        fig, ax = new_figure(width=max(2.6, min(COLUMN_WIDTH, 0.75 * h * width / height + 1.0)),
+                             height=h)  # fmt: skip
     else:
         fig = ax.figure
     c = d.cell_size
@@ -87,5 +89,5 @@ def plot_paths(d: PathData, ax=None):
     ax.set_xlabel("X")
     ax.set_ylabel("Y")
     ax.set_title(f"{d.scenario}: paths\nf1 = {d.f1:.0f}, f2 = {d.f2:.3g}, {len(d.cells)} cells")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    legend(fig, ax, own, ncol=2)
     return fig

@@ -18,6 +18,7 @@ __all__ = [
     "method_style",
     "agent_color",
     "styled",
+    "legend",
     "new_figure",
     "DPI",
     "COLUMN_WIDTH",
@@ -88,6 +89,18 @@ def styled(draw: Callable) -> Callable:
             return draw(*args, **kwargs)
 
     return wrapper
+
+
+def legend(fig, ax, own: bool, ncol: int = 2) -> None:
+    """A legend under the axes when this module made the figure (``own``), else inside.
+
+    Under the axes it never hides data and keeps the figure one column wide.
+    """
+    if own:
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=ncol,
+                   frameon=False, handlelength=1.8, columnspacing=1.0)  # fmt: skip
+    else:
+        ax.legend(loc="best")
 
 
 def new_figure(width: float = COLUMN_WIDTH, height: float = 2.6, **subplots: Any):
