@@ -11,7 +11,7 @@ from .plots.headings import heading_data, plot_headings
 from .plots.paths import path_data, plot_paths
 from .plots.style import DPI
 from .plots.weights import plot_weights, weights_data
-from .selection import choose_point
+from .selection import choose_point, pooled_front
 from .solvers.evolutionary import ALGORITHMS
 from .storage import save_figure
 from .sweep.results import SweepData
@@ -33,14 +33,14 @@ def render_figures(
     """Write every figure of every (chosen) scenario; returns the files per scenario.
 
     Rover scenarios get paths, headings, fronts, convergence (when evolutionary runs are
-    stored) and weights; generic problems get fronts and convergence. Files are named
-    ``<kind>_<scenario>.<format>``.
+    stored) and weights; generic problems, and rover scenarios without any feasible stored
+    point, get fronts and convergence. Files are named ``<kind>_<scenario>.<format>``.
     """
     written: dict[str, list[Path]] = {}
     for scenario in scenarios or data.scenarios:
         figs = {}
         chosen = None
-        if data.is_rover(scenario):
+        if data.is_rover(scenario) and len(pooled_front(data, scenario)):
             sc = data.scenario(scenario)
             chosen = choose_point(data, scenario, point)
             caption = f"{chosen.method} seed {chosen.seed}: {chosen.how}"

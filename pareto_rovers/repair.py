@@ -80,6 +80,10 @@ def repair_weights(scenario: Scenario, X: np.ndarray) -> np.ndarray:
     return out[0] if single else out
 
 
+#: A path ending this close to the target (per axis) is left as it is.
+ON_TARGET = 1e-12
+
+
 def _wrap(a: np.ndarray) -> np.ndarray:
     """Angles wrapped to ``[-pi, pi)``."""
     return (a + np.pi) % (2 * np.pi) - np.pi
@@ -137,7 +141,9 @@ def close_leader_path(scenario: Scenario, X: np.ndarray) -> np.ndarray:
     h_new[:, -2:] = _wrap(last2)
     # keep the old headings where the re-planned ones are the same angle (avoids -pi/pi flips)
     same = np.abs(_wrap(h_new - h)) == 0
-    out[:, layout.n_weights :] = np.where(same, h, h_new)
+    # and keep paths that already end on the target: arccos is ill-conditioned near 2 alpha
+    there = np.all(np.abs(P[:, T] - scenario.target_array) <= ON_TARGET, axis=1)
+    out[:, layout.n_weights :] = np.where(same | there[:, None], h, h_new)
     return out[0] if single else out
 
 

@@ -13,8 +13,9 @@ import numpy as np
 import pandas as pd
 
 from .compare import Comparison
+from .design import DesignLayout
 from .paper import PAPER_RUNS, PAPER_WEIGHTS
-from .selection import choose_point
+from .selection import choose_point, pooled_front
 from .sweep.results import SweepData
 
 __all__ = ["build_report"]
@@ -147,10 +148,15 @@ def _weights_section(data: SweepData) -> str:
     for scenario in data.scenarios:
         if scenario not in PAPER_WEIGHTS or not data.is_rover(scenario):
             continue
+        if not len(pooled_front(data, scenario)):
+            out.append(f"<h3>{e(scenario)}</h3><p>No feasible point stored.</p>")
+            continue
         chosen = choose_point(data, scenario)
-        from .design import DesignLayout
-
         W = DesignLayout(data.scenario(scenario)).weights(chosen.x)[0]
+        if W.shape != PAPER_WEIGHTS[scenario].shape:
+            out.append(f"<h3>{e(scenario)}</h3><p>Not the paper's 4-agent layout; "
+                       "nothing to compare.</p>")  # fmt: skip
+            continue
         cols = [f"agent {j}" for j in range(W.shape[1])]
         ours = pd.DataFrame(W, columns=cols).rename_axis("follower").reset_index()
         paper = pd.DataFrame(PAPER_WEIGHTS[scenario], columns=cols)

@@ -76,6 +76,5 @@ def test_make_scalar_refuses(kwargs, match):
 
 
 def test_paper_needs_positive_f2_star():
-    s = make_scalar("paper", 0.5, ideal=(10.0, 0.0), nadir=(1.0, 5.0), senses=ROVER)
     with pytest.raises(ValueError, match="f2"):
-        s(F_of(5.0, 1.0))
+        make_scalar("paper", 0.5, ideal=(10.0, 0.0), nadir=(1.0, 5.0), senses=ROVER)

@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
     from ..errors import InputError
     from ..plots.animation import animation_data, write_animation
     from ..plots.paths import path_data
-    from ..selection import choose_point
+    from ..selection import choose_point, pooled_front
     from ..sweep.results import load_sweep
 
     data = load_sweep(args.dir)
@@ -35,6 +35,8 @@ def run(args: argparse.Namespace) -> int:
     if not data.is_rover(scenario):
         raise InputError("--scenario", None, f"{scenario!r} is not a rover scenario")
     check_point(data, [scenario], args.point)
+    if not len(pooled_front(data, scenario)):
+        raise InputError("--scenario", None, f"{scenario!r} has no feasible point to animate")
     out = args.out or args.dir / "figures" / f"swarm_{scenario}.gif"
     if out.suffix.lower() != ".gif":
         raise InputError("--out", None, f"must end in .gif, got {out.name!r}")

@@ -63,5 +63,7 @@ def check_point(data, scenarios: list[str], point: int | None) -> None:
         return
     for s in scenarios:
         n = len(pooled_front(data, s))
+        if n == 0:
+            raise InputError("--point", None, f"{s} has no feasible point to pick from")
         if point >= n:
             raise InputError("--point", None, f"{point} is out of range for {s} (0..{n - 1})")

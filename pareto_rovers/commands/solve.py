@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..errors import InputError
 from ..scenario import Scenario, load_scenario
 from ..solvers.scalarize import SCALARIZATIONS
 from ..storage import versions, write_json, write_parquet
@@ -42,6 +43,12 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     out = args.out if args.out is not None else Path("results") / "solve" / scenario.name
     payoff = payoff_table(scenario, starts=args.starts, seed=args.seed)
+    if args.scalarization == "paper" and not payoff.ideal[1] > 0:
+        raise InputError(
+            "--scalarization", None,
+            f"paper needs f2* > 0, but {scenario.name}'s best consensus error is "
+            f"{payoff.ideal[1]:g} (use normalized)",
+        )  # fmt: skip
     res = solve_weighted_sum(
         scenario,
         args.a1,

@@ -105,6 +105,8 @@ def plot_front_overlay(d: FrontOverlayData, ax=None):
     if d.chosen is not None:
         ax.scatter(*d.chosen, s=110, facecolors="none", edgecolors="black", linewidths=1.4,
                    zorder=6, label=d.chosen_label or "chosen")  # fmt: skip
+    if not any(len(s.f1) for s in d.series):
+        ax.text(0.5, 0.5, "no feasible point stored", ha="center", transform=ax.transAxes)
     ax.set_xlabel(d.xlabel)
     ax.set_ylabel(d.ylabel)
     ax.set_title(f"{d.scenario}: trade-off fronts")

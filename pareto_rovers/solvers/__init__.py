@@ -1,12 +1,17 @@
 """Solvers: each returns a result object or a :class:`~pareto_rovers.front.Front`."""
 
 from .epsilon import epsilon_constraint_front, solve_epsilon
+from .evolutionary import ALGORITHMS, evolve_front
+from .hybrid import hybrid_front
 from .payoff import PayoffTable, payoff_table
 from .scalarize import SCALARIZATIONS
 from .search import PymooSearchModel, RoverSearchModel, SearchModel, search_model
 from .weighted_sum import solve_weighted_sum, weighted_sum_front
 
 __all__ = [
+    "ALGORITHMS",
+    "evolve_front",
+    "hybrid_front",
     "SCALARIZATIONS",
     "PayoffTable",
     "PymooSearchModel",

@@ -97,7 +97,8 @@ def hybrid_front(
     else:
         ws, eps = stages
         bounds = _Bounds(tuple(ws.meta["payoff"]["ideal"]), tuple(ws.meta["payoff"]["nadir"]))
-    seeds = np.unique(np.vstack([ws.X, eps.X]), axis=0)[: int(pop_size)]
+    all_seeds = np.unique(np.vstack([ws.X, eps.X]), axis=0)
+    seeds = all_seeds[: int(pop_size)]  # the population holds at most pop_size of them
     evo = evolve_front(
         model, algorithm="nsga2", pop_size=pop_size, n_gen=n_gen, seed=seed, initial=seeds,
         method="hybrid",
@@ -112,7 +113,7 @@ def hybrid_front(
             )  # fmt: skip
             polish_evals += res.nfev
             polished.append(res.x)
-    candidates = np.vstack([seeds, evo.X, *([np.array(polished)] if polished else [])])
+    candidates = np.vstack([all_seeds, evo.X, *([np.array(polished)] if polished else [])])
     # a payoff table both stages share is counted in both fronts but paid once
     shared_payoff = ws.meta["payoff"]["nfev"] if same_payoff else 0
     evaluations = (

@@ -108,4 +108,6 @@ def make_scalar(name: str, a1: float, ideal: Sequence[float], nadir: Sequence[fl
         return lambda F: normalized(F, a1, ideal_min, nadir_min)
     if tuple(senses) != ("max", "min"):
         raise ValueError("the paper's scalarization is defined for rover problems only")
+    if not ideal[1] > 0:
+        raise ValueError(f"the paper's scalarization needs f2* > 0, got f2* = {ideal[1]}")
     return lambda F: paper(np.asarray(F, float) * sign, a1, ideal[0], ideal[1])

@@ -90,6 +90,7 @@ class DaskExecutor:
             raise InputError(
                 "--scheduler", None, "needs dask: pip install 'pareto-rovers[dask]'"
             ) from None
+        _check_address(address)
         try:
             self.client = Client(address, timeout=f"{timeout}s", set_as_default=False)
         except (OSError, TimeoutError, ValueError) as e:
@@ -114,6 +115,18 @@ class DaskExecutor:
     def close(self) -> None:
         """Disconnect from the scheduler."""
         self.client.close()
+
+
+def _check_address(address: str) -> None:
+    """Refuse a malformed scheduler address before any connection attempt."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        scheme, location = parse_address(address)
+        if scheme in ("tcp", "tls", "ws", "wss"):
+            parse_host_port(location)
+    except (ValueError, TypeError) as e:
+        raise InputError("--scheduler", None, f"malformed address {address!r} ({e})") from None
 
 
 def make_executor(workers: int = 1, scheduler: str | None = None):

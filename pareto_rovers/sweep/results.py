@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from ..design import DesignLayout
 from ..errors import InputError
 from ..front import KEY_COLUMNS, Front
 from ..scenario import Scenario, parse_scenario
@@ -80,10 +81,17 @@ class SweepData:
             & (self.fronts["method"] == t["method"])
             & (self.fronts["seed"] == t["seed"])
         ]
-        rows = rows.dropna(axis=1, how="all").reset_index(drop=True)
-        if not len(rows):  # keep the key columns of an empty front
-            rows = self.fronts.iloc[:0][list(KEY_COLUMNS)]
-        return Front(data=rows, senses=tuple(meta["senses"]), meta=meta)
+        # the scenario's own columns in its variable order (the table unions every scenario's)
+        rows = rows[[*KEY_COLUMNS, *self.design_columns(t["scenario"], rows)]]
+        return Front(data=rows.reset_index(drop=True), senses=tuple(meta["senses"]), meta=meta)
+
+    def design_columns(self, scenario: str, rows: pd.DataFrame | None = None) -> list[str]:
+        """A scenario's design column names in design-vector order."""
+        if self.is_rover(scenario):
+            return list(DesignLayout(self.scenario(scenario)).names)
+        rows = self.fronts[self.fronts["scenario"] == scenario] if rows is None else rows
+        present = [c for c in rows.columns if c.startswith("x_") and rows[c].notna().any()]
+        return sorted(present, key=lambda c: int(c[2:]))
 
     def payoff(self, scenario: str) -> dict[str, Any] | None:
         """The payoff table stored by any SLSQP-based task of a scenario."""

@@ -101,7 +101,10 @@ def check_output_dir(out: Path, plan: SweepPlan, resume: bool) -> None:
         stored = json.loads(plan_file.read_text(encoding="utf-8"))
     except (OSError, json.JSONDecodeError) as e:
         raise InputError(str(plan_file), None, f"unreadable ({e})") from None
-    if stored != to_jsonable(plan.to_dict()):
+    # the same tasks make the same sweep, however the spec's path was spelled
+    if {k: v for k, v in stored.items() if k != "source"} != {
+        k: v for k, v in to_jsonable(plan.to_dict()).items() if k != "source"
+    }:
         raise InputError(
             str(plan_file), None, "the folder holds a different sweep; use another --out"
         )
