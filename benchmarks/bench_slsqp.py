@@ -29,6 +29,7 @@ from pareto_rovers.solvers.scalarize import make_scalar
 from pareto_rovers.solvers.search import RoverSearchModel
 from pareto_rovers.solvers.slsqp import slsqp_run
 from pareto_rovers.solvers.starts import make_starts
+from pareto_rovers.streams import Stream
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -75,7 +76,7 @@ def _minimize(fun, x0, model, eq, ineq):
 
 def _score(res, seconds, model, scalar, calls):
     f1, f2, ok = model.exact(res.x[None])
-    F = model.minimized(np.column_stack([f1, f2]))
+    F = model.senses.minimized_columns(f1, f2)
     return {
         "seconds": seconds,
         "fun": float(scalar(F)[0]),
@@ -96,7 +97,7 @@ def main() -> None:
     model = RoverSearchModel(scenario)
     payoff = payoff_table(scenario, starts=2, seed=args.seed)
     scalar = make_scalar("normalized", scenario.a1, payoff.ideal, payoff.nadir, model.senses)
-    starts = make_starts(model, args.starts, args.seed, stage=10)
+    starts = make_starts(model, args.starts, args.seed, Stream.SOLVE)
     ours, base = [], []
     for k, x0 in enumerate(starts):
         slsqp_run(model, x0, scalar)  # warm caches/imports once per start shape

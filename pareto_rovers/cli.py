@@ -1,7 +1,9 @@
 """Command line: ``pareto-rovers <command> ...``. Parse, call, print, return an exit code.
 
-Every bad input (a flag, a scenario file, a spec) ends the same way: one line on stderr
-naming the source, the key and the reason, exit code 2, nothing written.
+Every bad input (a flag, a scenario file, a spec, an output folder that cannot be written)
+ends the same way: one line on stderr naming the source, the key and the reason, exit code 2,
+nothing written. Ctrl-C ends any command with one line and exit code 130 (a sweep keeps every
+finished task).
 """
 
 from __future__ import annotations
@@ -11,12 +13,10 @@ import sys
 from collections.abc import Sequence
 
 from .commands import animate, check, compare, plot, report, solve, sweep
-from .errors import InputError
+from .errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, InputError
 
-__all__ = ["main", "build_parser", "EXIT_OK", "EXIT_BAD_INPUT"]
+__all__ = ["main", "build_parser", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED"]
 
-EXIT_OK = 0
-EXIT_BAD_INPUT = 2
 
 #: The subcommands, in help order.
 COMMANDS = (check, solve, sweep, compare, plot, animate, report)
@@ -54,6 +54,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -2,7 +2,9 @@
 
 For each scenario the union of every method's and seed's front gives the ideal and nadir
 (minimized units) that normalize all indicators, and its non-dominated set is the reference
-front for IGD+. Pure computation: it reads a :class:`SweepData` and returns tables.
+front for IGD+. Every task appears with its status: a failed task has no indicators (NaN),
+means are over the tasks that ran and say over how many, and a scenario whose every task
+failed is still listed. Pure computation: it reads a :class:`SweepData` and returns tables.
 """
 
 from __future__ import annotations
@@ -20,8 +22,18 @@ from .sweep.results import SweepData
 __all__ = ["Comparison", "compare_sweep", "summary_markdown"]
 
 RUN_COLUMNS = [
-    "scenario", "method", "seed", "n_points", "hv", "hv_ratio", "igd_plus", "spacing", "status",
-]  # fmt: skip
+    "scenario",
+    "method",
+    "seed",
+    "status",
+    "n_points",
+    "hv",
+    "hv_ratio",
+    "igd_plus",
+    "spacing",
+    "message",
+]
+_NAN = float("nan")
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -31,21 +43,33 @@ class Comparison:
     Attributes
     ----------
     runs : pandas.DataFrame
-        One row per task: ``scenario, method, seed, n_points, hv, hv_ratio`` (hypervolume over
-        the reference front's), ``igd_plus, spacing, status``.
+        One row per task, every task: ``scenario, method, seed, status, n_points, hv,
+        hv_ratio`` (hypervolume over the reference front's), ``igd_plus, spacing, message``;
+        indicators are NaN for a failed task.
     summary : pandas.DataFrame
-        Per scenario and method: mean, standard deviation, min and max over seeds.
+        Per scenario and method: ``tasks``, ``seeds`` (tasks that ran), ``failed``,
+        ``empty``, then mean, standard deviation, min and max over the seeds that ran.
     coverage : pandas.DataFrame
         ``scenario, a, b, coverage``: Zitzler's C(A, B) of the methods' pooled fronts.
     bounds : dict
-        Per scenario: ``ideal``, ``nadir`` (natural units), ``reference_hv``,
-        ``reference_points``.
+        Per scenario with stored points: ``ideal``, ``nadir`` (natural units),
+        ``reference_hv``, ``reference_points``, ``reference``.
+    scenarios : list of str
+        Every scenario of the sweep, in plan order (with or without points).
     """
 
     runs: pd.DataFrame
     summary: pd.DataFrame
     coverage: pd.DataFrame
     bounds: dict[str, dict]
+    scenarios: list[str]
+
+    def failures(self, scenario: str) -> pd.DataFrame:
+        """The failed tasks of a scenario: ``method, seed, message``."""
+        r = self.runs
+        return r[(r["scenario"] == scenario) & (r["status"] == "failed")][
+            ["method", "seed", "message"]
+        ]
 
 
 def compare_sweep(data: SweepData) -> Comparison:
@@ -55,49 +79,67 @@ def compare_sweep(data: SweepData) -> Comparison:
     reference point 1.1 on each normalized axis; IGD+ is against the union's non-dominated set.
     """
     runs, cover, bounds = [], [], {}
-    status = dict(zip(data.runs["task_id"], data.runs["status"], strict=True))
     for scenario in data.scenarios:
         ids = data.task_ids(scenario)
+        senses = data.senses(scenario)
         F = {t: data.minimized(scenario, data.front(t).data) for t in ids}
         union = np.vstack(list(F.values()))
-        if len(union) == 0:
-            continue
-        ideal, nadir = bounds_of(union)
-        ref = union[nondominated_mask(union)]
-        ref_hv = hypervolume(ref, ideal, nadir)
-        sign = np.array([-1.0 if k == "max" else 1.0 for k in data.senses(scenario)])
-        bounds[scenario] = {
-            "ideal": (ideal * sign).tolist(),
-            "nadir": (nadir * sign).tolist(),
-            "reference_hv": ref_hv,
-            "reference_points": int(len(ref)),
-            "reference": REFERENCE,
-        }
-        pooled: dict[str, list[np.ndarray]] = {}
+        if len(union):
+            ideal, nadir = bounds_of(union)
+            ref = union[nondominated_mask(union)]
+            ref_hv = hypervolume(ref, ideal, nadir)
+            bounds[scenario] = {
+                "ideal": senses.natural(ideal).tolist(),
+                "nadir": senses.natural(nadir).tolist(),
+                "reference_hv": ref_hv,
+                "reference_points": int(len(ref)),
+                "reference": REFERENCE,
+            }
         for t in ids:
-            task = data.tasks[t]["task"]
-            hv = hypervolume(F[t], ideal, nadir)
-            runs.append({
-                "scenario": scenario, "method": task["method"], "seed": task["seed"],
-                "n_points": int(len(F[t])), "hv": hv,
-                "hv_ratio": hv / ref_hv if ref_hv > 0 else float("nan"),
-                "igd_plus": igd_plus(F[t], ref, ideal, nadir),
-                "spacing": spacing(F[t], ideal, nadir), "status": status.get(t, "?"),
-            })  # fmt: skip
-            pooled.setdefault(task["method"], []).append(F[t])
-        pooled_nd = {m: _nd(np.vstack(v)) for m, v in pooled.items()}
-        for a, b in itertools.permutations(pooled_nd, 2):
-            cover.append(
-                {"scenario": scenario, "a": a, "b": b,
-                 "coverage": coverage(pooled_nd[a], pooled_nd[b])}
-            )  # fmt: skip
+            row = {
+                "scenario": scenario,
+                "method": data.method(t),
+                "seed": data.seed(t),
+                "status": data.status(t),
+                "n_points": int(len(F[t])),
+                "hv": _NAN,
+                "hv_ratio": _NAN,
+                "igd_plus": _NAN,
+                "spacing": _NAN,
+                "message": data.message(t),
+            }
+            if row["status"] != "failed" and len(union):
+                hv = hypervolume(F[t], ideal, nadir)
+                row.update(
+                    hv=hv,
+                    hv_ratio=hv / ref_hv if ref_hv > 0 else _NAN,
+                    igd_plus=igd_plus(F[t], ref, ideal, nadir),
+                    spacing=spacing(F[t], ideal, nadir),
+                )
+            elif row["status"] != "failed":  # ran, and no task of the scenario found a point
+                row.update(hv=0.0, igd_plus=float("inf"))
+            runs.append(row)
+        cover += _coverage_rows(data, scenario, F)
     runs_df = pd.DataFrame(runs, columns=RUN_COLUMNS)
     return Comparison(
         runs=runs_df,
         summary=_summary(runs_df),
         coverage=pd.DataFrame(cover, columns=["scenario", "a", "b", "coverage"]),
         bounds=bounds,
+        scenarios=data.scenarios,
     )
+
+
+def _coverage_rows(data: SweepData, scenario: str, F: dict[str, np.ndarray]) -> list[dict]:
+    """Zitzler's coverage for every ordered pair of methods (pooled over seeds)."""
+    pooled: dict[str, list[np.ndarray]] = {}
+    for t, f in F.items():
+        pooled.setdefault(data.method(t), []).append(f)
+    nd = {m: _nd(np.vstack(v)) for m, v in pooled.items()}
+    return [
+        {"scenario": scenario, "a": a, "b": b, "coverage": coverage(nd[a], nd[b])}
+        for a, b in itertools.permutations(nd, 2)
+    ]
 
 
 def _nd(F: np.ndarray) -> np.ndarray:
@@ -105,11 +147,17 @@ def _nd(F: np.ndarray) -> np.ndarray:
 
 
 def _summary(runs: pd.DataFrame) -> pd.DataFrame:
+    """Per scenario and method: task counts, then statistics over the tasks that ran."""
     if runs.empty:
         return pd.DataFrame()
     g = runs.groupby(["scenario", "method"], sort=False)
-    out = g.agg(
-        seeds=("seed", "count"),
+    counts = g.agg(
+        tasks=("status", "size"),
+        failed=("status", lambda s: int((s == "failed").sum())),
+        empty=("status", lambda s: int((s == "empty").sum())),
+    )
+    ran = runs[runs["status"] != "failed"].groupby(["scenario", "method"], sort=False)
+    stats = ran.agg(
         hv_mean=("hv", "mean"),
         hv_std=("hv", "std"),
         hv_min=("hv", "min"),
@@ -120,52 +168,89 @@ def _summary(runs: pd.DataFrame) -> pd.DataFrame:
         n_points_mean=("n_points", "mean"),
         spacing_mean=("spacing", "mean"),
     )
+    out = counts.join(stats, how="left")
+    out.insert(1, "seeds", out["tasks"] - out["failed"])
     return out.reset_index()
 
 
 def summary_markdown(cmp: Comparison, title: str) -> str:
-    """The readable ``compare.md``: per scenario, means and spread over seeds, coverage."""
+    """The readable ``compare.md``: per scenario, means and spread over seeds, coverage.
 
-    def f(v: float, fmt: str = ".4f") -> str:
-        return "n/a" if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, fmt)
-
+    Every scenario gets a section; the seeds column says over how many tasks the means are
+    (``2 of 3`` when one failed), and failed tasks are listed with their messages.
+    """
     lines = [f"# Comparison: {title}", ""]
     lines.append(
         "Hypervolume (HV) on objectives normalized by each scenario's union ideal and nadir, "
         "reference point 1.1 per axis (pymoo HV); HV ratio = HV / HV of the union's "
         "non-dominated set; IGD+ against that set (lower is better); spacing: Schott's, "
-        "normalized (lower is more even). Spread is over seeds: mean ± std (min-max)."
+        "normalized (lower is more even). Spread is over seeds: mean ± std (min-max), over "
+        "the seeds whose task ran (a failed task has no front)."
     )
-    for scenario, b in cmp.bounds.items():
+    for scenario in cmp.scenarios:
         lines += ["", f"## {scenario}", ""]
-        lines.append(
-            f"Ideal (f1, f2) = ({b['ideal'][0]:.6g}, {b['ideal'][1]:.6g}), nadir = "
-            f"({b['nadir'][0]:.6g}, {b['nadir'][1]:.6g}); reference front: "
-            f"{b['reference_points']} points, HV {b['reference_hv']:.4f}."
-        )
-        lines += [
-            "",
-            "| method | seeds | HV | HV ratio | IGD+ | points | spacing |",
-            "| --- | ---: | --- | ---: | --- | ---: | ---: |",
-        ]
-        for r in cmp.summary[cmp.summary["scenario"] == scenario].itertuples():
-            spread = "" if r.seeds < 2 else f" ± {f(r.hv_std)} ({f(r.hv_min)}-{f(r.hv_max)})"
-            igd = f(r.igd_plus_mean) + ("" if r.seeds < 2 else f" ± {f(r.igd_plus_std)}")
+        b = cmp.bounds.get(scenario)
+        if b:
             lines.append(
-                f"| {r.method} | {r.seeds} | {f(r.hv_mean)}{spread} | {f(r.hv_ratio_mean, '.3f')}"
-                f" | {igd} | {r.n_points_mean:.1f} | {f(r.spacing_mean)} |"
+                f"Ideal (f1, f2) = ({b['ideal'][0]:.6g}, {b['ideal'][1]:.6g}), nadir = "
+                f"({b['nadir'][0]:.6g}, {b['nadir'][1]:.6g}); reference front: "
+                f"{b['reference_points']} points, HV {b['reference_hv']:.4f}."
             )
-        cov = cmp.coverage[cmp.coverage["scenario"] == scenario]
-        methods = list(dict.fromkeys(cov["a"]))
-        if methods:
-            lines += ["", "Coverage C(row, column): fraction of the column method's pooled front "
-                      "weakly dominated by the row method's.", ""]  # fmt: skip
-            lines.append("| C(A, B) | " + " | ".join(methods) + " |")
-            lines.append("| --- |" + " ---: |" * len(methods))
-            for a in methods:
-                cells = []
-                for b_ in methods:
-                    hit = cov[(cov["a"] == a) & (cov["b"] == b_)]["coverage"]
-                    cells.append("-" if a == b_ else f(float(hit.iloc[0]), ".2f"))
-                lines.append(f"| {a} | " + " | ".join(cells) + " |")
+        else:
+            lines.append("No stored feasible point: no task of this scenario found one.")
+        lines += ["", *_method_table(cmp.summary[cmp.summary["scenario"] == scenario])]
+        lines += _failure_lines(cmp.failures(scenario))
+        lines += _coverage_table(cmp.coverage[cmp.coverage["scenario"] == scenario])
     return "\n".join(lines) + "\n"
+
+
+def _fmt(v: float, fmt: str = ".4f") -> str:
+    return "n/a" if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, fmt)
+
+
+def _method_table(summary: pd.DataFrame) -> list[str]:
+    lines = [
+        "| method | seeds | HV | HV ratio | IGD+ | points | spacing |",
+        "| --- | ---: | --- | ---: | --- | ---: | ---: |",
+    ]
+    for r in summary.itertuples():
+        seeds = f"{r.seeds}" if r.seeds == r.tasks else f"{r.seeds} of {r.tasks}"
+        if r.seeds == 0:
+            lines.append(f"| {r.method} | {seeds} | failed | n/a | n/a | n/a | n/a |")
+            continue
+        spread = "" if r.seeds < 2 else f" ± {_fmt(r.hv_std)} ({_fmt(r.hv_min)}-{_fmt(r.hv_max)})"
+        igd = _fmt(r.igd_plus_mean) + ("" if r.seeds < 2 else f" ± {_fmt(r.igd_plus_std)}")
+        lines.append(
+            f"| {r.method} | {seeds} | {_fmt(r.hv_mean)}{spread} | {_fmt(r.hv_ratio_mean, '.3f')}"
+            f" | {igd} | {r.n_points_mean:.1f} | {_fmt(r.spacing_mean)} |"
+        )
+    return lines
+
+
+def _failure_lines(failed: pd.DataFrame) -> list[str]:
+    if failed.empty:
+        return []
+    lines = ["", f"Failed tasks ({len(failed)}), left out of the means:", ""]
+    lines += [f"- {r.method}, seed {r.seed}: {r.message}" for r in failed.itertuples()]
+    return lines
+
+
+def _coverage_table(cov: pd.DataFrame) -> list[str]:
+    methods = list(dict.fromkeys(cov["a"]))
+    if not methods:
+        return []
+    lines = [
+        "",
+        "Coverage C(row, column): fraction of the column method's pooled front weakly "
+        "dominated by the row method's.",
+        "",
+        "| C(A, B) | " + " | ".join(methods) + " |",
+        "| --- |" + " ---: |" * len(methods),
+    ]
+    for a in methods:
+        cells = []
+        for b in methods:
+            hit = cov[(cov["a"] == a) & (cov["b"] == b)]["coverage"]
+            cells.append("-" if a == b else _fmt(float(hit.iloc[0]), ".2f"))
+        lines.append(f"| {a} | " + " | ".join(cells) + " |")
+    return lines

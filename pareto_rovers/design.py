@@ -58,11 +58,6 @@ class DesignLayout:
         """Names of the weight columns only."""
         return self.names[: self.n_weights]
 
-    @property
-    def heading_names(self) -> tuple[str, ...]:
-        """Names of the heading columns only."""
-        return self.names[self.n_weights :]
-
     @cached_property
     def row_slices(self) -> tuple[slice, ...]:
         """For each follower, the slice of the design vector that holds its weight row."""

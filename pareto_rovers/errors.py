@@ -1,8 +1,13 @@
-"""Error types for bad input: scenario files, sweep specs, command-line flags."""
+"""Error types for bad input (scenario files, sweep specs, flags) and the CLI's exit codes."""
 
 from __future__ import annotations
 
-__all__ = ["InputError"]
+__all__ = ["InputError", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED"]
+
+#: Exit code of a command refused for bad input (:class:`InputError`).
+EXIT_BAD_INPUT = 2
+#: Exit code of a command stopped by Ctrl-C (128 + SIGINT, as shells report it).
+EXIT_INTERRUPTED = 130
 
 
 class InputError(ValueError):

@@ -1,8 +1,8 @@
-"""Rendering every figure of a stored sweep to files (the I/O side of :mod:`.plots`)."""
+"""Rendering the figures of a stored sweep to files (the I/O side of :mod:`.plots`)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from .plots.convergence import convergence_data, plot_convergence
@@ -11,8 +11,8 @@ from .plots.headings import heading_data, plot_headings
 from .plots.paths import path_data, plot_paths
 from .plots.style import DPI
 from .plots.weights import plot_weights, weights_data
-from .selection import choose_point, pooled_front
-from .solvers.evolutionary import ALGORITHMS
+from .selection import Chosen
+from .solvers.options import ALGORITHMS
 from .storage import save_figure
 from .sweep.results import SweepData
 
@@ -25,42 +25,54 @@ FORMATS = ("png", "pdf", "svg")
 def render_figures(
     data: SweepData,
     out: Path,
+    chosen: Mapping[str, Chosen | None],
     *,
     formats: Sequence[str] = ("png",),
-    scenarios: Sequence[str] | None = None,
-    point: int | None = None,
+    kinds: Sequence[str] = FIGURE_KINDS,
 ) -> dict[str, list[Path]]:
-    """Write every figure of every (chosen) scenario; returns the files per scenario.
+    """Write the figures of the scenarios in ``chosen``; returns the files per scenario.
 
-    Rover scenarios get paths, headings, fronts, convergence (when evolutionary runs are
-    stored) and weights; generic problems, and rover scenarios without any feasible stored
-    point, get fronts and convergence. Files are named ``<kind>_<scenario>.<format>``.
+    Parameters
+    ----------
+    data : SweepData
+        The stored sweep.
+    out : pathlib.Path
+        Folder of the figures, named ``<kind>_<scenario>.<format>``.
+    chosen : mapping
+        Per scenario to draw, its chosen solution
+        (:func:`~pareto_rovers.selection.choose_points`), or ``None``.
+    formats : sequence of str
+        Any of :data:`FORMATS`.
+    kinds : sequence of str
+        Which of :data:`FIGURE_KINDS` to draw (where they apply).
+
+    Notes
+    -----
+    Rover scenarios with a chosen solution get paths, headings and weights; every scenario
+    gets its fronts (the chosen point marked) and, when evolutionary runs are stored, the
+    convergence figure.
     """
     written: dict[str, list[Path]] = {}
-    for scenario in scenarios or data.scenarios:
+    for scenario, pick in chosen.items():
         figs = {}
-        chosen = None
-        if data.is_rover(scenario) and len(pooled_front(data, scenario)):
+        if pick is not None and data.is_rover(scenario):
             sc = data.scenario(scenario)
-            chosen = choose_point(data, scenario, point)
-            caption = f"{chosen.method} seed {chosen.seed}: {chosen.how}"
-            figs["paths"] = plot_paths(path_data(sc, chosen.x, caption))
-            figs["headings"] = plot_headings(heading_data(sc, chosen.x))
-            figs["weights"] = plot_weights(weights_data(sc, chosen.x))
-        label = "chosen solution" if chosen is None else f"chosen ({chosen.method})"
-        figs["fronts"] = plot_front_overlay(
-            front_overlay_data(
-                data, scenario, chosen=None if chosen is None else (chosen.f1, chosen.f2),
-                chosen_label=label,
+            figs["paths"] = lambda sc=sc, p=pick: plot_paths(
+                path_data(sc, p.x, f"{p.method} seed {p.seed}: {p.how}")
             )
-        )  # fmt: skip
-        methods = {data.tasks[t]["task"]["method"] for t in data.task_ids(scenario)}
-        if methods & {*ALGORITHMS, "hybrid"}:
-            figs["convergence"] = plot_convergence(convergence_data(data, scenario))
+            figs["headings"] = lambda sc=sc, p=pick: plot_headings(heading_data(sc, p.x))
+            figs["weights"] = lambda sc=sc, p=pick: plot_weights(weights_data(sc, p.x))
+        figs["fronts"] = lambda s=scenario, p=pick: plot_front_overlay(
+            front_overlay_data(data, s, chosen=p)
+        )
+        if set(data.methods(scenario)) & {*ALGORITHMS, "hybrid"}:
+            figs["convergence"] = lambda s=scenario: plot_convergence(convergence_data(data, s))
         files = []
         for kind in FIGURE_KINDS:
-            if kind in figs:
-                for fmt in formats:
-                    files.append(save_figure(figs[kind], out / f"{kind}_{scenario}.{fmt}", DPI))
+            if kind in figs and kind in kinds:
+                fig = figs[kind]()
+                files += [
+                    save_figure(fig, out / f"{kind}_{scenario}.{fmt}", DPI) for fmt in formats
+                ]
         written[scenario] = files
     return written

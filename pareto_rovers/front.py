@@ -4,6 +4,9 @@ One row per point: ``scenario``, ``method``, ``seed``, ``f1``, ``f2``, ``feasibl
 design columns (``w_<i>_<j>``, ``heading_<t>`` for rovers; ``x_<k>`` for generic problems).
 For rovers ``f1`` is the explored area (maximized) and ``f2`` the consensus error; for generic
 problems both are pymoo's minimized objectives. :attr:`Front.senses` says which.
+
+A front is built once, with everything it holds (provenance, message, traces), and never
+changed afterwards.
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ import numpy as np
 import pandas as pd
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
+from .senses import MIN_SENSES, ROVER_SENSES, Senses
+
 __all__ = ["Front", "KEY_COLUMNS", "KEY_DTYPES", "ROVER_SENSES", "MIN_SENSES", "nondominated_mask"]
 
 KEY_COLUMNS = ("scenario", "method", "seed", "f1", "f2", "feasible")
@@ -27,8 +32,6 @@ KEY_DTYPES = {
     "f2": "float64",
     "feasible": "bool",
 }
-ROVER_SENSES = ("max", "min")
-MIN_SENSES = ("min", "min")
 
 
 def nondominated_mask(F: np.ndarray) -> np.ndarray:
@@ -51,11 +54,14 @@ def nondominated_mask(F: np.ndarray) -> np.ndarray:
 class Front:
     """Feasible non-dominated points of one method on one problem, and how they were made.
 
+    Frozen and built once (by :meth:`from_points`, or by storage when read back); treat
+    ``data`` and ``meta`` as read-only.
+
     Attributes
     ----------
     data : pandas.DataFrame
         ``KEY_COLUMNS`` then design columns; rows sorted by ascending ``f1``.
-    senses : tuple of str
+    senses : Senses
         ``("max", "min")`` for rovers (f1 is an area), ``("min", "min")`` for generic problems.
     meta : dict
         Provenance: options, payoff table, evaluations, seconds, message. JSON-ready values.
@@ -68,10 +74,13 @@ class Front:
     """
 
     data: pd.DataFrame
-    senses: tuple[str, str] = ROVER_SENSES
+    senses: Senses = ROVER_SENSES
     meta: dict[str, Any] = dataclasses.field(default_factory=dict)
     trace: pd.DataFrame | None = None
     trace_points: pd.DataFrame | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "senses", Senses.parse(self.senses))
 
     @classmethod
     def from_points(
@@ -85,8 +94,10 @@ class Front:
         scenario: str,
         method: str,
         seed: int,
-        senses: tuple[str, str] = ROVER_SENSES,
+        senses: Senses = ROVER_SENSES,
         meta: dict[str, Any] | None = None,
+        trace: pd.DataFrame | None = None,
+        trace_points: pd.DataFrame | None = None,
     ) -> Front:
         """Build a front from candidate points, keeping the feasible non-dominated ones.
 
@@ -104,18 +115,21 @@ class Front:
             Identify the problem and the method.
         seed : int
             Seed of the run.
-        senses : tuple of str
+        senses : Senses
             Sense of ``f1`` and ``f2``.
         meta : dict, optional
-            Provenance.
+            Provenance. Its ``message`` defaults to how many points were kept (or that none
+            was feasible).
+        trace, trace_points : pandas.DataFrame, optional
+            Evolutionary traces (see the class attributes).
         """
+        senses = Senses.parse(senses)
         X = np.asarray(X, dtype=float).reshape(len(f1), len(names))
         f1 = np.asarray(f1, dtype=float)
         f2 = np.asarray(f2, dtype=float)
         keep = np.asarray(feasible, dtype=bool) & np.isfinite(f1) & np.isfinite(f2)
         idx = np.flatnonzero(keep)
-        F = _minimized(f1[idx], f2[idx], senses)
-        idx = idx[nondominated_mask(F)]
+        idx = idx[nondominated_mask(senses.minimized_columns(f1[idx], f2[idx]))]
         idx = idx[np.lexsort((f2[idx], f1[idx]))]
         df = pd.DataFrame(X[idx], columns=list(names))
         head = pd.DataFrame(
@@ -129,7 +143,9 @@ class Front:
             }
         )
         data = pd.concat([head, df], axis=1)
-        return cls(data=data, senses=tuple(senses), meta=dict(meta or {}))
+        meta = dict(meta or {})
+        meta.setdefault("message", _count_message(len(idx)))
+        return cls(data=data, senses=senses, meta=meta, trace=trace, trace_points=trace_points)
 
     def __len__(self) -> int:
         return len(self.data)
@@ -157,7 +173,7 @@ class Front:
     @property
     def F(self) -> np.ndarray:
         """``(n, 2)`` objectives as minimized (``f1`` negated when it is maximized)."""
-        return _minimized(self.f1, self.f2, self.senses)
+        return self.senses.minimized_columns(self.f1, self.f2)
 
     @property
     def message(self) -> str:
@@ -165,7 +181,5 @@ class Front:
         return str(self.meta.get("message", ""))
 
 
-def _minimized(f1: np.ndarray, f2: np.ndarray, senses: Sequence[str]) -> np.ndarray:
-    s1 = -1.0 if senses[0] == "max" else 1.0
-    s2 = -1.0 if senses[1] == "max" else 1.0
-    return np.column_stack([s1 * np.asarray(f1, float), s2 * np.asarray(f2, float)])
+def _count_message(n: int) -> str:
+    return f"{n} feasible non-dominated points" if n else "no feasible point found"

@@ -9,7 +9,7 @@ import numpy as np
 from .scenario import Scenario
 from .swarm import Trajectory
 
-__all__ = ["Objectives", "objectives", "boundary_margin", "cell_indices", "count_cells"]
+__all__ = ["Objectives", "objectives", "boundary_margin", "cell_indices"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,46 +40,24 @@ class Objectives:
     boundary_margin: np.ndarray | None
 
 
-def cell_indices(scenario: Scenario, positions: np.ndarray) -> np.ndarray:
+def cell_indices(positions: np.ndarray, cell_size: float) -> np.ndarray:
     """Integer cell ``(floor(X / cell_size), floor(Y / cell_size))`` of every position.
+
+    The rule the objectives count cells by (figures shade the same cells).
 
     Parameters
     ----------
-    scenario : Scenario
-        Supplies ``cell_size``.
     positions : numpy.ndarray
         ``(..., 2)`` coordinates.
+    cell_size : float
+        Side of a cell (the scenario's ``cell_size``).
 
     Returns
     -------
     numpy.ndarray
         ``int64`` array of the same shape.
     """
-    return np.floor(positions / scenario.cell_size).astype(np.int64)
-
-
-def count_cells(cells: np.ndarray) -> np.ndarray:
-    """Number of distinct cells per design.
-
-    Parameters
-    ----------
-    cells : numpy.ndarray
-        ``(n, k, 2)`` integer cell indices.
-
-    Returns
-    -------
-    numpy.ndarray
-        ``(n,)`` int64 counts.
-    """
-    return _count_distinct(cells[..., 0], cells[..., 1])
-
-
-def _count_distinct(cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
-    """Distinct ``(cx, cy)`` pairs per row of two ``(n, k)`` integer arrays."""
-    span_y = int(cy.max() - cy.min()) + 1 if cy.size else 1
-    keys = (cx - cx.min()) * span_y + (cy - cy.min())
-    keys.sort(axis=1)
-    return 1 + np.count_nonzero(np.diff(keys, axis=1), axis=1)
+    return np.floor(np.asarray(positions, float) / cell_size).astype(np.int64)
 
 
 def _count_cells_time_major(xs: np.ndarray, ys: np.ndarray, cell_size: float) -> np.ndarray:

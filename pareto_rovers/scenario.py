@@ -250,90 +250,84 @@ def parse_scenario(data: Mapping[str, Any], *, source: str = "<dict>") -> Scenar
         if key not in data:
             raise err(key, "required key is missing")
     get = {k: data.get(k, d) for k, d in SCENARIO_KEYS.items()}
-
     name = get["name"]
     if not isinstance(name, str) or not _NAME_RE.fullmatch(name):
         raise err("name", "must be a non-empty string of letters, digits, '_', '.', '-'")
+    values = {
+        "name": name,
+        **_motion(get, "start" in data, err),
+        **_spacing(get, err),
+        **_weight_bounds(get, err),
+        "cell_size": _number(get["cell_size"], "cell_size", err, above=0.0),
+        "a1": _number(get["a1"], "a1", err, within=(0.0, 1.0)),
+    }
+    values["topology"] = _topology(get["topology"], err, values["n_agents"])
+    _check_combination(values, err)
+    return Scenario(**values, source=source)
+
+
+def _motion(get: dict[str, Any], has_start: bool, err: Any) -> dict[str, Any]:
+    """Agents, steps, step length, start formation, target and its tolerance."""
     m = _integer(get["n_agents"], "n_agents", err, minimum=2)
     steps = _integer(get["steps"], "steps", err, minimum=2)
-    step_length = _number(get["step_length"], "step_length", err)
-    if step_length <= 0:
-        raise err("step_length", f"must be > 0, got {step_length}")
-    if "start" not in data and m != len(DIAMOND):
+    step_length = _number(get["step_length"], "step_length", err, above=0.0)
+    if not has_start and m != len(DIAMOND):
         raise err("start", f"required when n_agents != {len(DIAMOND)} (the default is a diamond)")
-    start = _points(get["start"], "start", err, rows=m)
-    target = _points([get["target"]], "target", err, rows=1, flat=True)[0]
-    target_tol = _number(get["target_tol"], "target_tol", err)
-    if target_tol <= 0:
-        raise err("target_tol", f"must be > 0, got {target_tol}")
-    min_sp = _number(get["min_spacing"], "min_spacing", err)
-    max_sp = _number(get["max_spacing"], "max_spacing", err)
-    if min_sp < 0:
-        raise err("min_spacing", f"must be >= 0, got {min_sp}")
-    if max_sp <= 0:
-        raise err("max_spacing", f"must be > 0, got {max_sp}")
+    return {
+        "n_agents": m,
+        "steps": steps,
+        "step_length": step_length,
+        "start": _points(get["start"], "start", err, rows=m),
+        "target": _points([get["target"]], "target", err, rows=1, flat=True)[0],
+        "target_tol": _number(get["target_tol"], "target_tol", err, above=0.0),
+    }
+
+
+def _spacing(get: dict[str, Any], err: Any) -> dict[str, Any]:
+    """The paper's minTol and maxTol, and how minimum spacing is measured."""
+    min_sp = _number(get["min_spacing"], "min_spacing", err, at_least=0.0)
+    max_sp = _number(get["max_spacing"], "max_spacing", err, above=0.0)
     if min_sp >= max_sp:
         raise err("min_spacing", f"must be < max_spacing ({min_sp} >= {max_sp})")
     norm = get["spacing_norm"]
     if norm not in SPACING_NORMS:
         raise err("spacing_norm", f"must be one of {', '.join(SPACING_NORMS)}, got {norm!r}")
-    wmin = _number(get["weight_min"], "weight_min", err)
+    return {"min_spacing": min_sp, "max_spacing": max_sp, "spacing_norm": norm}
+
+
+def _weight_bounds(get: dict[str, Any], err: Any) -> dict[str, Any]:
+    """Bounds on every edge weight."""
+    wmin = _number(get["weight_min"], "weight_min", err, at_least=0.0)
     wmax = _number(get["weight_max"], "weight_max", err)
-    if wmin < 0:
-        raise err("weight_min", f"must be >= 0, got {wmin}")
     if not 0 < wmax <= 1:
         raise err("weight_max", f"must be in (0, 1], got {wmax}")
     if wmin > wmax:
         raise err("weight_min", f"must be <= weight_max ({wmin} > {wmax})")
-    cell = _number(get["cell_size"], "cell_size", err)
-    if cell <= 0:
-        raise err("cell_size", f"must be > 0, got {cell}")
-    a1 = _number(get["a1"], "a1", err)
-    if not 0 <= a1 <= 1:
-        raise err("a1", f"must be in [0, 1], got {a1}")
-    topology = _topology(get["topology"], err, m)
+    return {"weight_min": wmin, "weight_max": wmax}
 
-    neighbours = neighbour_matrix(topology, m)
+
+def _check_combination(v: dict[str, Any], err: Any) -> None:
+    """What the keys allow together: weight rows, a connected swarm, a reachable target."""
+    m = v["n_agents"]
+    neighbours = neighbour_matrix(v["topology"], m)
     for i in range(m - 1):
         k = int(neighbours[i].sum())
-        if k * wmin > 1:
-            raise err(
-                "weight_min",
-                f"agent {i}'s {k} weights cannot sum to 1 when each is >= {wmin}",
-            )
-        if k * wmax < 1:
-            raise err(
-                "weight_max",
-                f"agent {i}'s {k} weights cannot sum to 1 when each is <= {wmax}",
-            )
+        if k * v["weight_min"] > 1:
+            why = f"agent {i}'s {k} weights cannot sum to 1 when each is >= {v['weight_min']}"
+            raise err("weight_min", why)
+        if k * v["weight_max"] < 1:
+            why = f"agent {i}'s {k} weights cannot sum to 1 when each is <= {v['weight_max']}"
+            raise err("weight_max", why)
     lost = unreachable_followers(neighbours)
     if lost:
         raise err("topology", f"follower(s) {lost} have no path from the leader")
-    dist = math.hypot(target[0] - start[m - 1][0], target[1] - start[m - 1][1])
-    if dist > steps * step_length:
+    (tx, ty), (lx, ly) = v["target"], v["start"][m - 1]
+    dist, reach = math.hypot(tx - lx, ty - ly), v["steps"] * v["step_length"]
+    if dist > reach:
         raise err(
             "target",
-            f"{dist:.6g} from the leader's start, farther than steps * step_length = "
-            f"{steps * step_length:.6g}",
+            f"{dist:.6g} from the leader's start, farther than steps * step_length = {reach:.6g}",
         )
-    return Scenario(
-        name=name,
-        n_agents=m,
-        steps=steps,
-        step_length=step_length,
-        start=start,
-        target=target,
-        target_tol=target_tol,
-        min_spacing=min_sp,
-        max_spacing=max_sp,
-        spacing_norm=norm,
-        weight_min=wmin,
-        weight_max=wmax,
-        cell_size=cell,
-        topology=topology,
-        a1=a1,
-        source=source,
-    )
 
 
 def _integer(v: Any, key: str, err: Any, *, minimum: int) -> int:
@@ -344,12 +338,26 @@ def _integer(v: Any, key: str, err: Any, *, minimum: int) -> int:
     return v
 
 
-def _number(v: Any, key: str, err: Any) -> float:
+def _number(
+    v: Any,
+    key: str,
+    err: Any,
+    *,
+    above: float | None = None,
+    at_least: float | None = None,
+    within: tuple[float, float] | None = None,
+) -> float:
     if isinstance(v, bool) or not isinstance(v, int | float):
         raise err(key, f"must be a number, got {type(v).__name__} {v!r}")
     v = float(v)
     if not math.isfinite(v):
         raise err(key, f"must be finite, got {v}")
+    if above is not None and not v > above:
+        raise err(key, f"must be > {above:g}, got {v}")
+    if at_least is not None and not v >= at_least:
+        raise err(key, f"must be >= {at_least:g}, got {v}")
+    if within is not None and not within[0] <= v <= within[1]:
+        raise err(key, f"must be in [{within[0]:g}, {within[1]:g}], got {v}")
     return v
 
 

@@ -182,9 +182,10 @@ def test_compare_cli_writes_tables_markdown_and_figures(sweep_dir, comparison, c
     captured = capsys.readouterr()
     assert code == 0, captured.err
     out = sweep_dir / "compare"
-    assert sorted(p.name for p in out.iterdir()) == [
-        "compare.csv", "compare.md", "coverage.csv", "fronts_sim1.png", "fronts_zdt1.png",
-    ]  # fmt: skip
+    assert sorted(p.name for p in out.iterdir()) == ["compare.csv", "compare.md", "coverage.csv"]
+    # the front overlays are drawn once, by the figure renderer, into DIR/figures
+    figures = sweep_dir / "figures"
+    assert {"fronts_sim1.png", "fronts_zdt1.png"} <= {p.name for p in figures.iterdir()}
     runs = pd.read_csv(out / "compare.csv")
     assert list(runs.columns) == list(comparison.runs.columns)
     assert len(runs) == 12
@@ -208,12 +209,12 @@ def test_compare_cli_writes_tables_markdown_and_figures(sweep_dir, comparison, c
     assert "Ideal (f1, f2) = (300, 0), nadir = (100, 10)" in md
 
     for scenario in ("zdt1", "sim1"):
-        png = (out / f"fronts_{scenario}.png").read_bytes()
+        png = (figures / f"fronts_{scenario}.png").read_bytes()
         assert png.startswith(b"\x89PNG\r\n\x1a\n")
         assert len(png) > 20_000, len(png)  # a drawn figure, not an empty canvas
         import matplotlib.image
 
-        img = matplotlib.image.imread(out / f"fronts_{scenario}.png")
+        img = matplotlib.image.imread(figures / f"fronts_{scenario}.png")
         assert img.shape[0] > 300 and img.shape[1] > 400
         assert img[..., :3].std() > 0.05  # not a blank image
 

@@ -170,9 +170,9 @@ def test_agemoea2_needs_numba(sim1):
     ("kwargs", "fragment"),
     [
         ({"algorithm": "nsga4"}, "unknown algorithm 'nsga4'"),
-        ({"pop_size": 3}, "pop_size must be an integer >= 4"),
-        ({"pop_size": 10.5}, "pop_size must be an integer >= 4"),
-        ({"n_gen": 0}, "n_gen must be an integer >= 1"),
+        ({"pop_size": 3}, "pop_size must be >= 4, got 3"),
+        ({"pop_size": 10.5}, "pop_size must be an integer, got float 10.5"),
+        ({"n_gen": 0}, "n_gen must be >= 1, got 0"),
     ],
 )
 def test_bad_arguments_raise(sim1, kwargs, fragment):

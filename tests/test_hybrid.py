@@ -166,7 +166,13 @@ def test_hybrid_hypervolume_is_at_least_every_pure_methods(pure, by_itself):
 
 def test_meta_of_the_hybrid(by_itself, pure):
     m = by_itself.meta
-    assert m["options"] == {**EVO, "n_polish": POLISH, "weighted_sum": WS, "epsilon": EPS}
+    # the resolved options: every stage option spelled out
+    assert m["options"] == {
+        **EVO,
+        "n_polish": POLISH,
+        "weighted_sum": {**WS, "scalarization": "normalized"},
+        "epsilon": EPS,
+    }
     assert untimed(m["payoff"]) == untimed(pure["weighted-sum"].meta["payoff"])
     assert m["stages"]["weighted_sum_points"] == len(pure["weighted-sum"])
     assert m["stages"]["epsilon_points"] == len(pure["epsilon-constraint"])

@@ -1,6 +1,8 @@
 """Figures, animation and report on a tiny stored sweep: the data steps and the files."""
 
+import os
 import re
+import stat
 
 import numpy as np
 import pytest
@@ -85,15 +87,24 @@ def test_heading_and_weight_data(data):
 
 
 def test_default_choice_is_the_weighted_sum_point_at_a1(data):
+    """Each weighted-sum point is scalarized on its own run's payoff table (seeds differ)."""
     chosen = choose_point(data, "sim1")
     assert chosen.method == "weighted-sum"
-    payoff = data.payoff("sim1")
-    rows = [data.front(t).data for t in data.task_ids("sim1")]
-    ws = [r for r in rows if (r["method"] == "weighted-sum").all() and len(r)]
-    F = np.vstack([np.column_stack([-r["f1"], r["f2"]]) for r in ws])
-    s = normalized(F, 0.5, [-payoff["ideal"][0], payoff["ideal"][1]],
-                   [-payoff["nadir"][0], payoff["nadir"][1]])  # fmt: skip
-    assert chosen.f1 == -F[np.argmin(s), 0]
+    best = []
+    for t in data.task_ids("sim1", "weighted-sum"):
+        payoff, r = data.payoff(t), data.front(t).data
+        F = np.column_stack([-r["f1"], r["f2"]])
+        s = normalized(
+            F,
+            0.5,
+            [-payoff["ideal"][0], payoff["ideal"][1]],
+            [-payoff["nadir"][0], payoff["nadir"][1]],
+        )
+        best.append((s.min(), -F[np.argmin(s), 0], data.seed(t)))
+    assert len(best) == 2 and best[0][0] != best[1][0]
+    value, f1, seed = min(best)
+    assert (chosen.f1, chosen.seed) == (f1, seed)
+    assert "its run's payoff normalization" in chosen.how
 
 
 def test_point_n_indexes_the_pooled_front(data):
@@ -163,6 +174,11 @@ def test_animate_writes_a_gif_with_t_plus_one_frames(sweep_dir, data):
     assert main(["animate", str(sweep_dir), "--scenario", "sim1", "--out", str(gif)]) == 0
     with Image.open(gif) as im:
         assert im.n_frames == data.scenario("sim1").steps + 1
+    # written by the one atomic writer: the usual permissions, no temporary file left
+    umask = os.umask(0o022)
+    os.umask(umask)
+    assert stat.S_IMODE(gif.stat().st_mode) == 0o666 & ~umask
+    assert not list(sweep_dir.glob(".swarm.gif.*"))
     d = animation_data(path_data(data.scenario("sim1"), choose_point(data, "sim1").x))
     assert sum(len(c) for c in d.new_cells) == len(d.path.cells)  # every cell enters once
 

@@ -18,6 +18,7 @@ from pareto_rovers.solvers import (
 from pareto_rovers.solvers.search import PymooSearchModel, RoverSearchModel
 from pareto_rovers.solvers.slsqp import BatchedProblem, slsqp_run
 from pareto_rovers.solvers.starts import make_starts
+from pareto_rovers.streams import Stream
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +45,7 @@ def assert_exactly_feasible(scenario, x):
 
 def test_initial_guess_is_the_dithered_paper_guess(sim1):
     model = RoverSearchModel(sim1)
-    x0 = make_starts(model, 3, seed=5, stage=10)[0]
+    x0 = make_starts(model, 3, seed=5, purpose=Stream.SOLVE)[0]
     layout = DesignLayout(sim1)
     np.testing.assert_allclose(layout.weights(x0)[0], np.full((3, 4), 0.25))
     h = layout.headings(x0)[0]
@@ -167,7 +168,9 @@ def test_rover_cell_count_continuation_rounds(sim1, payoff1):
     from pareto_rovers.solvers.scalarize import make_scalar
 
     scalar = make_scalar("normalized", 0.5, payoff1.ideal, payoff1.nadir, model.senses)
-    runs = [slsqp_run(model, x0, scalar) for x0 in make_starts(model, 3, seed=0, stage=10)]
+    runs = [
+        slsqp_run(model, x0, scalar) for x0 in make_starts(model, 3, seed=0, purpose=Stream.SOLVE)
+    ]
     assert all(1 <= r.rounds <= 4 for r in runs)
     assert any(r.feasible for r in runs)
     for res in runs:  # the reported value is the exact scalar of the returned design

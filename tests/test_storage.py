@@ -19,7 +19,7 @@ from pareto_rovers.front import KEY_COLUMNS, KEY_DTYPES, MIN_SENSES, ROVER_SENSE
 from pareto_rovers.solvers.evolutionary import evolve_front
 from pareto_rovers.storage import (
     FORMAT,
-    front_csv_text,
+    csv_text,
     load_front,
     save_front,
     write_parquet,
@@ -170,6 +170,26 @@ def test_saved_files_get_the_usual_permissions(tmp_path, real_front):
     assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
 
 
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_atomic_writes_apply_the_umask_without_touching_it(tmp_path, monkeypatch, umask):
+    """The writer never sets the process umask (another thread may be creating files)."""
+    from pareto_rovers.storage import atomic_write_bytes
+
+    old = os.umask(umask)
+    try:
+
+        def refuse(_mask):
+            raise AssertionError("os.umask called by a writer")
+
+        monkeypatch.setattr(os, "umask", refuse)
+        path = atomic_write_bytes(tmp_path / "x.gif", b"GIF89a")
+        assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["x.gif"]
+    finally:
+        monkeypatch.undo()
+        os.umask(old)
+
+
 # ---------------------------------------------------------------------------------------
 # bad files
 # ---------------------------------------------------------------------------------------
@@ -278,7 +298,7 @@ def test_refuses_bad_senses(tmp_path, real_front):
 
 def test_csv_text_round_trips_floats_exactly(awkward_front, real_front):
     for front in (awkward_front, real_front):
-        text = front_csv_text(front.data)
+        text = csv_text(front.data)
         assert text.splitlines()[0] == ",".join(front.data.columns)
         assert "\r" not in text and text.endswith("\n")
         back = pd.read_csv(io.StringIO(text))
@@ -298,7 +318,7 @@ def test_csv_text_pinned_formatting():
          "seed": np.array([1], np.int64), "f1": [0.1], "f2": [1.0 / 3.0], "feasible": [True],
          "x_0": [2.0]}
     )  # fmt: skip
-    assert front_csv_text(df) == (
+    assert csv_text(df) == (
         "scenario,method,seed,f1,f2,feasible,x_0\n"
         "a,m,1,0.10000000000000001,0.33333333333333331,True,2\n"
     )

@@ -3,12 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import os
-import tempfile
 from pathlib import Path
 
 from .args import nonnegative_int
-from .plot import check_point, resolve_scenarios
 
 NAME = "animate"
 HELP = "animate the chosen solution of a scenario step by step (GIF)"
@@ -23,32 +20,26 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Validate, render to a temporary file, rename into place."""
+    """Validate, render, write the GIF atomically."""
     from ..errors import InputError
-    from ..plots.animation import animation_data, write_animation
+    from ..plots.animation import animation_data, render_animation
     from ..plots.paths import path_data
-    from ..selection import choose_point, pooled_front
+    from ..storage import atomic_write_bytes, prepare_output_dir
     from ..sweep.results import load_sweep
+    from .common import chosen_points, resolve_scenarios
 
     data = load_sweep(args.dir)
     [scenario] = resolve_scenarios(data, args.scenario)
     if not data.is_rover(scenario):
         raise InputError("--scenario", None, f"{scenario!r} is not a rover scenario")
-    check_point(data, [scenario], args.point)
-    if not len(pooled_front(data, scenario)):
-        raise InputError("--scenario", None, f"{scenario!r} has no feasible point to animate")
     out = args.out or args.dir / "figures" / f"swarm_{scenario}.gif"
     if out.suffix.lower() != ".gif":
         raise InputError("--out", None, f"must end in .gif, got {out.name!r}")
-    chosen = choose_point(data, scenario, args.point)
+    chosen = chosen_points(data, [scenario], args.point)[scenario]
+    if chosen is None:
+        raise InputError("--scenario", None, f"{scenario!r} has no feasible point to animate")
+    prepare_output_dir(out.parent)
     d = animation_data(path_data(data.scenario(scenario), chosen.x))
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".gif", dir=out.parent)
-    os.close(fd)
-    try:
-        frames = write_animation(d, tmp)
-        os.replace(tmp, out)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
-    print(f"wrote {out}: {frames} frames ({chosen.method} seed {chosen.seed}, {chosen.how})")
+    atomic_write_bytes(out, render_animation(d))
+    print(f"wrote {out}: {d.n_frames} frames ({chosen.method} seed {chosen.seed}, {chosen.how})")
     return 0

@@ -6,7 +6,7 @@ import argparse
 import math
 from collections.abc import Sequence
 
-__all__ = ["unit_interval", "positive_int", "nonnegative_int", "choice", "int_list", "name_list"]
+__all__ = ["unit_interval", "positive_int", "nonnegative_int", "int_list", "name_list"]
 
 
 def _float(text: str) -> float:
@@ -50,43 +50,36 @@ def nonnegative_int(text: str) -> int:
     return v
 
 
-def choice(options: Sequence[str]):
-    """A type accepting one of ``options``."""
-
-    def parse(text: str) -> str:
-        if text not in options:
-            raise argparse.ArgumentTypeError(
-                f"unknown value {text!r} (choose from {', '.join(options)})"
-            )
-        return text
-
-    parse.__name__ = "choice"
-    return parse
-
-
-def int_list(text: str) -> list[int]:
-    """Comma-separated integers ``>= 0``, at least one, no repeats."""
-    items = [t.strip() for t in text.split(",")]
-    if not items or any(not t for t in items):
+def _comma_list(text: str, item) -> list:
+    """Comma-separated items parsed by ``item``: at least one, none empty, no repeats."""
+    parts = [t.strip() for t in text.split(",")]
+    if any(not t for t in parts):
         raise argparse.ArgumentTypeError(f"must be a comma-separated list, got {text!r}")
-    values = [nonnegative_int(t) for t in items]
+    values = [item(t) for t in parts]
     if len(set(values)) != len(values):
         raise argparse.ArgumentTypeError(f"has repeated values: {text!r}")
     return values
 
 
+def int_list(text: str) -> list[int]:
+    """Comma-separated integers ``>= 0``, at least one, no repeats."""
+    return _comma_list(text, nonnegative_int)
+
+
 def name_list(options: Sequence[str]):
-    """A type accepting comma-separated names from ``options``, at least one, no repeats."""
-    one = choice(options)
+    """A type accepting comma-separated names from ``options``, at least one, no repeats.
+
+    (argparse's ``choices`` checks a whole value; this checks every item of a list.)
+    """
+
+    def one(text: str) -> str:
+        if text not in options:
+            choose = ", ".join(options)
+            raise argparse.ArgumentTypeError(f"unknown value {text!r} (choose from {choose})")
+        return text
 
     def parse(text: str) -> list[str]:
-        items = [t.strip() for t in text.split(",")]
-        if any(not t for t in items):
-            raise argparse.ArgumentTypeError(f"must be a comma-separated list, got {text!r}")
-        values = [one(t) for t in items]
-        if len(set(values)) != len(values):
-            raise argparse.ArgumentTypeError(f"has repeated values: {text!r}")
-        return values
+        return _comma_list(text, one)
 
     parse.__name__ = "list"
     return parse

@@ -16,23 +16,27 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Read, compute, write compare.csv, coverage.csv, compare.md and fronts_<scenario>.png."""
+    """Read, compute, write compare.csv, coverage.csv, compare.md and DIR/figures/fronts_*."""
     from ..compare import compare_sweep, summary_markdown
-    from ..plots.fronts import front_overlay_data, plot_front_overlay
-    from ..plots.style import DPI
-    from ..storage import atomic_write_text, save_figure
+    from ..figures import render_figures
+    from ..storage import atomic_write_text, csv_text, prepare_output_dir
     from ..sweep.results import load_sweep
+    from .common import chosen_points
 
     data = load_sweep(args.dir)
-    out = args.out if args.out is not None else args.dir / "compare"
+    chosen = chosen_points(data, data.scenarios, None)
+    out = prepare_output_dir(args.out if args.out is not None else args.dir / "compare")
+    figures = prepare_output_dir(args.dir / "figures")
     cmp = compare_sweep(data)
-    atomic_write_text(out / "compare.csv", cmp.runs.to_csv(index=False, lineterminator="\n"))
-    atomic_write_text(out / "coverage.csv", cmp.coverage.to_csv(index=False, lineterminator="\n"))
+    atomic_write_text(out / "compare.csv", csv_text(cmp.runs))
+    atomic_write_text(out / "coverage.csv", csv_text(cmp.coverage))
     md = summary_markdown(cmp, data.path.name)
     atomic_write_text(out / "compare.md", md)
-    for scenario in data.scenarios:
-        fig = plot_front_overlay(front_overlay_data(data, scenario))
-        save_figure(fig, out / f"fronts_{scenario}.png", dpi=DPI)
+    written = render_figures(data, figures, chosen, kinds=("fronts",))
     print(md)
-    print(f"wrote {out}/compare.csv, coverage.csv, compare.md and {len(data.scenarios)} figure(s)")
+    n = sum(len(f) for f in written.values())
+    print(f"wrote {out}/compare.csv, coverage.csv, compare.md and {n} front figure(s) in {figures}")
+    failed = cmp.runs[cmp.runs["status"] == "failed"]
+    if len(failed):
+        print(f"note: {len(failed)} failed task(s) have no front; compare.md lists them")
     return 0

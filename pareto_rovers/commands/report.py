@@ -19,16 +19,19 @@ def run(args: argparse.Namespace) -> int:
     from ..compare import compare_sweep
     from ..figures import render_figures
     from ..report import build_report
-    from ..storage import atomic_write_text, versions
+    from ..storage import atomic_write_text, prepare_output_dir, versions
     from ..sweep.results import load_sweep
+    from .common import chosen_points
 
     data = load_sweep(args.dir)
-    figures = render_figures(data, args.dir / "figures")
+    chosen = chosen_points(data, data.scenarios, None)
+    prepare_output_dir(args.dir)
+    figures = render_figures(data, prepare_output_dir(args.dir / "figures"), chosen)
     for scenario in data.scenarios:
         gif = args.dir / "figures" / f"swarm_{scenario}.gif"
         if gif.exists():
             figures[scenario].append(gif)
-    page = build_report(data, compare_sweep(data), figures, versions())
+    page = build_report(data, compare_sweep(data), chosen, figures, versions())
     out = atomic_write_text(args.dir / "report.html", page)
     print(f"wrote {out} ({sum(len(f) for f in figures.values())} figures)")
     return 0

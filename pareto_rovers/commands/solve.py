@@ -9,16 +9,14 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from ..paper import PAPER_RUNS
 from ..scenario import Scenario, load_scenario
 from ..solvers.scalarize import SCALARIZATIONS
-from ..storage import versions, write_json, write_parquet
-from .args import choice, nonnegative_int, positive_int, unit_interval
+from ..storage import check_writable_dir, prepare_output_dir, versions, write_json, write_parquet
+from .args import nonnegative_int, positive_int, unit_interval
 
 NAME = "solve"
 HELP = "solve one weighted sum with multistart SLSQP (the paper's method) and save it"
-
-#: What the paper reports for each of its runs.
-PAPER_FIGURES = "paper: > 50 iterations, > 3000 function evaluations, < 1 s"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -29,7 +27,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=nonnegative_int, default=0, help="seed (default 0)")
     p.add_argument(
         "--scalarization",
-        type=choice(SCALARIZATIONS),
+        choices=SCALARIZATIONS,
         default="normalized",
         help="normalized (default) or paper",
     )
@@ -42,13 +40,15 @@ def run(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(args.scenario)
     out = args.out if args.out is not None else Path("results") / "solve" / scenario.name
+    check_writable_dir(out)
     payoff = payoff_table(scenario, starts=args.starts, seed=args.seed)
     if args.scalarization == "paper" and not payoff.ideal[1] > 0:
         raise InputError(
-            "--scalarization", None,
+            "--scalarization",
+            None,
             f"paper needs f2* > 0, but {scenario.name}'s best consensus error is "
             f"{payoff.ideal[1]:g} (use normalized)",
-        )  # fmt: skip
+        )
     res = solve_weighted_sum(
         scenario,
         args.a1,
@@ -60,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
     print(report(scenario, res, payoff))
     row, record = solution_records(scenario, res, args)
     record["payoff"] = payoff.to_dict()
+    prepare_output_dir(out)
     write_parquet(out / "solution.parquet", row, meta={k: record[k] for k in _META_KEYS})
     write_json(out / "solution.json", record)
     print(f"wrote {out / 'solution.json'} and {out / 'solution.parquet'}")
@@ -94,6 +95,7 @@ def solution_records(scenario: Scenario, res, args) -> tuple[pd.DataFrame, dict]
         },
         "fun": res.fun,
         "success": res.success,
+        "status": res.status,
         "message": res.message,
         "nit": res.nit,
         "nfev": res.nfev,
@@ -134,7 +136,8 @@ def report(scenario: Scenario, res, payoff) -> str:
         f"  weights (leader = agent {scenario.leader}; the paper numbers agents from 1):",
         weight_table(np.asarray(res.weights)),
         f"  best start {res.best_start} of {len(res.runs)}: nit {res.nit}, rounds "
-        f"{res.rounds}; all starts: nfev {res.nfev}, {res.seconds:.2f} s ({PAPER_FIGURES})",
-        f"  SLSQP: {res.message}",
+        f"{res.rounds}; all starts: nit {res.nit_total}, nfev {res.nfev}, {res.seconds:.2f} s "
+        f"(the paper: {PAPER_RUNS})",
+        f"  SLSQP on the best start: {res.message} (success {res.success})",
     ]
     return "\n".join(lines)

@@ -26,19 +26,28 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Validate everything, connect, run, report; exit 1 if a task failed."""
+    """Validate everything, connect, run, report; exit 1 if a task failed, 130 on Ctrl-C."""
     from tqdm import tqdm
 
+    from ..errors import EXIT_INTERRUPTED
+    from ..storage import check_writable_dir, prepare_output_dir
     from ..sweep.executors import make_executor
-    from ..sweep.runner import check_output_dir, run_sweep
+    from ..sweep.runner import SweepInterrupted, check_output_dir, run_sweep
     from ..sweep.spec import load_plan
 
     plan = load_plan(args.spec, methods=args.methods, seeds=args.seeds)
     out = args.out if args.out is not None else Path("results") / plan.name
     check_output_dir(out, plan, args.resume)
+    check_writable_dir(out)
     executor = make_executor(args.workers, args.scheduler)
-    bar = tqdm(total=len(plan.tasks), unit="task", desc=plan.name, file=sys.stderr,
-               disable=args.quiet, dynamic_ncols=True)  # fmt: skip
+    bar = tqdm(
+        total=len(plan.tasks),
+        unit="task",
+        desc=plan.name,
+        file=sys.stderr,
+        disable=args.quiet,
+        dynamic_ncols=True,
+    )
 
     def started(total: int, finished: int) -> None:
         bar.update(finished)
@@ -47,17 +56,32 @@ def run(args: argparse.Namespace) -> int:
         bar.set_postfix_str(f"{outcome.task.task_id}: {outcome.status}", refresh=False)
         bar.update(1)
 
+    def waiting() -> None:
+        bar.write(f"waiting for another sweep writing {out} to finish", file=sys.stderr)
+
     try:
-        result = run_sweep(plan, out, executor, on_start=started, on_done=done)
+        prepare_output_dir(out)
+        result = run_sweep(plan, out, executor, on_start=started, on_done=done, on_wait=waiting)
+    except SweepInterrupted as e:
+        bar.close()
+        print(
+            f"interrupted: {e.finished} of {e.total} tasks finished; run again with --resume",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     finally:
         bar.close()
         executor.close()
     runs = result.runs
-    print(f"{plan.name}: {len(runs)} tasks on {executor.description} ({result.ran} run now, "
-          f"{result.skipped} already finished, {result.failed} failed) -> {out}")  # fmt: skip
+    print(
+        f"{plan.name}: {len(runs)} tasks on {executor.description} ({result.ran} run now, "
+        f"{result.skipped} already finished, {result.failed} failed) -> {out}"
+    )
     for row in runs.itertuples():
-        print(f"  {row.task_id:<48} {row.status:<7} {row.n_points:>4} points "
-              f"{row.evaluations:>9} evaluations {row.seconds:8.1f} s")  # fmt: skip
+        print(
+            f"  {row.task_id:<48} {row.status:<7} {row.n_points:>4} points "
+            f"{row.evaluations:>9} evaluations {row.seconds:8.1f} s"
+        )
     for row in runs[runs["status"] == "failed"].itertuples():
         print(f"error: task {row.task_id} failed: {row.message}", file=sys.stderr)
     return 1 if result.failed else 0

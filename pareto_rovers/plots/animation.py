@@ -1,18 +1,20 @@
-"""The swarm moving step by step: trails, current positions, cells filling in. GIF output."""
+"""The swarm moving step by step: trails, current positions, cells filling in. GIF bytes."""
 
 from __future__ import annotations
 
+import io
 from typing import NamedTuple
 
 import numpy as np
-from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.patches import Rectangle
+from PIL import Image
 
+from ..objectives import cell_indices
 from .paths import PathData
-from .style import agent_color, new_figure, styled
+from .style import DPI, agent_color, new_figure, styled
 
-__all__ = ["AnimationData", "animation_data", "write_animation"]
+__all__ = ["AnimationData", "animation_data", "render_animation"]
 
 
 class AnimationData(NamedTuple):
@@ -33,7 +35,7 @@ def animation_data(path: PathData) -> AnimationData:
     frames = []
     for t in range(path.positions.shape[0]):
         fresh = []
-        for cell in map(tuple, cell_indices_at(path, t)):
+        for cell in map(tuple, cell_indices(path.positions[t], path.cell_size)):
             if cell not in seen:  # two rovers may enter the same new cell at once
                 seen.add(cell)
                 fresh.append(cell)
@@ -41,23 +43,17 @@ def animation_data(path: PathData) -> AnimationData:
     return AnimationData(path, frames)
 
 
-def cell_indices_at(path: PathData, t: int) -> np.ndarray:
-    """Cells of every agent's position at time ``t`` (the objectives' rule)."""
-    return np.floor(path.positions[t] / path.cell_size).astype(np.int64)
-
-
 @styled
-def write_animation(d: AnimationData, path: str, fps: int = 4) -> int:
-    """Render the frames and write a GIF with matplotlib's Pillow writer; returns frames.
+def render_animation(d: AnimationData, fps: int = 4) -> bytes:
+    """Render every frame and return the GIF (``T + 1`` frames, looping) as bytes.
 
-    The file is written where asked (callers pass a temporary name and rename it).
+    Storage writes them (:func:`~pareto_rovers.storage.atomic_write_bytes`).
     """
     P = d.path.positions
     xmin, xmax, ymin, ymax = d.path.bbox
     c = d.path.cell_size
     width, height = xmax - xmin + 2 * c, ymax - ymin + 2 * c
     fig, ax = new_figure(width=max(2.8, min(6.0, 4.0 * width / height + 1.2)), height=4.0)
-    FigureCanvasAgg(fig)
     ax.set_aspect("equal")
     ax.set_xlim(xmin - c, xmax + c)
     ax.set_ylim(ymin - c, ymax + c)
@@ -69,14 +65,24 @@ def write_animation(d: AnimationData, path: str, fps: int = 4) -> int:
         ax.plot([], [], color=agent_color(i, L), linewidth=2.0 if i == L else 1.0, zorder=3)[0]
         for i in range(m)
     ]
-    heads = ax.scatter(P[0, :, 0], P[0, :, 1], s=30, zorder=5, edgecolors="black",
-                       c=[agent_color(i, L) for i in range(m)], linewidths=0.6)  # fmt: skip
+    heads = ax.scatter(
+        P[0, :, 0],
+        P[0, :, 1],
+        s=30,
+        zorder=5,
+        edgecolors="black",
+        c=[agent_color(i, L) for i in range(m)],
+        linewidths=0.6,
+    )
     title = ax.set_title("")
 
     def frame(t: int):
         for cx, cy in d.new_cells[t]:
-            ax.add_patch(Rectangle((cx * c, cy * c), c, c, facecolor="#56B4E9", alpha=0.22,
-                                   linewidth=0, zorder=0))  # fmt: skip
+            ax.add_patch(
+                Rectangle(
+                    (cx * c, cy * c), c, c, facecolor="#56B4E9", alpha=0.22, linewidth=0, zorder=0
+                )
+            )
         for i, line in enumerate(trails):
             line.set_data(P[: t + 1, i, 0], P[: t + 1, i, 1])
         heads.set_offsets(P[t])
@@ -84,6 +90,18 @@ def write_animation(d: AnimationData, path: str, fps: int = 4) -> int:
         title.set_text(f"{d.path.scenario}: t = {t} / {d.n_frames - 1}, {n} cells")
         return [*trails, heads, title]
 
-    anim = FuncAnimation(fig, frame, frames=d.n_frames, blit=False, repeat=False)
-    anim.save(path, writer=PillowWriter(fps=fps))
-    return d.n_frames
+    canvas = FigureCanvasAgg(fig)
+    fig.set_dpi(DPI)
+    images = []
+    for t in range(d.n_frames):
+        frame(t)
+        canvas.draw()
+        size = canvas.get_width_height()
+        images.append(
+            Image.frombuffer("RGBA", size, canvas.buffer_rgba(), "raw", "RGBA", 0, 1).copy()
+        )
+    out = io.BytesIO()
+    images[0].save(
+        out, format="GIF", save_all=True, append_images=images[1:], duration=1000 // fps, loop=0
+    )
+    return out.getvalue()

@@ -46,7 +46,6 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
         rows = pts[pts["task_id"] == t]
         if rows.empty:
             continue
-        task = data.tasks[t]["task"]
         # a hybrid's NSGA-II starts after its SLSQP stages: count those evaluations too
         offset = data.tasks[t].get("stages", {}).get("slsqp_evaluations", 0)
         evals, hv = [], []
@@ -54,7 +53,7 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
             evals.append(int(e) + int(offset))
             hv.append(hypervolume(data.minimized(scenario, g), ideal, nadir))
         series.append(
-            ConvergenceSeries(task["method"], int(task["seed"]), np.array(evals), np.array(hv))
+            ConvergenceSeries(data.method(t), data.seed(t), np.array(evals), np.array(hv))
         )
     return ConvergenceData(scenario, series)
 
@@ -75,8 +74,13 @@ def plot_convergence(d: ConvergenceData, ax=None):
     styles = ["-", "--", ":", "-."]
     for s in d.series:
         st = method_style(s.method)
-        ax.plot(s.evaluations, s.hv, color=st["color"], linestyle=styles[s.seed % len(styles)],
-                label=f"{st['label']}, seed {s.seed}")  # fmt: skip
+        ax.plot(
+            s.evaluations,
+            s.hv,
+            color=st["color"],
+            linestyle=styles[s.seed % len(styles)],
+            label=f"{st['label']}, seed {s.seed}",
+        )
         ax.plot(s.evaluations[:1], s.hv[:1], color=st["color"], marker=st["marker"])  # start
     ax.set_xscale("log")
     ax.set_xlabel("evaluations (log scale)")

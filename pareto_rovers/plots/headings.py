@@ -43,10 +43,17 @@ def plot_headings(d: HeadingData, ax=None):
         fig = ax.figure
     for i in range(d.degrees.shape[1]):
         lead = i == d.leader
-        ax.plot(d.t, d.degrees[:, i], color=agent_color(i, d.leader), marker="o",
-                markersize=2.5 if lead else 1.8, linewidth=2.0 if lead else 1.1,
-                drawstyle="default", zorder=3 if lead else 2,
-                label=f"agent {i} (leader)" if lead else f"agent {i}")  # fmt: skip
+        ax.plot(
+            d.t,
+            d.degrees[:, i],
+            color=agent_color(i, d.leader),
+            marker="o",
+            markersize=2.5 if lead else 1.8,
+            linewidth=2.0 if lead else 1.1,
+            drawstyle="default",
+            zorder=3 if lead else 2,
+            label=f"agent {i} (leader)" if lead else f"agent {i}",
+        )
     ax.set_xlabel("time step t")
     ax.set_ylabel("heading (degrees)")
     ax.set_title(f"{d.scenario}: headings")

@@ -35,15 +35,22 @@ def path_data(scenario: Scenario, x: np.ndarray, caption: str = "") -> PathData:
     """Simulate design ``x`` and gather its tracks and visited cells."""
     ev = evaluate_designs(scenario, x)
     P = ev.trajectory.positions[0]
-    cells = np.unique(cell_indices(scenario, P.reshape(-1, 2)), axis=0)
+    cells = np.unique(cell_indices(P.reshape(-1, 2), scenario.cell_size), axis=0)
     flat = P.reshape(-1, 2)
     lo, hi = flat.min(axis=0), flat.max(axis=0)
     return PathData(
-        scenario=scenario.name, positions=P, leader=scenario.leader,
-        target=scenario.target_array, target_tol=scenario.target_tol, cells=cells,
-        cell_size=scenario.cell_size, bbox=(lo[0], hi[0], lo[1], hi[1]),
-        f1=float(ev.f1[0]), f2=float(ev.f2[0]), caption=caption,
-    )  # fmt: skip
+        scenario=scenario.name,
+        positions=P,
+        leader=scenario.leader,
+        target=scenario.target_array,
+        target_tol=scenario.target_tol,
+        cells=cells,
+        cell_size=scenario.cell_size,
+        bbox=(lo[0], hi[0], lo[1], hi[1]),
+        f1=float(ev.f1[0]),
+        f2=float(ev.f2[0]),
+        caption=caption,
+    )
 
 
 @styled
@@ -60,28 +67,63 @@ def plot_paths(d: PathData, ax=None):
     own = ax is None
     if own:  # one column wide at most; tall missions get a narrower figure
         h = 4.6
-        fig, ax = new_figure(width=max(2.6, min(COLUMN_WIDTH, 0.75 * h * width / height + 1.0)),
-                             height=h)  # fmt: skip
+        fig, ax = new_figure(
+            width=max(2.6, min(COLUMN_WIDTH, 0.75 * h * width / height + 1.0)), height=h
+        )
     else:
         fig = ax.figure
     c = d.cell_size
     for cx, cy in d.cells:
-        ax.add_patch(Rectangle((cx * c, cy * c), c, c, facecolor="#56B4E9", alpha=0.18,
-                               edgecolor="#56B4E9", linewidth=0.3, zorder=0))  # fmt: skip
-    ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, linestyle="--",
-                           edgecolor="0.35", linewidth=0.8, zorder=1,
-                           label="bounding box"))  # fmt: skip
+        ax.add_patch(
+            Rectangle(
+                (cx * c, cy * c),
+                c,
+                c,
+                facecolor="#56B4E9",
+                alpha=0.18,
+                edgecolor="#56B4E9",
+                linewidth=0.3,
+                zorder=0,
+            )
+        )
+    ax.add_patch(
+        Rectangle(
+            (xmin, ymin),
+            xmax - xmin,
+            ymax - ymin,
+            fill=False,
+            linestyle="--",
+            edgecolor="0.35",
+            linewidth=0.8,
+            zorder=1,
+            label="bounding box",
+        )
+    )
     m = d.positions.shape[1]
     for i in range(m):
         track = d.positions[:, i]
         lead = i == d.leader
-        ax.plot(track[:, 0], track[:, 1], color=agent_color(i, d.leader),
-                linewidth=2.0 if lead else 1.1, marker="o", markersize=2.2 if lead else 1.6,
-                zorder=4 if lead else 3,
-                label=f"agent {i} (leader)" if lead else f"agent {i}")  # fmt: skip
+        ax.plot(
+            track[:, 0],
+            track[:, 1],
+            color=agent_color(i, d.leader),
+            linewidth=2.0 if lead else 1.1,
+            marker="o",
+            markersize=2.2 if lead else 1.6,
+            zorder=4 if lead else 3,
+            label=f"agent {i} (leader)" if lead else f"agent {i}",
+        )
     start = d.positions[0]
-    ax.scatter(start[:, 0], start[:, 1], s=28, facecolors="white", edgecolors="black",
-               linewidths=0.9, zorder=5, label="start")  # fmt: skip
+    ax.scatter(
+        start[:, 0],
+        start[:, 1],
+        s=28,
+        facecolors="white",
+        edgecolors="black",
+        linewidths=0.9,
+        zorder=5,
+        label="start",
+    )
     ax.scatter(*d.target, marker="*", s=140, color="black", zorder=6, label="target")
     ax.set_aspect("equal")
     ax.set_xlim(xmin - c, xmax + c)

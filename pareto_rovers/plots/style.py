@@ -22,15 +22,12 @@ __all__ = [
     "new_figure",
     "DPI",
     "COLUMN_WIDTH",
-    "PAGE_WIDTH",
 ]
 
 #: Print resolution of PNG output.
 DPI = 200
 #: Width of one column of a two-column paper, inches.
 COLUMN_WIDTH = 3.5
-#: Width of a full page of text, inches.
-PAGE_WIDTH = 7.0
 
 _OKABE_ITO = {
     "black": "#000000",
@@ -97,8 +94,14 @@ def legend(fig, ax, own: bool, ncol: int = 2) -> None:
     Under the axes it never hides data and keeps the figure one column wide.
     """
     if own:
-        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=ncol,
-                   frameon=False, handlelength=1.8, columnspacing=1.0)  # fmt: skip
+        fig.legend(
+            *ax.get_legend_handles_labels(),
+            loc="outside lower center",
+            ncol=ncol,
+            frameon=False,
+            handlelength=1.8,
+            columnspacing=1.0,
+        )
     else:
         ax.legend(loc="best")
 

@@ -48,8 +48,15 @@ def plot_weights(d: WeightsData, ax=None):
         for j in range(m):
             if d.mask[i, j]:
                 v = d.W[i, j]
-                ax.text(j, i, f"{v:.4f}", ha="center", va="center",
-                        color="white" if v < 0.55 else "black", fontsize=7)  # fmt: skip
+                ax.text(
+                    j,
+                    i,
+                    f"{v:.4f}",
+                    ha="center",
+                    va="center",
+                    color="white" if v < 0.55 else "black",
+                    fontsize=7,
+                )
     ax.set_xticks(range(m), [f"{j}" + (" (L)" if j == d.leader else "") for j in range(m)])
     ax.set_yticks(range(f), [str(i) for i in range(f)])
     ax.set_xlabel("heard agent j")

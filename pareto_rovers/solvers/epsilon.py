@@ -6,6 +6,7 @@ Unlike a weighted sum, an epsilon constraint reaches points in non-convex parts 
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 from pymoo.core.problem import Problem
@@ -13,14 +14,16 @@ from scipy.optimize import OptimizeResult
 
 from ..front import Front
 from ..scenario import Scenario
+from ..streams import Stream
+from .options import EpsilonOptions
 from .payoff import PayoffTable, payoff_table
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
+from .warm_start import warm_started_front
 
 __all__ = ["solve_epsilon", "epsilon_constraint_front"]
 
-_STAGE_EPS = 1000
 #: Relative margin by which a rover search overshoots its f1 bound (see solve_epsilon).
 EPS_SLACK = 0.02
 #: Epsilon solves converge or give up sooner than weighted sums: most iterations beyond
@@ -36,7 +39,7 @@ def solve_epsilon(
     x0: np.ndarray | None = None,
     starts: int = 4,
     seed: int = 0,
-    stage: int = _STAGE_EPS,
+    stream: tuple[Stream, int] = (Stream.EPSILON, 0),
     options: dict | None = None,
     max_rounds: int = 3,
 ) -> OptimizeResult:
@@ -53,15 +56,16 @@ def solve_epsilon(
     eps : float
         The bound on f1, natural units.
     payoff : PayoffTable
-        Supplies the scales (only its ``ideal`` and ``nadir`` are used).
+        Supplies the scales (only its ``ideal`` and ``nadir`` are used; any object with
+        those two attributes will do).
     x0 : numpy.ndarray, optional
         Replaces the first start (a warm start).
     starts : int
         Number of starts.
     seed : int
         Seed of the random starts.
-    stage : int
-        Stream index of the random starts.
+    stream : (Stream, int)
+        The random stream of the starts (each point of a front has its own).
     options, max_rounds
         Passed to :func:`~pareto_rovers.solvers.slsqp.slsqp_run` (default
         ``EPS_OPTIONS``, 3 rounds).
@@ -73,13 +77,12 @@ def solve_epsilon(
         whether the exact f1 meets ``eps``.
     """
     model = search_model(target)
-    sign = -1.0 if model.senses[0] == "max" else 1.0
-    bound = sign * eps  # minimized units: F1 <= bound
+    bound = model.senses.signs[0] * eps  # minimized units: F1 <= bound
     span = np.abs(np.asarray(payoff.nadir, float) - np.asarray(payoff.ideal, float))
     span = np.where(span > 0, span, 1.0)
     # With a cell-count anchor the search meets its bound on area * N0; the exact count of the
     # answer may be a cell or two lower, so the search aims EPS_SLACK (relative) higher.
-    xs = make_starts(model, starts, seed, stage, x0=x0)
+    xs = make_starts(model, starts, seed, *stream, x0=x0)
     slack = EPS_SLACK * abs(bound) if model.anchor(xs[0]) is not None else 0.0
 
     def scalar(F):
@@ -92,9 +95,14 @@ def solve_epsilon(
         return ((bound - F[:, 0]) / span[0])[:, None]
 
     res = multistart(
-        model, xs, scalar, aim, options=options or EPS_OPTIONS, max_rounds=max_rounds,
+        model,
+        xs,
+        scalar,
+        aim,
+        options=options or EPS_OPTIONS,
+        max_rounds=max_rounds,
         extra_check=check,
-    )  # fmt: skip
+    )
     res.eps = float(eps)
     return res
 
@@ -102,10 +110,9 @@ def solve_epsilon(
 def epsilon_constraint_front(
     target: Scenario | Problem | SearchModel,
     *,
-    n_points: int = 21,
-    starts: int = 4,
     seed: int = 0,
     payoff: PayoffTable | None = None,
+    **options: Any,
 ) -> Front:
     """A front from epsilon-constraint solves with ``eps`` over the payoff table's f1 range.
 
@@ -113,37 +120,55 @@ def epsilon_constraint_front(
     steps; each solve is warm-started from the previous answer, then ``starts - 1`` seeded
     random starts. The payoff optima are candidates too.
 
+    Parameters
+    ----------
+    target : Scenario, pymoo Problem or SearchModel
+        The problem.
+    seed : int
+        Seed of every random start.
+    payoff : PayoffTable, optional
+        A payoff table to reuse (else computed with the same ``starts`` and ``seed``).
+    **options
+        :class:`~pareto_rovers.solvers.options.EpsilonOptions`: ``n_points`` (21),
+        ``starts`` (4).
+
     Returns
     -------
     Front
         Feasible non-dominated points; ``meta`` records options, the payoff table, every
         ``eps``, evaluations and seconds.
+
+    Raises
+    ------
+    OptionError
+        An unknown option or a bad value.
     """
     t0 = time.perf_counter()
+    opts = EpsilonOptions.from_mapping(options)
     model = search_model(target)
-    if n_points < 2:
-        raise ValueError(f"n_points must be >= 2, got {n_points}")
     if payoff is None:
-        payoff = payoff_table(model, starts=starts, seed=seed)
-    nfev = payoff.nfev
-    X, prev = [payoff.x_f1, payoff.x_f2], payoff.x_f2
-    grid = np.linspace(payoff.nadir[0], payoff.ideal[0], n_points)
-    for k, eps in enumerate(grid):
-        res = solve_epsilon(
-            model, float(eps), payoff=payoff, x0=prev, starts=starts, seed=seed,
-            stage=_STAGE_EPS + 1 + k,
-        )  # fmt: skip
-        nfev += res.nfev
-        X.append(res.x)
-        prev = res.x if res.feasible else prev  # the nearest answer, even if short of eps
-    meta = {
-        "options": {"n_points": n_points, "starts": starts},
-        "payoff": payoff.to_dict(),
-        "eps": [float(e) for e in grid],
-        "evaluations": int(nfev),
-        "seconds": time.perf_counter() - t0,
-    }
-    front = model.front(np.array(X), method="epsilon-constraint", seed=seed, meta=meta)
-    if len(front) == 0:
-        front.meta["message"] = "no feasible point found"
-    return front
+        payoff = payoff_table(model, starts=opts.starts, seed=seed)
+
+    def solve(k: int, eps: float, x0: np.ndarray | None) -> OptimizeResult:
+        return solve_epsilon(
+            model,
+            eps,
+            payoff=payoff,
+            x0=x0,
+            starts=opts.starts,
+            seed=seed,
+            stream=(Stream.EPSILON, k),
+        )
+
+    return warm_started_front(
+        model,
+        method="epsilon-constraint",
+        seed=seed,
+        payoff=payoff,
+        parameters=np.linspace(payoff.nadir[0], payoff.ideal[0], opts.n_points),
+        parameter_name="eps",
+        solve=solve,
+        first_start=payoff.x_f2,
+        options=opts.to_dict(),
+        started=t0,
+    )

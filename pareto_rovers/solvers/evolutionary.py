@@ -28,13 +28,12 @@ from ..indicators import bounds_of, hypervolume
 from ..problem import RoverProblem
 from ..repair import RoverRepair
 from ..scenario import Scenario
+from ..streams import Stream, child_rng
+from .options import ALGORITHMS, EvolutionaryOptions
 from .search import RoverSearchModel, SearchModel, search_model
-from .slsqp import child_rng
 
 __all__ = ["ALGORITHMS", "evolve_front"]
 
-ALGORITHMS = ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
-_STAGE_POP = 2000
 #: Penalty factor on constraint violation for algorithms without constraint handling.
 MOEAD_PENALTY = 1e3
 
@@ -43,11 +42,10 @@ def evolve_front(
     target: Scenario | Problem | SearchModel,
     *,
     algorithm: str = "nsga2",
-    pop_size: int = 100,
-    n_gen: int = 200,
     seed: int = 0,
     initial: np.ndarray | None = None,
     method: str | None = None,
+    **options: Any,
 ) -> Front:
     """Run a pymoo algorithm and return the feasible non-dominated front it found.
 
@@ -59,10 +57,6 @@ def evolve_front(
         pymoo algorithm. MOEA/D has no constraint handling in pymoo; on constrained problems
         it runs on a penalized copy (``F + MOEAD_PENALTY * CV * (1 + |F|)``) and the archive
         keeps only truly feasible points.
-    pop_size : int
-        Population size (``>= 4``).
-    n_gen : int
-        Generations (``>= 1``).
     seed : int
         Seed of the initial population and of pymoo's own generator.
     initial : numpy.ndarray, optional
@@ -70,6 +64,9 @@ def evolve_front(
         sampled (rovers: random weights and a random-walk leader path closed on the target).
     method : str, optional
         Method name stored in the front (defaults to ``algorithm``).
+    **options
+        :class:`~pareto_rovers.solvers.options.EvolutionaryOptions`: ``pop_size`` (100),
+        ``n_gen`` (200).
 
     Returns
     -------
@@ -78,42 +75,53 @@ def evolve_front(
         generation with ``generation``, ``evaluations``, ``hv`` (hypervolume of the archive
         so far, normalized by the final archive's ideal and nadir, reference 1.1),
         ``n_points``; and ``trace_points``: the archive's points at every generation.
+
+    Raises
+    ------
+    OptionError
+        An unknown option or a bad value.
+    ValueError
+        An unknown algorithm.
     """
     if algorithm not in ALGORITHMS:
         raise ValueError(f"unknown algorithm {algorithm!r} (choose from {', '.join(ALGORITHMS)})")
-    if int(pop_size) != pop_size or pop_size < 4:
-        raise ValueError(f"pop_size must be an integer >= 4, got {pop_size}")
-    if int(n_gen) != n_gen or n_gen < 1:
-        raise ValueError(f"n_gen must be an integer >= 1, got {n_gen}")
+    opts = EvolutionaryOptions.from_mapping(options)
     t0 = time.perf_counter()
     model = search_model(target)
     problem, repair = _pymoo_problem(model, target)
-    X0 = _initial_population(model, int(pop_size), seed, initial)
+    X0 = _initial_population(model, opts.pop_size, seed, initial)
     penalized = algorithm == "moead" and problem.has_constraints()
     run_problem = _Penalized(problem) if penalized else problem
-    algo = _make_algorithm(algorithm, int(pop_size), X0, repair)
+    algo = _make_algorithm(algorithm, opts.pop_size, X0, repair)
     archive = _Archive(model)
     res = minimize(
-        run_problem, algo, ("n_gen", int(n_gen)), seed=int(seed), callback=archive,
-        verbose=False, copy_algorithm=False,
-    )  # fmt: skip
+        run_problem,
+        algo,
+        ("n_gen", opts.n_gen),
+        seed=int(seed),
+        callback=archive,
+        verbose=False,
+        copy_algorithm=False,
+    )
     n_eval = int(res.algorithm.evaluator.n_eval)
     meta: dict[str, Any] = {
-        "options": {"algorithm": algorithm, "pop_size": int(pop_size), "n_gen": int(n_gen)},
+        "options": {"algorithm": algorithm, **opts.to_dict()},
         "evaluations": n_eval,
         "seconds": time.perf_counter() - t0,
         "penalized": penalized,
     }
     if initial is not None:
         meta["options"]["n_initial"] = int(len(np.atleast_2d(initial)))
-    front = model.front(archive.X, method=method or algorithm, seed=seed, meta=meta)
-    if len(front) == 0:
-        front.meta["message"] = f"no feasible point found in {n_eval} evaluations"
-    else:
-        front.meta["message"] = f"{len(front)} feasible non-dominated points"
+    if not len(archive.X):
+        meta["message"] = f"no feasible point found in {n_eval} evaluations"
     trace, points = archive.tables(model)
-    return Front(
-        data=front.data, senses=front.senses, meta=front.meta, trace=trace, trace_points=points
+    return model.front(
+        archive.X,
+        method=method or algorithm,
+        seed=seed,
+        meta=meta,
+        trace=trace,
+        trace_points=points,
     )
 
 
@@ -125,7 +133,7 @@ def _pymoo_problem(model: SearchModel, target) -> tuple[Problem, Any]:
 
 def _initial_population(model: SearchModel, n: int, seed: int, initial) -> np.ndarray:
     seeds = np.zeros((0, model.n_var)) if initial is None else np.atleast_2d(initial)[:n]
-    rest = model.random_starts(n - len(seeds), child_rng(seed, _STAGE_POP))
+    rest = model.random_starts(n - len(seeds), child_rng(seed, Stream.POPULATION))
     return np.vstack([seeds, rest]) if len(rest) else np.asarray(seeds, float)
 
 
@@ -182,7 +190,7 @@ class _Archive(Callback):
         parts = [algorithm.pop] + ([off] if isinstance(off, Population) else [])
         X = np.vstack([p.get("X") for p in parts if len(p)])
         f1, f2, ok = self.model.exact(X)
-        F = self.model.minimized(np.column_stack([f1, f2]))[ok]
+        F = self.model.senses.minimized_columns(f1, f2)[ok]
         X = np.vstack([self.X, X[ok]])
         F = np.vstack([self.F, F])
         keep = nondominated_mask(F)
@@ -202,9 +210,7 @@ class _Archive(Callback):
         trace = pd.DataFrame(
             {"generation": gens, "evaluations": evals, "hv": hv, "n_points": sizes}
         ).astype({"generation": "int64", "evaluations": "int64", "n_points": "int64"})
-        pts = [
-            (g, e, *model.natural(F[k : k + 1])[0]) for g, e, F in self.rows for k in range(len(F))
-        ]
+        pts = [(g, e, *model.senses.natural(f)) for g, e, F in self.rows for f in F]
         points = pd.DataFrame(pts, columns=["generation", "evaluations", "f1", "f2"]).astype(
             {"generation": "int64", "evaluations": "int64", "f1": "float64", "f2": "float64"}
         )

@@ -2,8 +2,10 @@
 
 1. The payoff table, the weighted-sum front and the epsilon-constraint front, computed
    exactly as the pure methods compute them (same options, same seed: the same points), or
-   taken from those methods' stored fronts (``stages``), which gives the same bits.
-2. NSGA-II whose initial population starts with the designs of both fronts.
+   taken from those methods' stored fronts (``stages``), which gives the same bits; stored
+   stages made with other options are refused.
+2. NSGA-II whose initial population starts with the designs of both fronts (when they are
+   more than the population holds, a spread of them along f1, non-dominated ones first).
 3. Up to ``n_polish`` points of NSGA-II's front, evenly spread along f1, each polished by an
    epsilon-constraint SLSQP solve started from it with its own f1 as the bound (so a polished
    point is at least as good on f1 and usually better on f2).
@@ -19,15 +21,20 @@ from typing import Any, NamedTuple
 import numpy as np
 from pymoo.core.problem import Problem
 
-from ..front import Front
+from ..front import Front, nondominated_mask
 from ..scenario import Scenario
+from ..streams import Stream
 from .epsilon import epsilon_constraint_front, solve_epsilon
 from .evolutionary import evolve_front
+from .options import HybridOptions
 from .payoff import payoff_table
 from .search import SearchModel, search_model
 from .weighted_sum import weighted_sum_front
 
 __all__ = ["hybrid_front"]
+
+#: A polish is a local improvement: fewer iterations and rounds than a full solve.
+POLISH_OPTIONS = {"maxiter": 100}
 
 
 class _Bounds(NamedTuple):
@@ -37,21 +44,21 @@ class _Bounds(NamedTuple):
     nadir: tuple[float, float]
 
 
-_STAGE_POLISH = 3000
-#: A polish is a local improvement: fewer iterations and rounds than a full solve.
-POLISH_OPTIONS = {"maxiter": 100}
+class _Stages(NamedTuple):
+    """The SLSQP stages: both fronts, the polish's normalization, evaluations paid."""
+
+    weighted_sum: Front
+    epsilon: Front
+    bounds: _Bounds
+    evaluations: int
 
 
 def hybrid_front(
     target: Scenario | Problem | SearchModel,
     *,
-    pop_size: int = 100,
-    n_gen: int = 200,
-    n_polish: int = 20,
     seed: int = 0,
-    weighted_sum: dict[str, Any] | None = None,
-    epsilon: dict[str, Any] | None = None,
     stages: tuple[Front, Front] | None = None,
+    **options: Any,
 ) -> Front:
     """Seeded NSGA-II plus epsilon-constraint polish; see the module docstring.
 
@@ -59,88 +66,142 @@ def hybrid_front(
     ----------
     target : Scenario, pymoo Problem or SearchModel
         The problem.
-    pop_size, n_gen : int
-        NSGA-II settings.
-    n_polish : int
-        How many NSGA-II points to polish (``>= 0``).
     seed : int
         Seed for every stage.
-    weighted_sum, epsilon : dict, optional
-        Options of :func:`weighted_sum_front` (``n_weights``, ``starts``,
-        ``scalarization``) and :func:`epsilon_constraint_front` (``n_points``, ``starts``);
-        pass the pure methods' options to reuse their exact points. The payoff table uses
-        the weighted sum's ``starts``.
     stages : (Front, Front), optional
         The weighted-sum and epsilon-constraint fronts of this problem and seed, already
-        computed with those options (a sweep passes its stored ones); skips step 1.
+        computed with the stage options (a sweep passes its stored ones); skips step 1.
+    **options
+        :class:`~pareto_rovers.solvers.options.HybridOptions`: ``pop_size`` (100), ``n_gen``
+        (200), ``n_polish`` (20), ``weighted_sum`` and ``epsilon`` (the stages' options, as
+        mappings; pass the pure methods' options to reuse their exact points). The payoff
+        table uses the weighted sum's ``starts``.
 
     Returns
     -------
     Front
-        Method ``"hybrid"``; ``meta`` holds the options, the payoff table, evaluations and
-        seconds of every stage; ``trace`` is NSGA-II's.
+        Method ``"hybrid"``; ``meta`` holds the resolved options, the payoff table,
+        evaluations and seconds of every stage; ``trace`` is NSGA-II's.
+
+    Raises
+    ------
+    OptionError
+        An unknown option or a bad value.
+    ValueError
+        ``stages`` computed with other options than the stage options.
     """
-    if int(n_polish) != n_polish or n_polish < 0:
-        raise ValueError(f"n_polish must be an integer >= 0, got {n_polish}")
     t0 = time.perf_counter()
+    opts = HybridOptions.from_mapping(options)
     model = search_model(target)
-    ws_opts = {"n_weights": 21, "starts": 4, **(weighted_sum or {})}
-    eps_opts = {"n_points": 21, "starts": 4, **(epsilon or {})}
-    # each stage computes its payoff table as the pure method does (with its own starts)
-    same_payoff = ws_opts["starts"] == eps_opts["starts"]
-    if stages is None:
-        payoff = payoff_table(model, starts=ws_opts["starts"], seed=seed)
-        eps_payoff = payoff if same_payoff else None
-        ws = weighted_sum_front(model, seed=seed, payoff=payoff, **ws_opts)
-        eps = epsilon_constraint_front(model, seed=seed, payoff=eps_payoff, **eps_opts)
-        bounds = payoff
-    else:
-        ws, eps = stages
-        bounds = _Bounds(tuple(ws.meta["payoff"]["ideal"]), tuple(ws.meta["payoff"]["nadir"]))
-    all_seeds = np.unique(np.vstack([ws.X, eps.X]), axis=0)
-    seeds = all_seeds[: int(pop_size)]  # the population holds at most pop_size of them
+    st = _slsqp_stages(model, opts, seed, stages)
+    all_seeds = np.unique(np.vstack([st.weighted_sum.X, st.epsilon.X]), axis=0)
     evo = evolve_front(
-        model, algorithm="nsga2", pop_size=pop_size, n_gen=n_gen, seed=seed, initial=seeds,
+        model,
+        algorithm="nsga2",
+        seed=seed,
         method="hybrid",
-    )  # fmt: skip
-    polished, polish_evals = [], 0
-    if len(evo) and n_polish:
-        pick = np.unique(np.linspace(0, len(evo) - 1, min(int(n_polish), len(evo))).round())
-        for k, i in enumerate(pick.astype(int)):
-            res = solve_epsilon(
-                model, float(evo.f1[i]), payoff=bounds, x0=evo.X[i], starts=1, seed=seed,
-                stage=_STAGE_POLISH + k, options=POLISH_OPTIONS, max_rounds=2,
-            )  # fmt: skip
-            polish_evals += res.nfev
-            polished.append(res.x)
-    candidates = np.vstack([all_seeds, evo.X, *([np.array(polished)] if polished else [])])
-    # a payoff table both stages share is counted in both fronts but paid once
-    shared_payoff = ws.meta["payoff"]["nfev"] if same_payoff else 0
-    evaluations = (
-        ws.meta["evaluations"] + eps.meta["evaluations"] - shared_payoff
-        + evo.meta["evaluations"] + polish_evals
-    )  # fmt: skip
+        pop_size=opts.pop_size,
+        n_gen=opts.n_gen,
+        initial=_spread_seeds(model, all_seeds, opts.pop_size),
+    )
+    polished, polish_evals = _polish(model, evo, st.bounds, opts.n_polish, seed)
     meta = {
-        "options": {
-            "pop_size": int(pop_size), "n_gen": int(n_gen), "n_polish": int(n_polish),
-            "weighted_sum": ws_opts, "epsilon": eps_opts,
-        },
-        "payoff": ws.meta["payoff"],
-        "evaluations": int(evaluations),
+        "options": opts.to_dict(),
+        "payoff": st.weighted_sum.meta["payoff"],
+        "evaluations": int(st.evaluations + evo.meta["evaluations"] + polish_evals),
         "seconds": time.perf_counter() - t0,
         "stages": {
-            "weighted_sum_points": len(ws), "epsilon_points": len(eps),
-            "nsga2_points": len(evo), "polished": len(polished),
-            "slsqp_evaluations": int(
-                ws.meta["evaluations"] + eps.meta["evaluations"] - shared_payoff
-            ),
+            "weighted_sum_points": len(st.weighted_sum),
+            "epsilon_points": len(st.epsilon),
+            "nsga2_points": len(evo),
+            "polished": len(polished),
+            "slsqp_evaluations": int(st.evaluations),
         },
-    }  # fmt: skip
-    front = model.front(candidates, method="hybrid", seed=seed, meta=meta)
-    front.meta["message"] = (
-        f"{len(front)} feasible non-dominated points" if len(front) else "no feasible point found"
-    )
-    return Front(
-        data=front.data, senses=front.senses, meta=front.meta, trace=evo.trace,
+    }
+    candidates = np.vstack([all_seeds, evo.X, *([np.array(polished)] if polished else [])])
+    return model.front(
+        candidates,
+        method="hybrid",
+        seed=seed,
+        meta=meta,
+        trace=evo.trace,
         trace_points=evo.trace_points,
-    )  # fmt: skip
+    )
+
+
+def _slsqp_stages(
+    model: SearchModel, opts: HybridOptions, seed: int, stages: tuple[Front, Front] | None
+) -> _Stages:
+    """Both SLSQP fronts, computed as the pure methods do, or the stored ones checked."""
+    ws_opts, eps_opts = opts.weighted_sum, opts.epsilon
+    # each pure method computes its payoff table with its own starts; when those agree the
+    # table is the same and is paid for once
+    same_payoff = ws_opts.starts == eps_opts.starts
+    if stages is None:
+        payoff = payoff_table(model, starts=ws_opts.starts, seed=seed)
+        ws = weighted_sum_front(model, seed=seed, payoff=payoff, **ws_opts.to_dict())
+        eps_payoff = payoff if same_payoff else None
+        eps = epsilon_constraint_front(model, seed=seed, payoff=eps_payoff, **eps_opts.to_dict())
+    else:
+        ws, eps = stages
+        for name, front, want in (("weighted-sum", ws, ws_opts), ("epsilon", eps, eps_opts)):
+            if front.meta.get("options") != want.to_dict():
+                raise ValueError(
+                    f"the stored {name} stage was computed with options "
+                    f"{front.meta.get('options')}, not the hybrid's {want.to_dict()}"
+                )
+    shared = ws.meta["payoff"]["nfev"] if same_payoff else 0
+    p = ws.meta["payoff"]
+    return _Stages(
+        weighted_sum=ws,
+        epsilon=eps,
+        bounds=_Bounds(tuple(p["ideal"]), tuple(p["nadir"])),
+        evaluations=int(ws.meta["evaluations"] + eps.meta["evaluations"] - shared),
+    )
+
+
+def _spread_seeds(model: SearchModel, X: np.ndarray, n: int) -> np.ndarray:
+    """At most ``n`` of the seed designs ``X``: all of them, or a spread along f1.
+
+    With more than ``n``, the non-dominated ones come first; from each group (non-dominated,
+    then the rest, as many as still fit) designs are taken evenly along ascending f1.
+    """
+    if len(X) <= n:
+        return X
+    f1, f2, _ = model.exact(X)
+    F = model.senses.minimized_columns(f1, f2)
+    nd = nondominated_mask(F)
+    picked: list[np.ndarray] = []
+    for group in (np.flatnonzero(nd), np.flatnonzero(~nd)):
+        room = n - sum(len(p) for p in picked)
+        if room <= 0 or not len(group):
+            continue
+        group = group[np.lexsort((f2[group], f1[group]))]
+        take = min(room, len(group))
+        picked.append(group[np.linspace(0, len(group) - 1, take).round().astype(int)])
+    return X[np.concatenate(picked)]
+
+
+def _polish(
+    model: SearchModel, evo: Front, bounds: _Bounds, n_polish: int, seed: int
+) -> tuple[list[np.ndarray], int]:
+    """Epsilon-constraint polish of up to ``n_polish`` points spread along NSGA-II's front."""
+    polished, evaluations = [], 0
+    if not (len(evo) and n_polish):
+        return polished, evaluations
+    pick = np.unique(np.linspace(0, len(evo) - 1, min(n_polish, len(evo))).round())
+    for k, i in enumerate(pick.astype(int)):
+        res = solve_epsilon(
+            model,
+            float(evo.f1[i]),
+            payoff=bounds,
+            x0=evo.X[i],
+            starts=1,
+            seed=seed,
+            stream=(Stream.POLISH, k),
+            options=POLISH_OPTIONS,
+            max_rounds=2,
+        )
+        evaluations += res.nfev
+        polished.append(res.x)
+    return polished, evaluations

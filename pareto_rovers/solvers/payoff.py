@@ -10,13 +10,13 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from ..scenario import Scenario
+from ..senses import Senses
+from ..streams import Stream
 from .search import SearchModel, search_model
 from .slsqp import multistart, slsqp_run
 from .starts import make_starts
 
 __all__ = ["PayoffTable", "payoff_table"]
-
-_STAGE_F1, _STAGE_F2 = 0, 1
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,7 +37,7 @@ class PayoffTable:
         Designs simulated.
     seconds : float
         Wall time.
-    senses : tuple of str
+    senses : Senses
         Senses of the objectives.
     """
 
@@ -48,7 +48,7 @@ class PayoffTable:
     feasible: tuple[bool, bool]
     nfev: int
     seconds: float
-    senses: tuple[str, str]
+    senses: Senses
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary (without the designs)."""
@@ -88,29 +88,25 @@ def payoff_table(
     model = search_model(target)
     nfev = 0
     best = []
-    for k, stage in ((0, _STAGE_F1), (1, _STAGE_F2)):
-        xs = make_starts(model, starts, seed, stage)
+    for k in (0, 1):
+        xs = make_starts(model, starts, seed, Stream.PAYOFF, k)
         scale = _scale(model, xs[0], k)
         res = multistart(model, xs, lambda F, k=k, s=scale: F[:, k] / s)
         nfev += res.nfev
         # lexicographic refinement: optimize the other objective, keep this one
         o = 1 - k
-        Fk = model.minimized(np.array([[res.f1, res.f2]]))[0, k]
-        slack = 0.0 if k == 0 else 1e-6 * max(1.0, abs(Fk))
+        F_res = model.senses.minimized([res.f1, res.f2])
+        slack = 0.0 if k == 0 else 1e-6 * max(1.0, abs(F_res[k]))
         o_scale = _scale(model, res.x, o)
         ref = slsqp_run(
             model,
             res.x,
             lambda F, o=o, s=o_scale: F[:, o] / s,
-            lambda F, k=k, b=Fk + slack, s=scale: ((b - F[:, k]) / s)[:, None],
+            lambda F, k=k, b=F_res[k] + slack, s=scale: ((b - F[:, k]) / s)[:, None],
         )
         nfev += ref.nfev
-        Fr = model.minimized(np.array([[ref.f1, ref.f2]]))[0]
-        if (
-            ref.feasible
-            and ref.extra_ok
-            and Fr[o] < model.minimized(np.array([[res.f1, res.f2]]))[0, o]
-        ):
+        F_ref = model.senses.minimized([ref.f1, ref.f2])
+        if ref.feasible and ref.extra_ok and F_ref[o] < F_res[o]:
             res = ref
         best.append(res)
     r1, r2 = best

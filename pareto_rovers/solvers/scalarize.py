@@ -11,6 +11,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..senses import ROVER_SENSES, Senses
+
 __all__ = ["SCALARIZATIONS", "normalized", "paper", "make_scalar"]
 
 SCALARIZATIONS = ("normalized", "paper")
@@ -87,8 +89,8 @@ def make_scalar(name: str, a1: float, ideal: Sequence[float], nadir: Sequence[fl
         Weight of the first objective, in ``[0, 1]``.
     ideal, nadir : sequence of float
         Natural-unit ideal and nadir points.
-    senses : tuple of str
-        Senses of the objectives (``"max"`` flips the sign).
+    senses : Senses
+        Senses of the objectives (the natural-to-minimized flip).
 
     Raises
     ------
@@ -101,13 +103,12 @@ def make_scalar(name: str, a1: float, ideal: Sequence[float], nadir: Sequence[fl
         raise ValueError(f"unknown scalarization {name!r} (choose from {choices})")
     if not 0.0 <= a1 <= 1.0:
         raise ValueError(f"a1 must be in [0, 1], got {a1}")
-    sign = np.array([-1.0 if s == "max" else 1.0 for s in senses])
-    ideal_min = sign * np.asarray(ideal, float)
-    nadir_min = sign * np.asarray(nadir, float)
+    senses = Senses.parse(senses)
     if name == "normalized":
+        ideal_min, nadir_min = senses.minimized(ideal), senses.minimized(nadir)
         return lambda F: normalized(F, a1, ideal_min, nadir_min)
-    if tuple(senses) != ("max", "min"):
+    if senses != ROVER_SENSES:
         raise ValueError("the paper's scalarization is defined for rover problems only")
     if not ideal[1] > 0:
         raise ValueError(f"the paper's scalarization needs f2* > 0, got f2* = {ideal[1]}")
-    return lambda F: paper(np.asarray(F, float) * sign, a1, ideal[0], ideal[1])
+    return lambda F: paper(senses.natural(F), a1, ideal[0], ideal[1])

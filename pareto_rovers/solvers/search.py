@@ -16,10 +16,11 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from ..design import DesignLayout
-from ..front import MIN_SENSES, ROVER_SENSES, Front
+from ..front import Front
 from ..problem import RoverProblem, evaluate_designs
 from ..repair import close_leader_path, repair_weights
 from ..scenario import Scenario
+from ..senses import MIN_SENSES, ROVER_SENSES, Senses
 
 __all__ = [
     "SearchValues",
@@ -27,12 +28,9 @@ __all__ = [
     "RoverSearchModel",
     "PymooSearchModel",
     "search_model",
-    "TARGET_EXACT_TOL",
     "SPACING_MARGIN",
 ]
 
-#: A returned rover design ends this close to the target, per axis.
-TARGET_EXACT_TOL = 1e-6
 #: SLSQP keeps rover spacing constraints this far (length units) inside their bounds, so that
 #: its answers, which meet active constraints only to about 1e-10, are exactly feasible.
 SPACING_MARGIN = 1e-7
@@ -64,8 +62,8 @@ class SearchValues:
 class SearchModel:
     """Interface of a problem as seen by the gradient solvers."""
 
-    #: Sense of (f1, f2) in natural units.
-    senses: tuple[str, str] = MIN_SENSES
+    #: Sense of (f1, f2): the one place a model's objectives are flipped to minimized units.
+    senses: Senses = MIN_SENSES
     name: str = "problem"
     names: tuple[str, ...] = ()
     lower: np.ndarray
@@ -92,17 +90,12 @@ class SearchModel:
         return np.clip(x, self.lower, self.upper)
 
     def exact(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Natural-unit ``f1``, ``f2`` and the feasibility mask of a batch."""
+        """Natural-unit ``f1``, ``f2`` and the feasibility mask of a batch.
+
+        The mask is the problem's own feasibility rule (for rovers
+        :attr:`~pareto_rovers.constraints.Constraints.feasible`); fronts keep only these.
+        """
         raise NotImplementedError
-
-    def natural(self, F: np.ndarray) -> np.ndarray:
-        """Minimized ``(n, 2)`` objectives back to natural senses."""
-        s = np.array([-1.0 if k == "max" else 1.0 for k in self.senses])
-        return np.asarray(F, float) * s
-
-    def minimized(self, f: np.ndarray) -> np.ndarray:
-        """Natural ``(..., 2)`` objectives to minimized ones (the same sign flip)."""
-        return self.natural(f)
 
     def random_starts(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """``n`` random start designs."""
@@ -114,14 +107,33 @@ class SearchModel:
         span = self.upper - self.lower
         return np.clip(mid + 1e-3 * span * rng.standard_normal(self.n_var), self.lower, self.upper)
 
-    def front(self, X, *, method: str, seed: int, meta: dict[str, Any] | None = None) -> Front:
-        """The feasible non-dominated front of candidate designs ``X``."""
+    def front(
+        self,
+        X: np.ndarray,
+        *,
+        method: str,
+        seed: int,
+        meta: dict[str, Any] | None = None,
+        trace: Any = None,
+        trace_points: Any = None,
+    ) -> Front:
+        """The feasible non-dominated front of candidate designs ``X`` (see ``Front``)."""
         X = np.asarray(X, float).reshape(-1, self.n_var)
         f1, f2, ok = self.exact(X) if len(X) else (np.zeros(0), np.zeros(0), np.zeros(0, bool))
         return Front.from_points(
-            X, f1, f2, ok, names=self.names, scenario=self.name, method=method, seed=seed,
-            senses=self.senses, meta=meta,
-        )  # fmt: skip
+            X,
+            f1,
+            f2,
+            ok,
+            names=self.names,
+            scenario=self.name,
+            method=method,
+            seed=seed,
+            senses=self.senses,
+            meta=meta,
+            trace=trace,
+            trace_points=trace_points,
+        )
 
     def describe(self, x: np.ndarray) -> dict[str, Any]:
         """Extra fields a solve result reports for design ``x``."""
@@ -178,9 +190,7 @@ class RoverSearchModel(SearchModel):
 
     def exact(self, X):  # noqa: D102
         ev = evaluate_designs(self.scenario, X, margin=False)
-        end = ev.trajectory.end(self.scenario.leader)
-        close = np.all(np.abs(end - self.scenario.target_array) <= TARGET_EXACT_TOL, axis=1)
-        return ev.f1, ev.f2, ev.feasible & close
+        return ev.f1, ev.f2, ev.feasible
 
     def initial_guess(self, rng: np.random.Generator) -> np.ndarray:
         """The paper's guess (equal weights, headings 0), headings dithered by N(0, 0.01)."""

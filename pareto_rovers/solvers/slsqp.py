@@ -17,7 +17,7 @@ from threadpoolctl import threadpool_limits
 
 from .search import SearchModel, SearchValues
 
-__all__ = ["BatchedProblem", "slsqp_run", "multistart", "child_rng", "SLSQP_OPTIONS"]
+__all__ = ["BatchedProblem", "slsqp_run", "multistart", "SLSQP_OPTIONS"]
 
 #: Objective of minimized objectives: ``(n, 2) -> (n,)``.
 Scalar = Callable[[np.ndarray], np.ndarray]
@@ -26,14 +26,6 @@ Extra = Callable[[np.ndarray], np.ndarray]
 
 SLSQP_OPTIONS = {"maxiter": 300, "ftol": 1e-9}
 _FD_REL = np.sqrt(np.finfo(float).eps)
-
-
-def child_rng(seed: int, *path: int) -> np.random.Generator:
-    """A generator determined by ``seed`` and a path of integers (stage, index, ...).
-
-    Independent of the order in which subproblems run, so results do not depend on it.
-    """
-    return np.random.default_rng(np.random.SeedSequence([int(seed), *map(int, path)]))
 
 
 class BatchedProblem:
@@ -159,9 +151,11 @@ def slsqp_run(
     -------
     scipy.optimize.OptimizeResult
         ``x`` (polished), ``fun`` (exact scalar at ``x``), ``f1``, ``f2`` (natural units),
-        ``feasible``, ``extra_ok``, ``extra_violation`` (how far the exact answer misses the
-        extra constraints, 0 when met), ``success``, ``message``, ``nit``, ``nfev`` (designs
-        simulated), ``nbatch`` (vectorized calls), ``rounds``, ``seconds``.
+        ``feasible`` (the model's feasibility rule at ``x``), ``extra_ok``,
+        ``extra_violation`` (how far the exact answer misses the extra constraints, 0 when
+        met), ``success``, ``status`` and ``message`` (what SLSQP said of the winning round,
+        scipy's meaning), ``nit`` (iterations over all rounds), ``nfev`` (designs simulated),
+        ``nbatch`` (vectorized calls), ``rounds``, ``seconds``.
     """
     t0 = time.perf_counter()
     opts = dict(SLSQP_OPTIONS, **(options or {}))
@@ -176,20 +170,31 @@ def slsqp_run(
         # and changes the summation order, so results would depend on the thread count.
         with threadpool_limits(limits=1, user_api="blas"):
             res = minimize(
-                bp.fun, x, jac=bp.grad, method="SLSQP", bounds=bounds,
-                constraints=bp.constraints(x), options=opts,
-            )  # fmt: skip
+                bp.fun,
+                x,
+                jac=bp.grad,
+                method="SLSQP",
+                bounds=bounds,
+                constraints=bp.constraints(x),
+                options=opts,
+            )
         x = model.polish(res.x)
         f1, f2, ok = model.exact(x[None])
-        F = model.minimized(np.column_stack([f1, f2]))
+        F = model.senses.minimized_columns(f1, f2)
         check = extra_check or extra
         miss = 0.0 if check is None else float(max(0.0, -np.min(check(F)[0], initial=0.0)))
         cand = OptimizeResult(
-            x=x, fun=float(scalar(F)[0]), f1=float(f1[0]), f2=float(f2[0]),
-            feasible=bool(ok[0]), extra_ok=miss <= 1e-9, extra_violation=miss,
+            x=x,
+            fun=float(scalar(F)[0]),
+            f1=float(f1[0]),
+            f2=float(f2[0]),
+            feasible=bool(ok[0]),
+            extra_ok=miss <= 1e-9,
+            extra_violation=miss,
             success=bool(res.success),
-            status=int(res.status), message=str(res.message),
-        )  # fmt: skip
+            status=int(res.status),
+            message=str(res.message),
+        )
         nit += int(res.nit)
         nfev += bp.n_designs + 1  # + the exact evaluation of the answer
         nbatch += bp.n_batches + 1
@@ -230,8 +235,9 @@ def multistart(
     Returns
     -------
     scipy.optimize.OptimizeResult
-        The best run's fields, with ``nfev``, ``nit``, ``seconds`` summed over all runs and
-        ``runs`` (every run) and ``best_start`` (its index) added.
+        The best run's fields (its ``nit``, ``success``, ``message``), with ``nfev`` and
+        ``seconds`` summed over all runs, and added: ``nit_total`` (iterations summed over
+        all runs), ``runs`` (every run) and ``best_start`` (its index).
     """
     runs = [
         slsqp_run(
@@ -242,7 +248,7 @@ def multistart(
             options=options,
             max_rounds=max_rounds,
             extra_check=extra_check,
-        )  # fmt: skip
+        )
         for x0 in starts
     ]
     if not runs:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from pymoo.core.problem import Problem
@@ -11,15 +12,16 @@ from scipy.optimize import OptimizeResult
 
 from ..front import Front
 from ..scenario import Scenario
+from ..streams import Stream
+from .options import WeightedSumOptions
 from .payoff import PayoffTable, payoff_table
 from .scalarize import make_scalar
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
+from .warm_start import warm_started_front
 
 __all__ = ["solve_weighted_sum", "weighted_sum_front"]
-
-_STAGE_SOLVE = 10
 
 
 def solve_weighted_sum(
@@ -33,7 +35,7 @@ def solve_weighted_sum(
     seed: int = 0,
     scalarization: str = "normalized",
     payoff: PayoffTable | None = None,
-    stage: int = _STAGE_SOLVE,
+    stream: tuple[Stream, int] = (Stream.SOLVE, 0),
 ) -> OptimizeResult:
     """Minimize one weighted sum of the normalized objectives with multistart SLSQP.
 
@@ -58,16 +60,18 @@ def solve_weighted_sum(
         See :mod:`pareto_rovers.solvers.scalarize`.
     payoff : PayoffTable, optional
         A payoff table to reuse.
-    stage : int
-        Stream index for the random starts (fronts give each point its own).
+    stream : (Stream, int)
+        The random stream of the starts (a front gives each of its points its own).
 
     Returns
     -------
     scipy.optimize.OptimizeResult
-        ``x``, ``f1``, ``f2``, ``fun``, ``success``, ``message``, ``nit``, ``nfev``,
-        ``seconds``, ``feasible``, ``ideal``, ``nadir``, ``a1``, ``scalarization``,
-        ``runs``, ``best_start``; for rovers also ``weights`` ((m-1) x m), ``headings``,
-        ``target_error``, ``spacing_slack``, ``n_cells``, ``area``.
+        ``x``, ``f1``, ``f2``, ``fun``, ``feasible`` (the best start's design satisfies every
+        constraint), ``success``, ``status`` and ``message`` (what SLSQP said of that start),
+        ``nit`` (its iterations), ``nit_total``, ``nfev``, ``seconds``, ``ideal``,
+        ``nadir``, ``a1``, ``scalarization``, ``runs``, ``best_start``; for rovers also
+        ``weights`` ((m-1) x m), ``headings``, ``target_error``, ``spacing_slack``,
+        ``n_cells``, ``area``.
     """
     t0 = time.perf_counter()
     model = search_model(target)
@@ -82,7 +86,7 @@ def solve_weighted_sum(
         ideal = payoff.ideal if ideal is None else ideal
         nadir = payoff.nadir if nadir is None else nadir
     scalar = make_scalar(scalarization, float(a1), ideal, nadir, model.senses)
-    res = multistart(model, make_starts(model, starts, seed, stage, x0=x0), scalar)
+    res = multistart(model, make_starts(model, starts, seed, *stream, x0=x0), scalar)
     out = OptimizeResult(res)
     out.update(model.describe(res.x))
     out.update(
@@ -92,8 +96,6 @@ def solve_weighted_sum(
         nadir=tuple(float(v) for v in nadir),
         a1=float(a1),
         scalarization=scalarization,
-        success=bool(res.feasible),
-        message=("feasible: " if res.feasible else "no feasible start: ") + res.message,
     )
     return out
 
@@ -101,11 +103,9 @@ def solve_weighted_sum(
 def weighted_sum_front(
     target: Scenario | Problem | SearchModel,
     *,
-    n_weights: int = 21,
-    starts: int = 4,
     seed: int = 0,
-    scalarization: str = "normalized",
     payoff: PayoffTable | None = None,
+    **options: Any,
 ) -> Front:
     """A front from weighted sums with ``a1`` over ``linspace(0, 1, n_weights)``.
 
@@ -114,36 +114,57 @@ def weighted_sum_front(
     (``a1 = 1`` and ``a1 = 0`` solved alone) are candidates too. Weighted sums reach only the
     convex hull of a front; see :func:`~pareto_rovers.solvers.epsilon.epsilon_constraint_front`.
 
+    Parameters
+    ----------
+    target : Scenario, pymoo Problem or SearchModel
+        The problem.
+    seed : int
+        Seed of every random start.
+    payoff : PayoffTable, optional
+        A payoff table to reuse (else computed with the same ``starts`` and ``seed``).
+    **options
+        :class:`~pareto_rovers.solvers.options.WeightedSumOptions`: ``n_weights`` (21),
+        ``starts`` (4), ``scalarization`` (``"normalized"``).
+
     Returns
     -------
     Front
         Feasible non-dominated points; ``meta`` records the options, the payoff table, the
         ``a1`` of every solve, evaluations and seconds.
+
+    Raises
+    ------
+    OptionError
+        An unknown option or a bad value.
     """
     t0 = time.perf_counter()
+    opts = WeightedSumOptions.from_mapping(options)
     model = search_model(target)
-    if n_weights < 2:
-        raise ValueError(f"n_weights must be >= 2, got {n_weights}")
     if payoff is None:
-        payoff = payoff_table(model, starts=starts, seed=seed)
-    nfev = payoff.nfev
-    X, a1s, prev = [payoff.x_f1, payoff.x_f2], [1.0, 0.0], None
-    for k, a1 in enumerate(np.linspace(0.0, 1.0, n_weights)):
-        res = solve_weighted_sum(
-            model, float(a1), ideal=payoff.ideal, nadir=payoff.nadir, x0=prev, starts=starts,
-            seed=seed, scalarization=scalarization, stage=_STAGE_SOLVE + 1 + k,
-        )  # fmt: skip
-        nfev += res.nfev
-        X.append(res.x)
-        a1s.append(float(a1))
-        prev = res.x if res.feasible else prev
-    meta = {
-        "options": {"n_weights": n_weights, "starts": starts, "scalarization": scalarization},
-        "payoff": payoff.to_dict(),
-        "evaluations": int(nfev),
-        "seconds": time.perf_counter() - t0,
-    }
-    front = model.front(np.array(X), method="weighted-sum", seed=seed, meta=meta)
-    if len(front) == 0:
-        front.meta["message"] = "no feasible point found"
-    return front
+        payoff = payoff_table(model, starts=opts.starts, seed=seed)
+
+    def solve(k: int, a1: float, x0: np.ndarray | None) -> OptimizeResult:
+        return solve_weighted_sum(
+            model,
+            a1,
+            ideal=payoff.ideal,
+            nadir=payoff.nadir,
+            x0=x0,
+            starts=opts.starts,
+            seed=seed,
+            scalarization=opts.scalarization,
+            stream=(Stream.WEIGHTED_SUM, k),
+        )
+
+    return warm_started_front(
+        model,
+        method="weighted-sum",
+        seed=seed,
+        payoff=payoff,
+        parameters=np.linspace(0.0, 1.0, opts.n_weights),
+        parameter_name="a1",
+        solve=solve,
+        first_start=None,
+        options=opts.to_dict(),
+        started=t0,
+    )

@@ -1,14 +1,19 @@
 """Where tasks run: in this process, in local worker processes, or on a Dask cluster.
 
 Every executor yields outcomes as tasks finish (in any order); results never depend on the
-executor, because each task carries its own seed and streams (see ``docs/model.md``).
+executor, because each task carries its own seed and streams (see ``docs/model.md``). When
+the consumer stops early (Ctrl-C, an error), closing the generator stops the work: local
+worker processes are terminated, Dask futures cancelled.
 """
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
+import signal
+import threading
 from collections.abc import Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 
 from ..errors import InputError
 from ..front import Front
@@ -38,6 +43,9 @@ class SerialExecutor:
 class ProcessExecutor:
     """Run tasks on ``workers`` local processes (spawned: no state leaks from this one).
 
+    The workers ignore Ctrl-C (SIGINT reaches the whole process group from a terminal): the
+    parent handles it, and terminates them.
+
     Parameters
     ----------
     workers : int
@@ -53,15 +61,24 @@ class ProcessExecutor:
         if not jobs:
             return
         ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx) as pool:
-            futures = [pool.submit(run_task, t, st) for t, st in jobs]
-            try:
-                for fut in as_completed(futures):
-                    yield fut.result()
-            except BaseException:
-                for fut in futures:
-                    fut.cancel()
-                raise
+        pool = ProcessPoolExecutor(
+            max_workers=self.workers, mp_context=ctx, initializer=_ignore_sigint
+        )
+        futures: list[Future] = []
+        try:
+            # workers are spawned by submit: with SIGINT blocked here they start blocked,
+            # and a Ctrl-C meanwhile is delivered (to this process only) right after
+            with _sigint_blocked():
+                futures = [pool.submit(run_task, t, st) for t, st in jobs]
+            for fut in as_completed(futures):
+                yield fut.result()
+        except BaseException:
+            for fut in futures:
+                fut.cancel()
+            _terminate_workers(pool)
+            raise
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
 
     def close(self) -> None:
         """The pool closes with each run."""
@@ -115,6 +132,39 @@ class DaskExecutor:
     def close(self) -> None:
         """Disconnect from the scheduler."""
         self.client.close()
+
+
+def _ignore_sigint() -> None:
+    """Worker initializer: Ctrl-C is the parent's to handle."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+@contextlib.contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Block SIGINT in this thread for the block (children spawned meanwhile inherit it)."""
+    usable = (
+        hasattr(signal, "pthread_sigmask") and threading.current_thread() is threading.main_thread()
+    )
+    if not usable:
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _terminate_workers(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool's running workers now (``shutdown`` alone waits for their tasks)."""
+    if hasattr(pool, "terminate_workers"):  # Python >= 3.14
+        pool.terminate_workers()
+        return
+    # before 3.14 there is no public way; the pool's process table is stable since 3.8
+    procs = getattr(pool, "_processes", None) or {}
+    for proc in list(procs.values()):
+        with contextlib.suppress(Exception):
+            proc.terminate()
 
 
 def _check_address(address: str) -> None:

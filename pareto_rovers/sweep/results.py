@@ -1,4 +1,4 @@
-"""Reading a finished sweep folder back, validated, for compare, plots and the report."""
+"""A finished sweep read back, validated, for compare, plots, selection and the report."""
 
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ from ..design import DesignLayout
 from ..errors import InputError
 from ..front import KEY_COLUMNS, Front
 from ..scenario import Scenario, parse_scenario
-from ..storage import read_parquet_with_meta, validate_front_table
-from .runner import FRONTS_FORMAT, RUN_COLUMNS
+from ..senses import Senses
+from ..storage import SweepFolder
 
 __all__ = ["SweepData", "load_sweep"]
 
@@ -24,6 +24,9 @@ __all__ = ["SweepData", "load_sweep"]
 class SweepData:
     """A sweep's stored results.
 
+    Every task of the plan is here, failed ones included (with an empty front, their status
+    and message).
+
     Attributes
     ----------
     path : pathlib.Path
@@ -31,7 +34,8 @@ class SweepData:
     fronts : pandas.DataFrame
         Every task's front (``fronts.parquet``).
     tasks : dict
-        Per-task provenance (task spec, options, payoff table, message, senses, ...).
+        Per-task provenance, in plan order (task spec, senses, status, message, options,
+        payoff table, ...).
     runs : pandas.DataFrame
         ``runs.parquet``.
     traces, trace_points : pandas.DataFrame
@@ -48,20 +52,39 @@ class SweepData:
     @property
     def scenarios(self) -> list[str]:
         """Scenario labels in plan order."""
-        seen: list[str] = []
-        for meta in self.tasks.values():
-            name = meta["task"]["scenario"]
-            if name not in seen:
-                seen.append(name)
-        return seen
+        return list(dict.fromkeys(m["task"]["scenario"] for m in self.tasks.values()))
 
-    def task_ids(self, scenario: str) -> list[str]:
-        """Tasks of one scenario, in plan order."""
-        return [k for k, m in self.tasks.items() if m["task"]["scenario"] == scenario]
+    def task_ids(self, scenario: str, method: str | None = None) -> list[str]:
+        """Tasks of one scenario (and method), in plan order."""
+        return [
+            k
+            for k, m in self.tasks.items()
+            if m["task"]["scenario"] == scenario and method in (None, m["task"]["method"])
+        ]
 
-    def senses(self, scenario: str) -> tuple[str, str]:
+    def methods(self, scenario: str) -> list[str]:
+        """Methods of a scenario's tasks, in plan order."""
+        return list(dict.fromkeys(self.method(t) for t in self.task_ids(scenario)))
+
+    def method(self, task_id: str) -> str:
+        """A task's method."""
+        return str(self.tasks[task_id]["task"]["method"])
+
+    def seed(self, task_id: str) -> int:
+        """A task's seed."""
+        return int(self.tasks[task_id]["task"]["seed"])
+
+    def status(self, task_id: str) -> str:
+        """``"ok"``, ``"empty"`` or ``"failed"``."""
+        return str(self.tasks[task_id]["status"])
+
+    def message(self, task_id: str) -> str:
+        """What the task's method said, or its error."""
+        return str(self.tasks[task_id].get("message", ""))
+
+    def senses(self, scenario: str) -> Senses:
         """Objective senses of a scenario's fronts."""
-        return tuple(self.tasks[self.task_ids(scenario)[0]]["senses"])
+        return Senses.parse(self.tasks[self.task_ids(scenario)[0]]["senses"])
 
     def is_rover(self, scenario: str) -> bool:
         """Whether a scenario is a rover mission (else a generic problem)."""
@@ -73,7 +96,7 @@ class SweepData:
         return parse_scenario(tomllib.loads(ref), source=f"{self.path}/fronts.parquet")
 
     def front(self, task_id: str) -> Front:
-        """One task's front with its own design columns."""
+        """One task's front with its own design columns (empty for a failed task)."""
         meta = self.tasks[task_id]
         t = meta["task"]
         rows = self.fronts[
@@ -83,7 +106,7 @@ class SweepData:
         ]
         # the scenario's own columns in its variable order (the table unions every scenario's)
         rows = rows[[*KEY_COLUMNS, *self.design_columns(t["scenario"], rows)]]
-        return Front(data=rows.reset_index(drop=True), senses=tuple(meta["senses"]), meta=meta)
+        return Front(data=rows.reset_index(drop=True), senses=meta["senses"], meta=meta)
 
     def design_columns(self, scenario: str, rows: pd.DataFrame | None = None) -> list[str]:
         """A scenario's design column names in design-vector order."""
@@ -93,17 +116,17 @@ class SweepData:
         present = [c for c in rows.columns if c.startswith("x_") and rows[c].notna().any()]
         return sorted(present, key=lambda c: int(c[2:]))
 
-    def payoff(self, scenario: str) -> dict[str, Any] | None:
-        """The payoff table stored by any SLSQP-based task of a scenario."""
-        for task_id in self.task_ids(scenario):
-            if "payoff" in self.tasks[task_id]:
-                return self.tasks[task_id]["payoff"]
-        return None
+    def payoff(self, task_id: str) -> dict[str, Any] | None:
+        """The payoff table a task stored (SLSQP-based methods), else ``None``."""
+        return self.tasks[task_id].get("payoff")
+
+    def scenario_payoff(self, scenario: str) -> dict[str, Any] | None:
+        """The first payoff table stored by a scenario's tasks (plan order), else ``None``."""
+        return next((p for t in self.task_ids(scenario) if (p := self.payoff(t)) is not None), None)
 
     def minimized(self, scenario: str, rows: pd.DataFrame) -> np.ndarray:
-        """``(n, 2)`` minimized objectives of some rows of a scenario."""
-        s = np.array([-1.0 if k == "max" else 1.0 for k in self.senses(scenario)])
-        return rows[["f1", "f2"]].to_numpy(dtype=float) * s
+        """``(n, 2)`` minimized objectives of some rows of a scenario (its senses')."""
+        return self.senses(scenario).minimized_columns(rows["f1"], rows["f2"])
 
 
 def load_sweep(path: str | Path) -> SweepData:
@@ -117,22 +140,15 @@ def load_sweep(path: str | Path) -> SweepData:
     path = Path(path)
     if not path.is_dir():
         raise InputError(str(path), None, "no such sweep folder")
-    fronts_file = path / "fronts.parquet"
-    if not fronts_file.exists():
-        raise InputError(str(fronts_file), None, "missing: not a finished sweep folder")
     try:
-        fronts, meta = read_parquet_with_meta(fronts_file)
-        if meta.get("format") != FRONTS_FORMAT:
-            raise ValueError(f"{fronts_file}: not a sweep's fronts table ({meta.get('format')!r})")
-        validate_front_table(fronts, str(fronts_file))
-        runs, _ = read_parquet_with_meta(path / "runs.parquet")
-        if list(runs.columns) != RUN_COLUMNS:
-            raise ValueError(f"{path / 'runs.parquet'}: unexpected columns {list(runs.columns)}")
-        traces, _ = read_parquet_with_meta(path / "traces.parquet")
-        points, _ = read_parquet_with_meta(path / "trace_points.parquet")
+        t = SweepFolder(path).read_tables()
     except ValueError as e:
         raise InputError(str(path), None, str(e)) from None
     return SweepData(
-        path=path, fronts=fronts, tasks=meta["tasks"], runs=runs, traces=traces,
-        trace_points=points,
-    )  # fmt: skip
+        path=path,
+        fronts=t.fronts,
+        tasks=t.tasks,
+        runs=t.runs,
+        traces=t.traces,
+        trace_points=t.trace_points,
+    )

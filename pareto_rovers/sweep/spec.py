@@ -23,19 +23,20 @@ import dataclasses
 import importlib
 import itertools
 import tomllib
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
 from ..scenario import SCENARIO_KEYS, Scenario, load_scenario, parse_scenario, read_toml
-from ..solvers.evolutionary import ALGORITHMS
-from ..solvers.scalarize import SCALARIZATIONS
+from ..senses import Senses
+from ..solvers.options import METHOD_OPTIONS, METHODS, MethodOptions, OptionError
+from ..solvers.search import PymooSearchModel, RoverSearchModel
+from ..storage import to_jsonable
 
 __all__ = [
     "METHODS",
     "DEFAULT_METHODS",
-    "METHOD_OPTIONS",
     "TaskSpec",
     "SweepPlan",
     "load_plan",
@@ -43,41 +44,15 @@ __all__ = [
 ]
 
 DEFAULT_METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
-METHODS = ("weighted-sum", "epsilon-constraint", *ALGORITHMS, "hybrid")
-
-
-def _int_at_least(lo: int) -> Callable[[Any], str | None]:
-    def check(v: Any) -> str | None:
-        if isinstance(v, bool) or not isinstance(v, int):
-            return f"must be an integer, got {type(v).__name__} {v!r}"
-        return None if v >= lo else f"must be >= {lo}, got {v}"
-
-    return check
-
-
-def _one_of(options: Sequence[str]) -> Callable[[Any], str | None]:
-    def check(v: Any) -> str | None:
-        return None if v in options else f"must be one of {', '.join(options)}, got {v!r}"
-
-    return check
-
-
-_EVO = {"pop_size": _int_at_least(4), "n_gen": _int_at_least(1)}
-#: Allowed options per method and their checks.
-METHOD_OPTIONS: dict[str, dict[str, Callable[[Any], str | None]]] = {
-    "weighted-sum": {
-        "n_weights": _int_at_least(2),
-        "starts": _int_at_least(1),
-        "scalarization": _one_of(SCALARIZATIONS),
-    },
-    "epsilon-constraint": {"n_points": _int_at_least(2), "starts": _int_at_least(1)},
-    **{name: dict(_EVO) for name in ALGORITHMS},
-    "hybrid": {**_EVO, "n_polish": _int_at_least(0)},
-}
+#: The methods whose options a hybrid's stages take (the stage field, the method).
+HYBRID_STAGES = (("weighted_sum", "weighted-sum"), ("epsilon", "epsilon-constraint"))
 
 
 def validate_options(method: str, options: Mapping[str, Any], source: str) -> dict[str, Any]:
-    """Check one method's options; return them as a plain dict.
+    """Check one method's ``[methods.<name>]`` table; return it as a plain dict.
+
+    The checks are the method's own (:mod:`pareto_rovers.solvers.options`); a hybrid's
+    stage options come from the stage methods' tables, not from its own.
 
     Raises
     ------
@@ -89,15 +64,16 @@ def validate_options(method: str, options: Mapping[str, Any], source: str) -> di
         raise InputError(source, key, f"unknown method (choose from {', '.join(METHODS)})")
     if not isinstance(options, Mapping):
         raise InputError(source, key, "must be a table of options")
-    allowed = METHOD_OPTIONS[method]
-    for name, value in options.items():
+    cls = METHOD_OPTIONS[method]
+    allowed = cls.names(nested=False)
+    for name in options:
         if name not in allowed:
-            raise InputError(
-                source, f"{key}.{name}", f"unknown option (allowed: {', '.join(allowed)})"
-            )
-        why = allowed[name](value)
-        if why:
+            why = f"unknown option (allowed: {', '.join(allowed)})"
             raise InputError(source, f"{key}.{name}", why)
+    try:
+        cls.from_mapping(options)
+    except OptionError as e:
+        raise InputError(source, f"{key}.{e.option}", e.reason) from None
     return dict(options)
 
 
@@ -120,7 +96,7 @@ class TaskSpec:
     seed : int
         Seed of the run.
     options : dict
-        The method's options.
+        The method's options as the spec gives them (defaults left out).
     stage_options : dict
         For the hybrid: the weighted-sum and epsilon-constraint options it reuses.
     """
@@ -136,7 +112,16 @@ class TaskSpec:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (the plan file and the stored metadata)."""
-        return dataclasses.asdict(self)
+        return to_jsonable(dataclasses.asdict(self))
+
+    @property
+    def senses(self) -> Senses:
+        """The senses of the task's objectives (known before it runs)."""
+        return (RoverSearchModel if self.kind == "rover" else PymooSearchModel).senses
+
+    def method_options(self) -> MethodOptions:
+        """The method's resolved options (defaults filled in; a hybrid's stages included)."""
+        return METHOD_OPTIONS[self.method].from_mapping({**self.options, **self.stage_options})
 
 
 @dataclasses.dataclass(frozen=True)
@@ -196,10 +181,7 @@ def load_plan(
     dup = {x for x in labels if labels.count(x) > 1}
     if dup:
         raise InputError(src, "sweep.scenarios", f"two problems share the name {sorted(dup)[0]!r}")
-    stage = {
-        "weighted_sum": method_opts.get("weighted-sum", {}),
-        "epsilon": method_opts.get("epsilon-constraint", {}),
-    }
+    stage = {field: method_opts.get(m, {}) for field, m in HYBRID_STAGES}
     tasks = []
     for kind, label, obj in problems:
         ref = obj.to_toml() if kind == "rover" else obj

@@ -26,8 +26,8 @@ class TaskOutcome:
     status : {"ok", "empty", "failed"}
         ``"empty"``: ran, found no feasible point; ``"failed"``: raised (``message`` says
         what).
-    front : Front or None
-        The front (``None`` when failed).
+    front : Front
+        The front (empty when failed).
     seconds : float
         Wall time of the task.
     evaluations : int
@@ -38,10 +38,27 @@ class TaskOutcome:
 
     task: TaskSpec
     status: str
-    front: Front | None
+    front: Front
     seconds: float
     evaluations: int
     message: str
+
+    @classmethod
+    def failure(cls, task: TaskSpec, message: str, seconds: float = 0.0) -> TaskOutcome:
+        """A failed task: an empty front of the task's senses and the error message."""
+        empty = Front.from_points(
+            [],
+            [],
+            [],
+            [],
+            names=[],
+            scenario=task.scenario,
+            method=task.method,
+            seed=task.seed,
+            senses=task.senses,
+            meta={"message": message},
+        )
+        return cls(task, "failed", empty, seconds, 0, message)
 
 
 def run_task(task: TaskSpec, stages: tuple[Front, Front] | None = None) -> TaskOutcome:
@@ -56,33 +73,25 @@ def run_task(task: TaskSpec, stages: tuple[Front, Front] | None = None) -> TaskO
         front = _run_method(target, task, stages)
     except Exception as e:  # a task's failure is its result; the sweep goes on
         detail = traceback.format_exception_only(type(e), e)[-1].strip()
-        return TaskOutcome(task, "failed", None, time.perf_counter() - t0, 0, detail)
-    status = "ok" if len(front) else "empty"
+        return TaskOutcome.failure(task, detail, time.perf_counter() - t0)
     return TaskOutcome(
         task=task,
-        status=status,
+        status="ok" if len(front) else "empty",
         front=front,
         seconds=time.perf_counter() - t0,
         evaluations=int(front.meta.get("evaluations", 0)),
-        message=front.message or f"{len(front)} feasible non-dominated points",
+        message=front.message,
     )
 
 
 def _run_method(target, task: TaskSpec, stages) -> Front:
-    o, seed = task.options, task.seed
+    options = task.method_options().to_dict()
     if task.method == "weighted-sum":
-        return weighted_sum_front(target, seed=seed, **o)
+        return weighted_sum_front(target, seed=task.seed, **options)
     if task.method == "epsilon-constraint":
-        return epsilon_constraint_front(target, seed=seed, **o)
+        return epsilon_constraint_front(target, seed=task.seed, **options)
     if task.method in ALGORITHMS:
-        return evolve_front(target, algorithm=task.method, seed=seed, **o)
+        return evolve_front(target, algorithm=task.method, seed=task.seed, **options)
     if task.method == "hybrid":
-        return hybrid_front(
-            target,
-            seed=seed,
-            weighted_sum=task.stage_options.get("weighted_sum"),
-            epsilon=task.stage_options.get("epsilon"),
-            stages=stages,
-            **o,
-        )
+        return hybrid_front(target, seed=task.seed, stages=stages, **options)
     raise ValueError(f"unknown method {task.method!r}")

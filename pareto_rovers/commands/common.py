@@ -1,0 +1,29 @@
+"""What several commands share: picking scenarios and chosen points of a stored sweep."""
+
+from __future__ import annotations
+
+from ..errors import InputError
+from ..selection import Chosen, NoSuchPoint, choose_points
+from ..sweep.results import SweepData
+
+__all__ = ["resolve_scenarios", "chosen_points"]
+
+
+def resolve_scenarios(data: SweepData, name: str | None) -> list[str]:
+    """All scenarios, or the one ``--scenario`` names (refused if unknown)."""
+    if name is None:
+        return data.scenarios
+    if name not in data.scenarios:
+        have = ", ".join(data.scenarios)
+        raise InputError("--scenario", None, f"{name!r} is not in {data.path} (has {have})")
+    return [name]
+
+
+def chosen_points(
+    data: SweepData, scenarios: list[str], point: int | None
+) -> dict[str, Chosen | None]:
+    """Each scenario's chosen solution, before anything is drawn; a bad ``--point`` refused."""
+    try:
+        return choose_points(data, scenarios, point)
+    except NoSuchPoint as e:
+        raise InputError("--point", None, str(e)) from None

@@ -1,0 +1,210 @@
+"""Method options: one declaration per method, its defaults and its checks.
+
+Each method's options are a frozen dataclass; its fields are the only options the method
+takes, their defaults the only defaults, and their checks run whenever one is built. The
+solvers build theirs from keyword arguments, the sweep validates a spec's
+``[methods.<name>]`` tables against the same classes, and the hybrid's stages and a sweep's
+stage reuse compare resolved options, so a stored stage and a recomputed one cannot differ
+(like scipy's per-method option tables, which reject anything else).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Mapping
+from typing import Any, TypeVar
+
+from .scalarize import SCALARIZATIONS
+
+__all__ = [
+    "ALGORITHMS",
+    "OptionError",
+    "MethodOptions",
+    "WeightedSumOptions",
+    "EpsilonOptions",
+    "EvolutionaryOptions",
+    "HybridOptions",
+    "METHOD_OPTIONS",
+    "METHODS",
+]
+
+#: The pymoo algorithms ``evolve_front`` runs.
+ALGORITHMS = ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
+
+Check = Callable[[Any], "str | None"]
+OptionsT = TypeVar("OptionsT", bound="MethodOptions")
+
+
+class OptionError(ValueError):
+    """An unknown option or a bad value; ``option`` names it (dotted for nested options)."""
+
+    def __init__(self, option: str, reason: str) -> None:
+        self.option = option
+        self.reason = reason
+        super().__init__(f"{option} {reason}")
+
+
+def _int_at_least(lo: int) -> Check:
+    def check(v: Any) -> str | None:
+        if isinstance(v, bool) or not isinstance(v, int):
+            return f"must be an integer, got {type(v).__name__} {v!r}"
+        return None if v >= lo else f"must be >= {lo}, got {v}"
+
+    return check
+
+
+def _one_of(choices: tuple[str, ...]) -> Check:
+    def check(v: Any) -> str | None:
+        return None if v in choices else f"must be one of {', '.join(choices)}, got {v!r}"
+
+    return check
+
+
+def _option(default: Any, check: Check) -> Any:
+    return dataclasses.field(default=default, metadata={"check": check})
+
+
+@dataclasses.dataclass(frozen=True)
+class MethodOptions:
+    """Base of every method's options: checked on construction, built from mappings."""
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            check = f.metadata.get("check")
+            if check is None:  # a stage's options: resolve a mapping by the stage's class
+                object.__setattr__(self, f.name, _stage_class(f).from_mapping(value))
+                continue
+            why = check(value)
+            if why:
+                raise OptionError(f.name, why)
+
+    @classmethod
+    def names(cls, *, nested: bool = True) -> tuple[str, ...]:
+        """Option names, in declaration order (``nested=False``: without stage options)."""
+        return tuple(f.name for f in dataclasses.fields(cls) if nested or "check" in f.metadata)
+
+    @classmethod
+    def from_mapping(
+        cls: type[OptionsT], options: Mapping[str, Any] | OptionsT | None = None
+    ) -> OptionsT:
+        """Resolve options given as a mapping (or already resolved): defaults filled in.
+
+        Raises
+        ------
+        OptionError
+            An unknown option or a bad value (nested ones named ``stage.option``).
+        """
+        if isinstance(options, cls):
+            return options
+        options = dict(options or {})
+        allowed = cls.names()
+        for name in options:
+            if name not in allowed:
+                raise OptionError(name, f"unknown option (allowed: {', '.join(allowed)})")
+        kwargs = {}
+        for f in dataclasses.fields(cls):
+            if f.name not in options:
+                continue
+            value = options[f.name]
+            if "check" not in f.metadata:  # a stage's options, resolved by its own class
+                try:
+                    value = _stage_class(f).from_mapping(value)
+                except OptionError as e:
+                    raise OptionError(f"{f.name}.{e.option}", e.reason) from None
+            kwargs[f.name] = value
+        return cls(**kwargs)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready values (stage options as nested dicts)."""
+        return dataclasses.asdict(self)
+
+
+def _stage_class(f: dataclasses.Field) -> type[MethodOptions]:
+    """The options class of a stage field (its default factory)."""
+    return f.default_factory  # type: ignore[return-value]
+
+
+@dataclasses.dataclass(frozen=True)
+class WeightedSumOptions(MethodOptions):
+    """``weighted-sum``: a weighted sum per ``a1`` in ``linspace(0, 1, n_weights)``.
+
+    Attributes
+    ----------
+    n_weights : int
+        Number of weights, ``>= 2``.
+    starts : int
+        SLSQP starts per weight (and per payoff objective), ``>= 1``.
+    scalarization : {"normalized", "paper"}
+        See :mod:`pareto_rovers.solvers.scalarize`.
+    """
+
+    n_weights: int = _option(21, _int_at_least(2))
+    starts: int = _option(4, _int_at_least(1))
+    scalarization: str = _option("normalized", _one_of(SCALARIZATIONS))
+
+
+@dataclasses.dataclass(frozen=True)
+class EpsilonOptions(MethodOptions):
+    """``epsilon-constraint``: best f2 with f1 bounded, ``n_points`` bounds.
+
+    Attributes
+    ----------
+    n_points : int
+        Number of bounds, ``>= 2``.
+    starts : int
+        SLSQP starts per bound (and per payoff objective), ``>= 1``.
+    """
+
+    n_points: int = _option(21, _int_at_least(2))
+    starts: int = _option(4, _int_at_least(1))
+
+
+@dataclasses.dataclass(frozen=True)
+class EvolutionaryOptions(MethodOptions):
+    """Every pymoo algorithm of :data:`ALGORITHMS`.
+
+    Attributes
+    ----------
+    pop_size : int
+        Population size, ``>= 4``.
+    n_gen : int
+        Generations, ``>= 1``.
+    """
+
+    pop_size: int = _option(100, _int_at_least(4))
+    n_gen: int = _option(200, _int_at_least(1))
+
+
+@dataclasses.dataclass(frozen=True)
+class HybridOptions(MethodOptions):
+    """``hybrid``: NSGA-II seeded with the SLSQP fronts, then polished.
+
+    Attributes
+    ----------
+    pop_size, n_gen : int
+        NSGA-II settings (as :class:`EvolutionaryOptions`).
+    n_polish : int
+        NSGA-II points polished by epsilon SLSQP, ``>= 0``.
+    weighted_sum : WeightedSumOptions
+        Options of its weighted-sum stage (a sweep passes its ``[methods.weighted-sum]``).
+    epsilon : EpsilonOptions
+        Options of its epsilon-constraint stage.
+    """
+
+    pop_size: int = _option(100, _int_at_least(4))
+    n_gen: int = _option(200, _int_at_least(1))
+    n_polish: int = _option(20, _int_at_least(0))
+    weighted_sum: WeightedSumOptions = dataclasses.field(default_factory=WeightedSumOptions)
+    epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)
+
+
+#: Every method a sweep can run, and the class of its options.
+METHOD_OPTIONS: dict[str, type[MethodOptions]] = {
+    "weighted-sum": WeightedSumOptions,
+    "epsilon-constraint": EpsilonOptions,
+    **{name: EvolutionaryOptions for name in ALGORITHMS},
+    "hybrid": HybridOptions,
+}
+#: Method names, in help order.
+METHODS = tuple(METHOD_OPTIONS)

@@ -1,0 +1,85 @@
+"""The skeleton both SLSQP front methods share: a payoff table, then warm-started solves.
+
+The weighted sum walks ``a1`` over ``[0, 1]``, the epsilon-constraint method walks its bound
+over the payoff table's f1 range; each solve starts from the previous feasible answer. The
+payoff optima are candidates too, and the front is the feasible non-dominated set of all.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from scipy.optimize import OptimizeResult
+
+from ..front import Front
+from .payoff import PayoffTable
+from .search import SearchModel
+
+__all__ = ["warm_started_front"]
+
+#: One subproblem: ``(k, parameter, warm start or None) -> result`` with ``x``, ``nfev``,
+#: ``feasible``.
+Solve = Callable[[int, float, "np.ndarray | None"], OptimizeResult]
+
+
+def warm_started_front(
+    model: SearchModel,
+    *,
+    method: str,
+    seed: int,
+    payoff: PayoffTable,
+    parameters: Sequence[float],
+    parameter_name: str,
+    solve: Solve,
+    first_start: np.ndarray | None,
+    options: dict[str, Any],
+    started: float,
+) -> Front:
+    """Solve one subproblem per parameter, each warm-started, and keep the front.
+
+    Parameters
+    ----------
+    model : SearchModel
+        The problem.
+    method : str
+        Method name stored in the front.
+    seed : int
+        The run's seed.
+    payoff : PayoffTable
+        Its optima are candidates; its evaluations are counted.
+    parameters : sequence of float
+        The subproblems' parameters (``a1`` values, epsilon bounds), in solving order.
+    parameter_name : str
+        Key under which the parameters are recorded in ``meta``.
+    solve : callable
+        ``(k, parameter, warm start) -> OptimizeResult``.
+    first_start : numpy.ndarray or None
+        Warm start of the first subproblem (``None``: the model's initial guess).
+    options : dict
+        The method's resolved options, recorded in ``meta``.
+    started : float
+        ``time.perf_counter()`` when the method started (its payoff table included).
+
+    Returns
+    -------
+    Front
+        ``meta``: options, payoff table, parameters, evaluations, seconds, message.
+    """
+    nfev = payoff.nfev
+    X, prev = [payoff.x_f1, payoff.x_f2], first_start
+    for k, value in enumerate(parameters):
+        res = solve(k, float(value), prev)
+        nfev += res.nfev
+        X.append(res.x)
+        prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
+    meta = {
+        "options": options,
+        "payoff": payoff.to_dict(),
+        parameter_name: [float(v) for v in parameters],
+        "evaluations": int(nfev),
+        "seconds": time.perf_counter() - started,
+    }
+    return model.front(np.array(X), method=method, seed=seed, meta=meta)

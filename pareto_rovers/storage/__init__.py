@@ -1,0 +1,53 @@
+"""Storage: every byte the toolkit writes or reads (fronts, sweeps, figures, solutions).
+
+- :mod:`.files`: atomic writes, output folders, locks;
+- :mod:`.tables`: parquet with JSON metadata, JSON, CSV, package versions;
+- :mod:`.fronts`: front files (schema, metadata, validated reading);
+- :mod:`.sweep_folder`: a sweep's output folder (plan, task files, assembled tables).
+
+Nothing else in the package opens a file for writing.
+"""
+
+from .files import (
+    atomic_write_bytes,
+    atomic_write_text,
+    check_writable_dir,
+    prepare_output_dir,
+    save_figure,
+)
+from .fronts import FORMAT, front_metadata, load_front, save_front, validate_front_table
+from .sweep_folder import FRONTS_FORMAT, RUN_COLUMNS, SweepFolder, SweepTables, TaskRecord
+from .tables import (
+    csv_text,
+    read_json,
+    read_parquet_with_meta,
+    to_jsonable,
+    versions,
+    write_json,
+    write_parquet,
+)
+
+__all__ = [
+    "FORMAT",
+    "FRONTS_FORMAT",
+    "RUN_COLUMNS",
+    "SweepFolder",
+    "SweepTables",
+    "TaskRecord",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "check_writable_dir",
+    "csv_text",
+    "front_metadata",
+    "load_front",
+    "prepare_output_dir",
+    "read_json",
+    "read_parquet_with_meta",
+    "save_figure",
+    "save_front",
+    "to_jsonable",
+    "validate_front_table",
+    "versions",
+    "write_json",
+    "write_parquet",
+]

@@ -1,0 +1,370 @@
+"""A sweep's output folder: every file it holds is written and read here.
+
+Layout::
+
+    plan.json                    the resolved tasks (compared on --resume)
+    tasks/<task>.parquet         one finished task: its front and provenance (written last)
+    tasks/<task>.trace.parquet   evolutionary tasks: per-generation trace and archive points
+    csv/<task>.csv               one front per task
+    fronts.parquet               every task's front, one table; every task's provenance
+    runs.parquet                 one row per task: status, seconds, evaluations, message
+    traces.parquet               every evolutionary trace
+    trace_points.parquet         every evolutionary archive, per generation
+    .lock                        held by the sweep writing the folder
+
+A task counts as finished when ``tasks/<task>.parquet`` exists and holds that task; it is
+written atomically after the task's other files, so a run killed at any moment (even SIGKILL)
+loses only unfinished tasks. The assembled tables hold no wall-clock values except
+``runs.parquet``'s ``seconds``, so a resumed sweep ends with the same files as an
+uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from ..front import KEY_COLUMNS, KEY_DTYPES, Front
+from .files import TMP_SUFFIX, atomic_write_text, exclusive_lock
+from .fronts import front_metadata, load_front, validate_front_table
+from .tables import csv_text, read_json, read_parquet_with_meta, versions, write_json, write_parquet
+
+__all__ = [
+    "FRONTS_FORMAT",
+    "RUN_COLUMNS",
+    "TaskRecord",
+    "SweepTables",
+    "SweepFolder",
+]
+
+FRONTS_FORMAT = "pareto_rovers.fronts/1"
+RUNS_FORMAT = "pareto_rovers.runs/1"
+TRACES_FORMAT = "pareto_rovers.traces/1"
+TRACE_POINTS_FORMAT = "pareto_rovers.trace_points/1"
+RUN_COLUMNS = [
+    "task_id",
+    "scenario",
+    "method",
+    "seed",
+    "status",
+    "seconds",
+    "evaluations",
+    "n_points",
+    "message",
+]
+RUN_DTYPES = {"seed": "int64", "seconds": "float64", "evaluations": "int64", "n_points": "int64"}
+#: A trace's per-generation columns and its archive-point columns (natural units).
+TRACE_COLUMNS = ["generation", "evaluations", "hv", "n_points"]
+POINT_COLUMNS = ["generation", "evaluations", "f1", "f2"]
+#: Row kinds of a task's trace file, which holds both tables in one.
+_GENERATION, _POINT = "generation", "point"
+#: Metadata keys that hold wall-clock values (kept out of the assembled fronts).
+_TIMING_KEYS = ("seconds",)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class TaskRecord:
+    """One task as a sweep stores it.
+
+    Attributes
+    ----------
+    task : dict
+        The task's spec (``TaskSpec.to_dict()``); ``task["task_id"]`` names its files.
+    front : Front
+        Its front (empty for a failed task), with traces for evolutionary ones.
+    status : {"ok", "empty", "failed"}
+        ``"empty"``: ran and found no feasible point; ``"failed"``: raised.
+    seconds : float
+        Wall time.
+    evaluations : int
+        Designs evaluated.
+    message : str
+        The method's message, or the error.
+    """
+
+    task: dict[str, Any]
+    front: Front
+    status: str
+    seconds: float
+    evaluations: int
+    message: str
+
+    @property
+    def task_id(self) -> str:
+        """The task's name."""
+        return str(self.task["task_id"])
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SweepTables:
+    """The assembled tables of a finished sweep, as read back (validated).
+
+    Attributes
+    ----------
+    fronts : pandas.DataFrame
+        Every task's front, design columns unioned.
+    tasks : dict
+        Per task id, in plan order: its provenance (spec, senses, status, message, options,
+        payoff table, ...); failed tasks included.
+    runs, traces, trace_points : pandas.DataFrame
+        ``runs.parquet``, ``traces.parquet``, ``trace_points.parquet``.
+    """
+
+    fronts: pd.DataFrame
+    tasks: dict[str, dict[str, Any]]
+    runs: pd.DataFrame
+    traces: pd.DataFrame
+    trace_points: pd.DataFrame
+
+
+class SweepFolder:
+    """The files of one sweep output folder.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The folder.
+    """
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+
+    @property
+    def plan_file(self) -> Path:
+        """``plan.json``."""
+        return self.path / "plan.json"
+
+    def task_file(self, task_id: str) -> Path:
+        """``tasks/<task>.parquet``: a finished task."""
+        return self.path / "tasks" / f"{task_id}.parquet"
+
+    def trace_file(self, task_id: str) -> Path:
+        """``tasks/<task>.trace.parquet``: a finished evolutionary task's traces."""
+        return self.path / "tasks" / f"{task_id}.trace.parquet"
+
+    def csv_file(self, task_id: str) -> Path:
+        """``csv/<task>.csv``."""
+        return self.path / "csv" / f"{task_id}.csv"
+
+    # -- the plan ----------------------------------------------------------------------
+
+    def read_plan(self) -> dict[str, Any] | None:
+        """The stored plan, or ``None`` when there is none; ``ValueError`` if unreadable."""
+        return read_json(self.plan_file) if self.plan_file.exists() else None
+
+    def write_plan(self, plan: Mapping[str, Any]) -> None:
+        """Write ``plan.json``."""
+        write_json(self.plan_file, plan)
+
+    @contextlib.contextmanager
+    def lock(self, on_busy: Callable[[], None] | None = None) -> Iterator[None]:
+        """Hold the folder's lock: a second sweep on the folder waits for the first.
+
+        ``on_busy`` is called once if the lock is held by another process (before waiting).
+        """
+        self.path.mkdir(parents=True, exist_ok=True)
+        with exclusive_lock(self.path / ".lock", on_busy=on_busy):
+            yield
+
+    def remove_temporaries(self) -> None:
+        """Remove temporary files a killed writer left (call while holding :meth:`lock`)."""
+        for sub in ("tasks", "csv", "."):
+            folder = self.path / sub
+            if folder.is_dir():
+                for stale in folder.glob(f".*{TMP_SUFFIX}"):
+                    stale.unlink(missing_ok=True)
+
+    # -- one task ----------------------------------------------------------------------
+
+    def write_task(self, record: TaskRecord) -> None:
+        """Write a finished task: trace, CSV, then the task file (which marks it finished)."""
+        front, task_id = record.front, record.task_id
+        if front.trace is not None:
+            write_parquet(
+                self.trace_file(task_id),
+                _encode_trace(front.trace, front.trace_points),
+                {"task": task_id},
+            )
+        atomic_write_text(self.csv_file(task_id), csv_text(front.data))
+        extra = {
+            "task": record.task,
+            "status": record.status,
+            "seconds": record.seconds,
+            "evaluations": record.evaluations,
+            "message": record.message,
+        }
+        write_parquet(self.task_file(task_id), front.data, front_metadata(front, extra))
+
+    def read_task(self, task: Mapping[str, Any]) -> TaskRecord | None:
+        """The stored record of ``task``, or ``None`` if it is not finished here.
+
+        A missing or damaged task file, or one that holds another task (other options, say),
+        does not count as finished: ``--resume`` recomputes it.
+        """
+        path, trace_path = self.task_file(task["task_id"]), self.trace_file(task["task_id"])
+        if not path.exists():
+            return None
+        try:
+            front = load_front(path)
+            m = front.meta
+            if m.get("task") != task:
+                return None
+            if trace_path.exists():
+                trace, points = _decode_trace(read_parquet_with_meta(trace_path)[0])
+                front = Front(front.data, front.senses, m, trace, points)
+            return TaskRecord(
+                task=dict(task),
+                front=front,
+                status=str(m["status"]),
+                seconds=float(m["seconds"]),
+                evaluations=int(m["evaluations"]),
+                message=str(m["message"]),
+            )
+        except (ValueError, KeyError, TypeError):
+            return None
+
+    # -- the assembled tables ----------------------------------------------------------
+
+    def write_tables(self, name: str, records: Sequence[TaskRecord]) -> pd.DataFrame:
+        """Write ``fronts.parquet``, ``runs.parquet`` and the traces from every task's record.
+
+        Records come in plan order; failed tasks have empty fronts and appear in
+        ``runs.parquet`` and in the fronts table's task provenance. Returns the runs table.
+        """
+        tasks_meta = {r.task_id: _provenance(r) for r in records}
+        fronts = _concat_fronts([r.front.data for r in records])
+        write_parquet(
+            self.path / "fronts.parquet",
+            fronts,
+            {"format": FRONTS_FORMAT, "sweep": name, "tasks": tasks_meta, "versions": versions()},
+        )
+        runs = pd.DataFrame([_run_row(r) for r in records], columns=RUN_COLUMNS).astype(RUN_DTYPES)
+        write_parquet(self.path / "runs.parquet", runs, {"format": RUNS_FORMAT})
+        traced = [r for r in records if r.front.trace is not None]
+        write_parquet(
+            self.path / "traces.parquet",
+            _stack_traces(traced, "trace", TRACE_COLUMNS),
+            {"format": TRACES_FORMAT},
+        )
+        write_parquet(
+            self.path / "trace_points.parquet",
+            _stack_traces(traced, "trace_points", POINT_COLUMNS),
+            {"format": TRACE_POINTS_FORMAT},
+        )
+        return runs
+
+    def read_tables(self) -> SweepTables:
+        """Read the assembled tables back, validated.
+
+        Raises
+        ------
+        ValueError
+            A missing, foreign or damaged table, naming the file and what is wrong.
+        """
+        fronts_file = self.path / "fronts.parquet"
+        if not fronts_file.exists():
+            raise ValueError(f"{fronts_file}: missing: not a finished sweep folder")
+        fronts, meta = read_parquet_with_meta(fronts_file)
+        if meta.get("format") != FRONTS_FORMAT or not isinstance(meta.get("tasks"), dict):
+            raise ValueError(f"{fronts_file}: not a sweep's fronts table ({meta.get('format')!r})")
+        validate_front_table(fronts, str(fronts_file))
+        tables = {}
+        for name, fmt in (
+            ("runs", RUNS_FORMAT),
+            ("traces", TRACES_FORMAT),
+            ("trace_points", TRACE_POINTS_FORMAT),
+        ):
+            path = self.path / f"{name}.parquet"
+            tables[name], m = read_parquet_with_meta(path)
+            if m.get("format") != fmt:
+                raise ValueError(f"{path}: not a sweep's {name} table ({m.get('format')!r})")
+        if list(tables["runs"].columns) != RUN_COLUMNS:
+            raise ValueError(
+                f"{self.path / 'runs.parquet'}: unexpected columns {list(tables['runs'].columns)}"
+            )
+        return SweepTables(fronts=fronts, tasks=meta["tasks"], **tables)
+
+
+def _encode_trace(trace: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
+    """Both trace tables as one, a ``kind`` column telling their rows apart."""
+    gen = trace[TRACE_COLUMNS].assign(kind=_GENERATION, f1=float("nan"), f2=float("nan"))
+    pts = points[POINT_COLUMNS].assign(kind=_POINT, hv=float("nan"), n_points=-1)
+    return pd.concat([gen, pts[gen.columns]], ignore_index=True)
+
+
+def _decode_trace(df: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The inverse of :func:`_encode_trace`: the trace and the archive points."""
+    gen = df[df["kind"] == _GENERATION][TRACE_COLUMNS].reset_index(drop=True)
+    pts = df[df["kind"] == _POINT][POINT_COLUMNS].reset_index(drop=True)
+    types = {"generation": "int64", "evaluations": "int64"}
+    return gen.astype({**types, "n_points": "int64"}), pts.astype(types)
+
+
+def _provenance(r: TaskRecord) -> dict[str, Any]:
+    """A task's entry in the fronts table's metadata: its front file's, without timing."""
+    meta = front_metadata(r.front, {"task": r.task, "status": r.status, "message": r.message})
+    meta["evaluations"] = r.evaluations
+    for key in ("format", "versions"):
+        meta.pop(key, None)
+    return _without_timing(meta)
+
+
+def _without_timing(meta: Any) -> Any:
+    """A copy of nested metadata without wall-clock entries (``seconds`` at any depth)."""
+    if isinstance(meta, dict):
+        return {k: _without_timing(v) for k, v in meta.items() if k not in _TIMING_KEYS}
+    if isinstance(meta, list):
+        return [_without_timing(v) for v in meta]
+    return meta
+
+
+def _run_row(r: TaskRecord) -> dict[str, Any]:
+    t = r.task
+    return {
+        "task_id": r.task_id,
+        "scenario": t["scenario"],
+        "method": t["method"],
+        "seed": t["seed"],
+        "status": r.status,
+        "seconds": float(r.seconds),
+        "evaluations": int(r.evaluations),
+        "n_points": len(r.front),
+        "message": str(r.message),
+    }
+
+
+def _concat_fronts(frames: list[pd.DataFrame]) -> pd.DataFrame:
+    """Every task's front in one table; design columns unioned (absent ones NaN)."""
+    frames = [f for f in frames if len(f)]
+    if not frames:
+        return pd.DataFrame({c: pd.Series(dtype=t) for c, t in KEY_DTYPES.items()})
+    design: list[str] = []
+    for f in frames:
+        design += [c for c in f.columns if c not in KEY_COLUMNS and c not in design]
+    cols = [*KEY_COLUMNS, *design]
+    parts = [f.reindex(columns=cols).astype({c: "float64" for c in design}) for f in frames]
+    return pd.concat(parts, ignore_index=True).astype(KEY_DTYPES)
+
+
+def _stack_traces(records: list[TaskRecord], attr: str, columns: list[str]) -> pd.DataFrame:
+    """One trace table of every evolutionary task, led by the task's identity."""
+    lead = ["task_id", "scenario", "method", "seed"]
+    parts = []
+    for r in records:
+        t = r.task
+        head = {"task_id": r.task_id, "scenario": t["scenario"], "method": t["method"]}
+        parts.append(getattr(r.front, attr)[columns].assign(**head, seed=t["seed"]))
+    if not parts:
+        return pd.DataFrame(columns=[*lead, *columns]).astype(
+            {"seed": "int64", "generation": "int64", "evaluations": "int64"}
+        )
+    df = pd.concat(parts, ignore_index=True)[[*lead, *columns]]
+    types = {"seed": "int64", "generation": "int64", "evaluations": "int64"}
+    if "n_points" in columns:
+        types["n_points"] = "int64"
+    return df.astype(types)

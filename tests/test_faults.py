@@ -1,0 +1,339 @@
+"""Faults a user meets, tried the way a user meets them: the CLI in a subprocess.
+
+Each fault ends in one line on stderr, an exit code, no traceback, and nothing half-written:
+an output folder that cannot be written (a parent is a file, no permission) for every
+command that writes; Ctrl-C during a sweep; a truncated task file; two sweeps on one folder;
+a damaged fronts table; solve run twice in two processes.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import json
+import os
+import shutil
+import signal
+import stat
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import CONFIGS_DIR, REPO_ROOT
+
+SPEC = """\
+[sweep]
+scenarios = ["sim1.toml"]
+methods = ["weighted-sum", "nsga2"]
+seeds = [0]
+
+[methods.weighted-sum]
+n_weights = 2
+starts = 1
+
+[methods.nsga2]
+pop_size = 12
+n_gen = 4
+"""
+#: A longer sweep, so that Ctrl-C lands while tasks still run.
+SLOW_SPEC = """\
+[sweep]
+scenarios = ["sim1.toml"]
+methods = ["nsga2"]
+seeds = [0, 1, 2, 3, 4, 5, 6, 7]
+
+[methods.nsga2]
+pop_size = 40
+n_gen = 80
+"""
+
+
+def cli(*args: str, cwd: Path, preexec=None, timeout: float = 600) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), MPLCONFIGDIR=str(cwd / ".mpl"))
+    return subprocess.run(
+        [sys.executable, "-m", "pareto_rovers.cli", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=cwd,
+        timeout=timeout,
+        preexec_fn=preexec,
+    )
+
+
+def one_error_line(proc: subprocess.CompletedProcess) -> str:
+    assert "Traceback" not in proc.stderr, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("error: "), proc.stderr
+    return lines[0]
+
+
+def snapshot(folder: Path) -> dict[str, str]:
+    """Every file and folder under ``folder`` (but matplotlib's cache): content hashes."""
+    out = {}
+    for p in sorted(folder.rglob("*")):
+        rel = p.relative_to(folder).as_posix()
+        if rel.startswith(".mpl"):
+            continue
+        out[rel] = hashlib.sha256(p.read_bytes()).hexdigest() if p.is_file() else "dir"
+    return out
+
+
+def _drop_dac_override() -> None:
+    """In the child: as root, give up the capability to write where permissions forbid."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    for cap in (1, 2):  # CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH
+        if libc.prctl(24, cap, 0, 0, 0) != 0:  # PR_CAPBSET_DROP
+            raise OSError(ctypes.get_errno(), "prctl(PR_CAPBSET_DROP)")
+
+
+def unprivileged():
+    """A ``preexec_fn`` under which folder permissions hold (root drops DAC override)."""
+    if os.geteuid() != 0:
+        return None
+    if not sys.platform.startswith("linux"):
+        pytest.skip("dropping root's override needs Linux")
+    probe = subprocess.run(["true"], preexec_fn=_drop_dac_override, capture_output=True)
+    if probe.returncode != 0:
+        pytest.skip("cannot drop CAP_DAC_OVERRIDE here")
+    return _drop_dac_override
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory) -> Path:
+    """A folder with the scenario, the spec and a finished sweep (``done``)."""
+    folder = tmp_path_factory.mktemp("faults")
+    shutil.copy(CONFIGS_DIR / "sim1.toml", folder / "sim1.toml")
+    (folder / "spec.toml").write_text(SPEC, encoding="utf-8")
+    (folder / "slow.toml").write_text(SLOW_SPEC, encoding="utf-8")
+    proc = cli("sweep", "spec.toml", "--out", "done", "--quiet", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    return folder
+
+
+# ---------------------------------------------------------------------------------------
+# output folders that cannot be written
+# ---------------------------------------------------------------------------------------
+
+COMMANDS = {
+    "sweep": lambda out: ["sweep", "spec.toml", "--out", out, "--quiet"],
+    "solve": lambda out: ["solve", "sim1.toml", "--starts", "1", "--out", out],
+    "plot": lambda out: ["plot", "done", "--out", out],
+    "animate": lambda out: ["animate", "done", "--scenario", "sim1", "--out", f"{out}/a.gif"],
+    "compare": lambda out: ["compare", "done", "--out", out],
+}
+
+
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_out_under_a_file_is_refused_in_one_line(work, command, tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder\n", encoding="utf-8")
+    out = blocker / "out"
+    before = snapshot(work), snapshot(tmp_path)
+    proc = cli(*COMMANDS[command](str(out)), cwd=work)
+    assert proc.returncode == 2, proc.stderr
+    line = one_error_line(proc)
+    assert str(out) in line and f"{blocker} is a file" in line, line
+    assert proc.stdout == "" or command == "solve"  # solve prints its result only on success
+    assert (snapshot(work), snapshot(tmp_path)) == before
+
+
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_out_without_permission_is_refused_in_one_line(work, command, tmp_path_factory):
+    preexec = unprivileged()
+    locked = tmp_path_factory.mktemp("locked")
+    locked.chmod(0o555)
+    out = locked / "out"
+    try:
+        before = snapshot(work), snapshot(locked)
+        proc = cli(*COMMANDS[command](str(out)), cwd=work, preexec=preexec)
+        assert proc.returncode == 2, proc.stderr
+        line = one_error_line(proc)
+        assert str(out) in line and "permission denied" in line, line
+        assert (snapshot(work), snapshot(locked)) == before
+    finally:
+        locked.chmod(0o755)
+
+
+def test_report_into_a_folder_without_permission_is_refused(work, tmp_path):
+    preexec = unprivileged()
+    copy = tmp_path / "done"
+    shutil.copytree(work / "done", copy)
+    for p in [copy, *copy.rglob("*")]:
+        p.chmod(p.stat().st_mode & ~(stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH))
+    try:
+        before = snapshot(copy)
+        proc = cli("report", str(copy), cwd=work, preexec=preexec)
+        assert proc.returncode == 2, proc.stderr
+        line = one_error_line(proc)
+        assert str(copy) in line and "permission denied" in line, line
+        assert snapshot(copy) == before
+    finally:
+        for p in [copy, *copy.rglob("*")]:
+            p.chmod(p.stat().st_mode | stat.S_IWUSR)
+
+
+def test_report_with_figures_blocked_by_a_file_is_refused(work, tmp_path):
+    copy = tmp_path / "done"
+    shutil.copytree(work / "done", copy)
+    (copy / "figures").write_text("in the way\n", encoding="utf-8")
+    before = snapshot(copy)
+    proc = cli("report", str(copy), cwd=work)
+    assert proc.returncode == 2, proc.stderr
+    line = one_error_line(proc)
+    assert str(copy / "figures") in line and "not a folder" in line, line
+    assert snapshot(copy) == before
+
+
+# ---------------------------------------------------------------------------------------
+# Ctrl-C during a sweep
+# ---------------------------------------------------------------------------------------
+
+
+def _session_processes(sid: int) -> list[int]:
+    """Live processes of a session (Linux /proc), zombies excluded."""
+    found = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":
+            found.append(int(d.name))
+    return found
+
+
+def _interrupt_sweep(work: Path, out: str, *flags: str) -> tuple[subprocess.Popen, str, str]:
+    """Start the slow sweep in its own session, Ctrl-C it (the whole group, as a terminal
+    does) once a task has finished, and return the process and what it printed."""
+    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), MPLCONFIGDIR=str(work / ".mpl"))
+    cmd = [sys.executable, "-m", "pareto_rovers.cli", "sweep", "slow.toml", "--out", out,
+           "--quiet", *flags]  # fmt: skip
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        cwd=work,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    deadline = time.monotonic() + 300
+    tasks = work / out / "tasks"
+    while time.monotonic() < deadline and proc.poll() is None:
+        if tasks.is_dir() and [p for p in tasks.glob("*.parquet") if ".trace." not in p.name]:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "the sweep ended before Ctrl-C; give it more work"
+    os.killpg(proc.pid, signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    return proc, stdout, stderr
+
+
+@pytest.fixture(scope="module")
+def slow_reference(work) -> Path:
+    """The slow sweep, undisturbed (on two processes: the files do not depend on it)."""
+    proc = cli("sweep", "slow.toml", "--out", "undisturbed", "--quiet", "--workers", "2", cwd=work)
+    assert proc.returncode == 0, proc.stderr
+    return work / "undisturbed"
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_ctrl_c_keeps_finished_tasks_and_resume_completes(work, workers, slow_reference):
+    out = f"interrupted{workers}"
+    proc, stdout, stderr = _interrupt_sweep(work, out, "--workers", workers)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr and stdout == ""
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1, stderr
+    finished, total = map(int, lines[0].split(": ", 1)[1].split(" tasks")[0].split(" of "))
+    assert lines[0] == (
+        f"interrupted: {finished} of {total} tasks finished; run again with --resume"
+    )
+    assert total == 8 and 1 <= finished < 8
+    stored = [p for p in (work / out / "tasks").glob("*.parquet") if ".trace." not in p.name]
+    assert len(stored) == finished
+    assert not list((work / out).rglob("*.tmp")), "a temporary file was left"
+    if sys.platform.startswith("linux"):
+        time.sleep(0.5)
+        assert _session_processes(proc.pid) == [], "worker processes outlived the sweep"
+    again = cli("sweep", "slow.toml", "--out", out, "--quiet", "--resume", cwd=work)
+    assert again.returncode == 0, again.stderr
+    assert f"({8 - finished} run now, {finished} already finished, 0 failed)" in again.stdout
+    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "plan.json"):
+        assert (work / out / name).read_bytes() == (slow_reference / name).read_bytes(), name
+
+
+# ---------------------------------------------------------------------------------------
+# what already held, tried as a user
+# ---------------------------------------------------------------------------------------
+
+
+def test_truncated_task_file_is_recomputed_on_resume(work, tmp_path):
+    copy = tmp_path / "done"
+    shutil.copytree(work / "done", copy)
+    task = copy / "tasks" / "sim1__nsga2__seed0.parquet"
+    original = task.read_bytes()
+    task.write_bytes(original[: len(original) // 2])
+    proc = cli("sweep", "spec.toml", "--out", str(copy), "--quiet", "--resume", cwd=work)
+    assert proc.returncode == 0, proc.stderr
+    assert "(1 run now, 1 already finished, 0 failed)" in proc.stdout
+    assert task.read_bytes() != original[: len(original) // 2]
+    for name in ("fronts.parquet", "traces.parquet", "plan.json"):
+        assert (copy / name).read_bytes() == (work / "done" / name).read_bytes(), name
+
+
+def test_two_sweeps_on_one_folder_end_with_the_right_fronts(work):
+    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), MPLCONFIGDIR=str(work / ".mpl"))
+    cmd = [sys.executable, "-m", "pareto_rovers.cli", "sweep", "spec.toml", "--out", "twice",
+           "--resume", "--quiet"]  # fmt: skip
+    procs = [
+        subprocess.Popen(
+            cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=work
+        )  # fmt: skip
+        for _ in range(2)
+    ]
+    results = [p.communicate(timeout=600) for p in procs]
+    for p, (_, stderr) in zip(procs, results, strict=True):
+        assert p.returncode == 0, stderr
+        assert "Traceback" not in stderr
+    # one of them ran the tasks; the other waited, then found them finished
+    ran = sorted(int(s.split(" run now")[0].rsplit("(", 1)[1]) for s, _ in results)
+    assert ran == [0, 2], [s for s, _ in results]
+    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "plan.json"):
+        assert (work / "twice" / name).read_bytes() == (work / "done" / name).read_bytes(), name
+    assert not list((work / "twice").rglob("*.tmp"))
+
+
+@pytest.mark.parametrize("command", ["compare", "plot", "report", "animate"])
+def test_damaged_fronts_table_is_refused_in_one_line(work, tmp_path, command):
+    copy = tmp_path / "done"
+    shutil.copytree(work / "done", copy)
+    fronts = copy / "fronts.parquet"
+    fronts.write_bytes(fronts.read_bytes()[:100])
+    before = snapshot(copy)
+    args = [command, str(copy)] + (["--scenario", "sim1"] if command == "animate" else [])
+    proc = cli(*args, cwd=work)
+    assert proc.returncode == 2, proc.stderr
+    line = one_error_line(proc)
+    assert "fronts.parquet" in line and "not a readable parquet file" in line, line
+    assert snapshot(copy) == before
+
+
+def test_solve_is_deterministic_across_processes(work):
+    records = []
+    for k in range(2):
+        proc = cli("solve", "sim1.toml", "--starts", "2", "--seed", "3", "--out", f"sol{k}",
+                   cwd=work)  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+        record = json.loads((work / f"sol{k}" / "solution.json").read_text(encoding="utf-8"))
+        records.append({k: v for k, v in record.items() if k not in ("seconds", "payoff")})
+        records[-1]["payoff"] = {k: v for k, v in record["payoff"].items() if k != "seconds"}
+    assert records[0] == records[1]
+    assert records[0]["feasible"] is True

@@ -1,0 +1,350 @@
+"""One mechanism per concept: senses, random streams, method options, results, feasibility.
+
+Each test pins the single place a concept lives and that its users go through it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import json
+import re
+
+import numpy as np
+import pytest
+from conftest import CONFIGS_DIR, REPO_ROOT
+
+from pareto_rovers import evaluate_designs, load_scenario
+from pareto_rovers.front import Front
+from pareto_rovers.senses import MIN_SENSES, ROVER_SENSES, Senses
+from pareto_rovers.solvers import (
+    EpsilonOptions,
+    EvolutionaryOptions,
+    HybridOptions,
+    OptionError,
+    WeightedSumOptions,
+    epsilon_constraint_front,
+    evolve_front,
+    hybrid_front,
+    solve_weighted_sum,
+    weighted_sum_front,
+)
+from pareto_rovers.solvers.hybrid import _spread_seeds
+from pareto_rovers.solvers.search import PymooSearchModel, RoverSearchModel
+from pareto_rovers.solvers.starts import make_starts
+from pareto_rovers.streams import OVERFLOW, STAGES, Stream, child_rng, stream_entropy
+from pareto_rovers.sweep.runner import _stage_tasks, fingerprint
+from pareto_rovers.sweep.spec import SweepPlan, TaskSpec
+
+PACKAGE = REPO_ROOT / "pareto_rovers"
+
+
+@pytest.fixture(scope="module")
+def sim1():
+    return load_scenario(CONFIGS_DIR / "sim1.toml")
+
+
+# ---------------------------------------------------------------------------------------
+# senses
+# ---------------------------------------------------------------------------------------
+
+
+def test_senses_flip_by_hand():
+    f = np.array([[100.0, 2.0], [300.0, 0.5]])
+    np.testing.assert_array_equal(ROVER_SENSES.minimized(f), [[-100.0, 2.0], [-300.0, 0.5]])
+    np.testing.assert_array_equal(ROVER_SENSES.natural(ROVER_SENSES.minimized(f)), f)
+    np.testing.assert_array_equal(MIN_SENSES.minimized(f), f)
+    np.testing.assert_array_equal(ROVER_SENSES.signs, [-1.0, 1.0])
+    np.testing.assert_array_equal(
+        ROVER_SENSES.minimized_columns([1.0, 2.0], [3.0, 4.0]), [[-1.0, 3.0], [-2.0, 4.0]]
+    )
+    assert ROVER_SENSES == ("max", "min") and json.loads(json.dumps(ROVER_SENSES)) == [
+        "max",
+        "min",
+    ]
+    assert ROVER_SENSES.label(0) == "maximize" and ROVER_SENSES.label(1) == "minimize"
+    assert Senses.parse(["min", "min"]) is not None and Senses.parse(("max", "min")).f1 == "max"
+    for bad in (["max", "max"], ["min"], "max", None, ["up", "down"]):
+        with pytest.raises(ValueError, match="bad senses"):
+            Senses.parse(bad)
+
+
+def test_models_and_fronts_carry_the_senses(sim1):
+    assert RoverSearchModel(sim1).senses is ROVER_SENSES
+    assert PymooSearchModel.senses is MIN_SENSES
+    front = Front.from_points(
+        [[0.0], [1.0]], [10.0, 20.0], [1.0, 2.0], [True, True], names=["x_0"], scenario="s",
+        method="m", seed=0, senses=("max", "min"),
+    )  # fmt: skip
+    assert isinstance(front.senses, Senses)
+    # f1 maximized: (20, 2) and (10, 1) do not dominate each other
+    assert len(front) == 2
+    np.testing.assert_array_equal(front.F, [[-10.0, 1.0], [-20.0, 2.0]])
+
+
+def test_no_module_but_senses_flips_a_sign():
+    """The natural-to-minimized flip is written once: no other module tests for "max"."""
+    offenders = []
+    for path in PACKAGE.rglob("*.py"):
+        if path.name == "senses.py":
+            continue
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            code = line.split("#", 1)[0]
+            if re.search(r"""==\s*["']max["']|["']max["']\s*==|-1\.0 if""", code):
+                offenders.append(f"{path.relative_to(REPO_ROOT)}:{n}: {line.strip()}")
+    assert offenders == []
+
+
+# ---------------------------------------------------------------------------------------
+# random streams
+# ---------------------------------------------------------------------------------------
+
+
+def test_streams_are_disjoint_by_construction():
+    """Every (purpose, index, part) gets its own entropy, even for thousands of points.
+
+    SeedSequence pads entropy with zeros, so entropies equal but for trailing zeros would be
+    the same stream: they are compared with trailing zeros stripped.
+    """
+
+    def key(entropy):
+        words = list(entropy)
+        while words and words[-1] == 0:
+            words.pop()
+        return tuple(words)
+
+    seen = {}
+    for purpose in Stream:
+        indices = [0] if purpose is Stream.POPULATION else range(3001)
+        for index in [*indices, 5000, 10**6]:
+            for part in (0, 1):
+                e = key(stream_entropy(7, purpose, index, part))
+                assert e not in seen, (purpose, index, part, seen.get(e))
+                seen[e] = (purpose, index, part)
+    # the numbered ranges do not overlap and leave the population's stage alone
+    spans = sorted(
+        (first, first + (count or 10**9))
+        for p, (first, count) in STAGES.items()
+        if p is not Stream.POPULATION
+    )
+    assert all(a[1] <= b[0] for a, b in zip(spans, spans[1:], strict=False))
+    assert not any(lo <= STAGES[Stream.POPULATION][0] < hi for lo, hi in spans)
+
+
+def test_stream_numbering_is_pinned():
+    """The numbering of pareto_rovers 0.1: stored results reproduce bit for bit."""
+    assert stream_entropy(7, Stream.PAYOFF, 1, 0) == (7, 1, 0)
+    assert stream_entropy(7, Stream.SOLVE, 0, 1) == (7, 10, 1)
+    assert stream_entropy(7, Stream.WEIGHTED_SUM, 3, 1) == (7, 14, 1)
+    assert stream_entropy(7, Stream.EPSILON, 998, 0) == (7, 1999, 0)
+    assert stream_entropy(7, Stream.POPULATION) == (7, 2000)
+    assert stream_entropy(7, Stream.POLISH, 4, 1) == (7, 3004, 1)
+    assert stream_entropy(7, Stream.WEIGHTED_SUM, 990, 1) == (7, OVERFLOW, 2, 990, 1)
+    assert stream_entropy(7, Stream.EPSILON, 999, 0) == (7, OVERFLOW, 3, 999, 0)
+    a = child_rng(7, Stream.WEIGHTED_SUM, 5, 1).random(4)
+    b = np.random.default_rng(np.random.SeedSequence([7, 16, 1])).random(4)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, child_rng(8, Stream.WEIGHTED_SUM, 5, 1).random(4))
+    with pytest.raises(ValueError, match=">= 0"):
+        stream_entropy(-1, Stream.SOLVE)
+
+
+def test_weighted_sum_and_epsilon_points_never_share_starts(sim1):
+    model = RoverSearchModel(sim1)
+    for k in (0, 5, 989, 990, 998, 999, 1000, 2000):
+        ws = make_starts(model, 3, 0, Stream.WEIGHTED_SUM, k)
+        eps = make_starts(model, 3, 0, Stream.EPSILON, k)
+        for a, b in zip(ws, eps, strict=True):
+            assert not np.array_equal(a, b)
+
+
+def test_no_module_seeds_a_global_generator():
+    for path in PACKAGE.rglob("*.py"):
+        text = path.read_text(encoding="utf-8")
+        assert "np.random.seed" not in text and "random.seed(" not in text, path
+        if path.name != "streams.py":
+            assert "SeedSequence" not in text, f"{path}: streams belong in streams.py"
+
+
+# ---------------------------------------------------------------------------------------
+# method options
+# ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("func", "cls"),
+    [
+        (weighted_sum_front, WeightedSumOptions),
+        (epsilon_constraint_front, EpsilonOptions),
+        (evolve_front, EvolutionaryOptions),
+        (hybrid_front, HybridOptions),
+    ],
+)
+def test_options_are_declared_once(func, cls):
+    """A front function's signature holds no option defaults: the options class does."""
+    params = inspect.signature(func).parameters
+    assert not set(cls.names()) & set(params), func.__name__
+    assert any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
+    assert cls.__doc__ and all(name in cls.__doc__ for name in cls.names())
+
+
+def test_hybrid_stage_defaults_are_the_pure_methods_defaults():
+    h = HybridOptions()
+    assert h.weighted_sum == WeightedSumOptions() and h.epsilon == EpsilonOptions()
+    assert HybridOptions.from_mapping({"weighted_sum": {}}).weighted_sum == WeightedSumOptions()
+    assert HybridOptions.names(nested=False) == ("pop_size", "n_gen", "n_polish")
+
+
+@pytest.mark.parametrize(
+    ("cls", "options", "message"),
+    [
+        (WeightedSumOptions, {"n_weights": 1}, "n_weights must be >= 2, got 1"),
+        (WeightedSumOptions, {"scalarization": "x"}, "scalarization must be one of"),
+        (WeightedSumOptions, {"colour": 1}, "colour unknown option (allowed: n_weights"),
+        (EpsilonOptions, {"starts": True}, "starts must be an integer, got bool True"),
+        (HybridOptions, {"weighted_sum": {"starts": 0}}, "weighted_sum.starts must be >= 1"),
+        (HybridOptions, {"n_polish": -1}, "n_polish must be >= 0, got -1"),
+    ],
+)
+def test_bad_options_raise_the_same_error_everywhere(cls, options, message):
+    with pytest.raises(OptionError, match=re.escape(message)):
+        cls.from_mapping(options)
+    if not any(isinstance(v, dict) for v in options.values()) and "colour" not in options:
+        with pytest.raises(OptionError, match=re.escape(message)):
+            cls(**options)
+
+
+def _task(method: str, options=None, stage_options=None, scenario="zdt1") -> TaskSpec:
+    return TaskSpec(
+        task_id=f"{scenario}__{method}__seed0", scenario=scenario, kind="pymoo", ref="zdt1",
+        method=method, seed=0, options=options or {}, stage_options=stage_options or {},
+    )  # fmt: skip
+
+
+def test_stage_reuse_and_dedup_compare_resolved_options():
+    """An option spelled out at its default is the same computation."""
+    ws = _task("weighted-sum", {"n_weights": 21, "starts": 4})
+    eps = _task("epsilon-constraint", {})
+    hybrid = _task("hybrid", {}, {"weighted_sum": {}, "epsilon": {"n_points": 21}})
+    plan = SweepPlan(name="p", source="<test>", tasks=(ws, eps, hybrid))
+    assert _stage_tasks(plan, hybrid) == (ws, eps)
+    other = _task("hybrid", {}, {"weighted_sum": {"n_weights": 5}, "epsilon": {}})
+    assert _stage_tasks(SweepPlan("p", "<test>", (ws, eps, other)), other) is None
+    assert fingerprint(_task("nsga2", {})) == fingerprint(_task("nsga2", {"pop_size": 100}))
+    assert fingerprint(_task("nsga2", {})) != fingerprint(_task("nsga2", {"pop_size": 50}))
+
+
+def test_hybrid_refuses_stages_made_with_other_options():
+    from pymoo.problems import get_problem
+
+    problem = get_problem("zdt1")
+    ws = weighted_sum_front(problem, n_weights=3, starts=1)
+    eps = epsilon_constraint_front(problem, n_points=3, starts=1)
+    with pytest.raises(ValueError, match="stored weighted-sum stage was computed with"):
+        hybrid_front(problem, stages=(ws, eps), pop_size=8, n_gen=1, epsilon={"starts": 1})
+
+
+# ---------------------------------------------------------------------------------------
+# results
+# ---------------------------------------------------------------------------------------
+
+
+def test_solve_weighted_sum_success_is_what_slsqp_said(sim1):
+    res = solve_weighted_sum(sim1, starts=2, seed=0)
+    best = res.runs[res.best_start]
+    assert res.success == best.success and res.message == best.message
+    assert res.status == best.status
+    assert not res.message.startswith(("feasible", "no feasible"))
+    assert res.feasible is True and isinstance(res.feasible, bool)
+    assert res.nit == best.nit and res.nit_total == sum(r.nit for r in res.runs)
+
+
+def test_front_is_frozen_and_built_once():
+    empty = Front.from_points(
+        [], [], [], [], names=[], scenario="s", method="m", seed=0, senses=MIN_SENSES
+    )
+    assert empty.message == "no feasible point found"
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        empty.meta = {}  # type: ignore[misc]
+    one = Front.from_points(
+        [[1.0]], [1.0], [2.0], [True], names=["x_0"], scenario="s", method="m", seed=0,
+        senses=MIN_SENSES, meta={"evaluations": 3},
+    )  # fmt: skip
+    assert one.message == "1 feasible non-dominated points"
+    assert one.meta == {"evaluations": 3, "message": "1 feasible non-dominated points"}
+
+
+def test_evolutionary_front_is_built_with_its_traces(sim1):
+    front = evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
+    assert front.trace is not None and len(front.trace) == 2
+    assert front.meta["options"] == {"algorithm": "nsga2", "pop_size": 8, "n_gen": 2}
+
+
+# ---------------------------------------------------------------------------------------
+# one feasibility rule
+# ---------------------------------------------------------------------------------------
+
+
+def test_fronts_keep_exactly_what_constraints_call_feasible(sim1):
+    """No second target tolerance: a leader 5e-4 off target (inside target_tol) counts."""
+    model = RoverSearchModel(sim1)
+    X = model.random_starts(30, np.random.default_rng(3))
+    ev = evaluate_designs(sim1, X)
+    assert ev.feasible.any()
+    _, _, ok = model.exact(X)
+    np.testing.assert_array_equal(ok, ev.feasible)
+    # move the last heading slightly: the leader ends off target by less than target_tol
+    x = X[np.flatnonzero(ev.feasible)[0]].copy()
+    x[-1] += 1e-3
+    end = evaluate_designs(sim1, x).trajectory.end(sim1.leader)[0]
+    off = np.max(np.abs(end - sim1.target_array))
+    assert 1e-6 < off <= sim1.target_tol
+    assert evaluate_designs(sim1, x).feasible[0] == model.exact(x[None])[2][0]
+
+
+def test_search_model_has_no_sign_flips_of_its_own():
+    from pareto_rovers.solvers.search import SearchModel
+
+    assert not hasattr(SearchModel, "minimized") and not hasattr(SearchModel, "natural")
+
+
+# ---------------------------------------------------------------------------------------
+# the hybrid's seeds
+# ---------------------------------------------------------------------------------------
+
+
+def test_hybrid_seeds_are_a_spread_along_the_front():
+    from pymoo.problems import get_problem
+
+    model = PymooSearchModel(get_problem("zdt1", n_var=2))
+    # 11 points on the front x1 in [0, 1], x2 = 0, plus 4 dominated ones (x2 = 1)
+    front_x = np.column_stack([np.linspace(0, 1, 11), np.zeros(11)])
+    dominated = np.column_stack([np.linspace(0.1, 0.9, 4), np.ones(4)])
+    X = np.vstack([dominated, front_x[::-1]])
+    picked = _spread_seeds(model, X, 5)
+    assert len(picked) == 5
+    np.testing.assert_array_equal(picked[:, 1], 0.0)  # non-dominated ones first
+    np.testing.assert_allclose(np.sort(picked[:, 0]), [0.0, 0.2, 0.5, 0.8, 1.0], atol=1e-12)
+    more = _spread_seeds(model, X, 13)
+    assert len(more) == 13 and (more[:11, 1] == 0).all() and (more[11:, 1] == 1).all()
+    np.testing.assert_array_equal(_spread_seeds(model, X, 20), X)  # all fit: kept as given
+
+
+def test_package_has_one_place_per_file_format():
+    """Format tags and parquet writes live in storage/ only."""
+    for path in PACKAGE.rglob("*.py"):
+        if path.parent.name == "storage":
+            continue
+        text = path.read_text(encoding="utf-8")
+        assert "pareto_rovers.front/" not in text and "pareto_rovers.fronts/" not in text, path
+        assert "to_parquet(" not in text and "os.replace(" not in text, path
+        assert "tempfile" not in text, path
+
+
+def test_no_file_is_opened_for_writing_outside_storage():
+    pattern = re.compile(r"""open\([^)]*["'][wa]b?["']|\.write_(text|bytes)\(|mkstemp|os\.open\(""")
+    for path in PACKAGE.rglob("*.py"):
+        if path.parent.name == "storage":
+            continue
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            assert not pattern.search(line), f"{path}:{n}: {line.strip()}"
