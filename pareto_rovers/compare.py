@@ -21,7 +21,7 @@ from .sweep.results import SweepData
 
 __all__ = ["Comparison", "compare_sweep", "summary_markdown"]
 
-RUN_COLUMNS = [
+COMPARE_COLUMNS = [
     "scenario",
     "method",
     "seed",
@@ -119,8 +119,9 @@ def compare_sweep(data: SweepData) -> Comparison:
             elif row["status"] != "failed":  # ran, and no task of the scenario found a point
                 row.update(hv=0.0, igd_plus=float("inf"))
             runs.append(row)
-        cover += _coverage_rows(data, scenario, F)
-    runs_df = pd.DataFrame(runs, columns=RUN_COLUMNS)
+        ran = [t for t in ids if data.status(t) != "failed"]
+        cover += _coverage_rows(data, scenario, {t: F[t] for t in ran})
+    runs_df = pd.DataFrame(runs, columns=COMPARE_COLUMNS)
     return Comparison(
         runs=runs_df,
         summary=_summary(runs_df),
@@ -131,7 +132,11 @@ def compare_sweep(data: SweepData) -> Comparison:
 
 
 def _coverage_rows(data: SweepData, scenario: str, F: dict[str, np.ndarray]) -> list[dict]:
-    """Zitzler's coverage for every ordered pair of methods (pooled over seeds)."""
+    """Zitzler's coverage for every ordered pair of methods (pooled over seeds).
+
+    ``F`` holds the tasks that ran: a method whose every task failed has no front to cover
+    or be covered, and is left out.
+    """
     pooled: dict[str, list[np.ndarray]] = {}
     for t, f in F.items():
         pooled.setdefault(data.method(t), []).append(f)
@@ -177,7 +182,8 @@ def summary_markdown(cmp: Comparison, title: str) -> str:
     """The readable ``compare.md``: per scenario, means and spread over seeds, coverage.
 
     Every scenario gets a section; the seeds column says over how many tasks the means are
-    (``2 of 3`` when one failed), and failed tasks are listed with their messages.
+    (``2 of 3`` when one failed; ``3 (1 empty)`` when one ran and found no feasible point,
+    which counts with HV 0), and failed tasks are listed with their messages.
     """
     lines = [f"# Comparison: {title}", ""]
     lines.append(
@@ -215,6 +221,8 @@ def _method_table(summary: pd.DataFrame) -> list[str]:
     ]
     for r in summary.itertuples():
         seeds = f"{r.seeds}" if r.seeds == r.tasks else f"{r.seeds} of {r.tasks}"
+        if r.empty:  # ran and found no feasible point: HV 0 and IGD+ inf are in the means
+            seeds += f" ({r.empty} empty)"
         if r.seeds == 0:
             lines.append(f"| {r.method} | {seeds} | failed | n/a | n/a | n/a | n/a |")
             continue

@@ -9,7 +9,14 @@ import numpy as np
 from .scenario import Scenario
 from .swarm import Trajectory
 
-__all__ = ["Objectives", "objectives", "boundary_margin", "cell_indices"]
+__all__ = [
+    "Objectives",
+    "objectives",
+    "bounding_area",
+    "consensus_error",
+    "boundary_margin",
+    "cell_indices",
+]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -95,22 +102,37 @@ def objectives(scenario: Scenario, trajectory: Trajectory, *, margin: bool = Tru
     n = tr.n
     K = tr.x.shape[0] * tr.x.shape[1]  # (T+1) m positions per design
     xs, ys = tr.x.reshape(K, n), tr.y.reshape(K, n)
+    area = bounding_area(tr)
     if n == 0:
-        area, n_cells = np.zeros(0), np.zeros(0, dtype=np.int64)
+        n_cells = np.zeros(0, dtype=np.int64)
     else:
-        area = (xs.max(axis=0) - xs.min(axis=0)) * (ys.max(axis=0) - ys.min(axis=0))
         n_cells = _count_cells_time_major(xs, ys, scenario.cell_size)
-    d = tr.h[1:, :-1] - tr.h[1:, -1:]
-    d = d.reshape(d.shape[0] * d.shape[1], n)
-    # reduce each design along a contiguous row: the same summation order whatever the batch
-    f2 = np.ascontiguousarray((d * d).T).sum(axis=1)
     return Objectives(
         f1=area * n_cells,
-        f2=f2,
+        f2=consensus_error(tr),
         area=area,
         n_cells=n_cells,
         boundary_margin=boundary_margin(scenario, tr) if margin else None,
     )
+
+
+def bounding_area(trajectory: Trajectory) -> np.ndarray:
+    """``(n,)`` area ``(max X - min X) * (max Y - min Y)`` of all positions, start included."""
+    tr = trajectory
+    if tr.n == 0:
+        return np.zeros(0)
+    K = tr.x.shape[0] * tr.x.shape[1]
+    xs, ys = tr.x.reshape(K, tr.n), tr.y.reshape(K, tr.n)
+    return (xs.max(axis=0) - xs.min(axis=0)) * (ys.max(axis=0) - ys.min(axis=0))
+
+
+def consensus_error(trajectory: Trajectory) -> np.ndarray:
+    """``(n,)`` f2: the sum over ``t = 1 .. T`` and followers of ``(h_i(t) - h_L(t))**2``."""
+    tr = trajectory
+    d = tr.h[1:, :-1] - tr.h[1:, -1:]
+    d = d.reshape(d.shape[0] * d.shape[1], tr.n)
+    # reduce each design along a contiguous row: the same summation order whatever the batch
+    return np.ascontiguousarray((d * d).T).sum(axis=1)
 
 
 def boundary_margin(scenario: Scenario, trajectory: Trajectory) -> np.ndarray:

@@ -11,6 +11,7 @@ from .constraints import Constraints, constraint_names, constraints
 from .design import DesignLayout
 from .objectives import Objectives, objectives
 from .scenario import Scenario
+from .senses import ROVER_SENSES
 from .swarm import Trajectory, simulate
 
 __all__ = ["Evaluation", "evaluate_designs", "RoverProblem"]
@@ -47,7 +48,7 @@ class Evaluation:
     @property
     def F(self) -> np.ndarray:
         """pymoo's minimized objectives ``[-f1, f2]``, ``(n, 2)``."""
-        return np.column_stack([-self.objectives.f1, self.objectives.f2])
+        return ROVER_SENSES.minimized_columns(self.objectives.f1, self.objectives.f2)
 
     @property
     def feasible(self) -> np.ndarray:

@@ -37,7 +37,7 @@ pre { background: #f7f7f7; padding: 0.6rem; font-size: 0.8rem; overflow-x: auto;
 .pair { display: flex; gap: 2rem; flex-wrap: wrap; } .note { color: #555; font-size: 0.85rem; }
 .failed { color: #a00; }
 """
-_RUN_COLUMNS = [
+_RUNS_SHOWN = [
     "scenario",
     "method",
     "seed",
@@ -84,7 +84,7 @@ def build_report(
         + ", ".join(f"{_e(k)} {_e(v)}" for k, v in versions.items())
         + ".</p>",
         "<h2>Runs</h2>",
-        _table(data.runs[_RUN_COLUMNS], floats="{:.1f}"),
+        _table(data.runs[_RUNS_SHOWN], floats="{:.1f}"),
         _comparison_section(data, cmp),
         _payoff_section(data),
         _weights_section(data, chosen),

@@ -110,10 +110,13 @@ def choose_point(data: SweepData, scenario: str, point: int | None = None) -> Ch
 def choose_points(
     data: SweepData, scenarios: Sequence[str], point: int | None = None
 ) -> dict[str, Chosen | None]:
-    """The chosen solution of every rover scenario that has one (``None`` for the others).
+    """The chosen solution of each scenario, or ``None``.
 
-    With ``point`` every scenario must have that point: a rover scenario without feasible
-    points, or a front shorter than ``point``, raises :class:`NoSuchPoint`.
+    Without ``point``: the default choice of every rover scenario with a stored feasible
+    point, ``None`` for the others (generic problems, rover scenarios without points). With
+    ``point``: point N of every scenario's pooled front, generic problems included; a
+    scenario without points, or with a front shorter than ``point``, raises
+    :class:`NoSuchPoint`.
     """
     out: dict[str, Chosen | None] = {}
     for s in scenarios:

@@ -20,7 +20,7 @@ import enum
 
 import numpy as np
 
-__all__ = ["Stream", "STAGES", "OVERFLOW", "stream_entropy", "child_rng"]
+__all__ = ["Stream", "STAGES", "OVERFLOW", "MAX_SEED", "stream_entropy", "child_rng"]
 
 
 class Stream(enum.IntEnum):
@@ -53,6 +53,9 @@ STAGES: dict[Stream, tuple[int, int | None]] = {
 }
 #: Second entropy word of an index beyond its purpose's numbered range (no stage uses it).
 OVERFLOW = 2**32 - 1
+#: Seeds are below this: a larger one would take two entropy words and could meet another
+#: seed's stream.
+MAX_SEED = 2**32
 
 
 def stream_entropy(seed: int, purpose: Stream, index: int = 0, part: int = 0) -> tuple[int, ...]:
@@ -61,11 +64,13 @@ def stream_entropy(seed: int, purpose: Stream, index: int = 0, part: int = 0) ->
     Raises
     ------
     ValueError
-        A negative seed, index or part.
+        A negative seed, index or part, or a seed of :data:`MAX_SEED` or more.
     """
     purpose, seed, index, part = Stream(purpose), int(seed), int(index), int(part)
-    if min(seed, index, part) < 0:
-        raise ValueError(f"seed, index and part must be >= 0, got {seed}, {index}, {part}")
+    if min(seed, index, part) < 0 or seed >= MAX_SEED:
+        raise ValueError(
+            f"seed must be in [0, 2**32) and index, part >= 0, got {seed}, {index}, {part}"
+        )
     first, count = STAGES[purpose]
     if purpose is Stream.POPULATION:
         if index == part == 0:

@@ -77,15 +77,9 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     X = layout.as_batch(X)
     n, T, m = X.shape[0], scenario.steps, scenario.n_agents
     W = layout.weights(X)
-    w_by_j = [np.ascontiguousarray(W[:, :, j].T) for j in range(m)]  # m x (m-1, n)
     h = np.zeros((T + 1, m, n))
     h[1:, m - 1] = layout.headings(X).T
-    for t in range(T):
-        prev = h[t]
-        acc = w_by_j[0] * prev[0]
-        for j in range(1, m):  # agent order, left to right
-            acc += w_by_j[j] * prev[j]
-        h[t + 1, : m - 1] = acc
+    _consensus(h, W, scenario.neighbours)
     start = scenario.start_array
     alpha = scenario.step_length
     coords = []
@@ -102,3 +96,34 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
         else:
             coords.append(np.cumsum(inc, axis=0))
     return Trajectory(h=h, x=coords[0], y=coords[1], weights=W)
+
+
+def _consensus(h: np.ndarray, W: np.ndarray, neighbours: np.ndarray) -> None:
+    """Fill the followers' headings of ``h`` (``(T+1, m, n)``, leader's row given) in place.
+
+    ``h_i(t+1) = sum_j w_ij h_j(t)`` over ``j`` in ``N_i``, in ascending agent order. The sum
+    runs over neighbour slots: slot ``s`` holds every follower's ``s``-th neighbour (a follower
+    with fewer neighbours repeats itself with weight 0), so each step costs the largest
+    neighbourhood, not ``m``. Terms outside ``N_i`` are exact zeros and adding them changes
+    no bit, so the result is that of the plain sum over ``N_i`` (or over every ``j``).
+    """
+    f = W.shape[1]
+    slots = [np.flatnonzero(neighbours[i]) for i in range(f)]
+    D = max(len(sl) for sl in slots)
+    idx = np.array([[sl[k] if k < len(sl) else i for i, sl in enumerate(slots)] for k in range(D)])
+    used = np.array([[k < len(sl) for sl in slots] for k in range(D)])
+    rows = np.arange(f)
+    # (D, f, n) weights per slot; a padding slot weighs 0
+    w = np.where(used[:, :, None], W[:, rows[None, :], idx].transpose(1, 2, 0), 0.0)
+    # a slot where every follower hears the same agent (the complete graph) reads a row view
+    same = [int(idx[k, 0]) if (idx[k] == idx[k, 0]).all() else None for k in range(D)]
+
+    def heard(prev: np.ndarray, k: int) -> np.ndarray:
+        return prev[idx[k]] if same[k] is None else prev[same[k]]
+
+    for t in range(h.shape[0] - 1):
+        prev = h[t]
+        acc = w[0] * heard(prev, 0)
+        for k in range(1, D):  # each follower's neighbours in agent order, left to right
+            acc += w[k] * heard(prev, k)
+        h[t + 1, :f] = acc

@@ -199,8 +199,10 @@ def test_compare_cli_writes_tables_markdown_and_figures(sweep_dir, comparison, c
         section = md.split(f"## {scenario}\n", 1)[1].split("\n## ", 1)[0]
         assert "| method | seeds | HV | HV ratio | IGD+ | points | spacing |" in section
         rows = {line.split(" | ")[0][2:]: line for line in section.splitlines()
-                if line.startswith("| ") and " | 2 | " in line}  # fmt: skip
+                if line.startswith("| ") and (" | 2 | " in line or " | 2 (" in line)}  # fmt: skip
         assert set(rows) == {"weighted-sum", "epsilon-constraint", "nsga2"}
+        # both epsilon-constraint tasks ran and found nothing: said, not hidden
+        assert rows["epsilon-constraint"].startswith("| epsilon-constraint | 2 (2 empty) | 0.0000")
         assert rows["weighted-sum"].startswith(
             "| weighted-sum | 2 | 0.3350 ± 0.1768 (0.2100-0.4600) | 0.549 |"
         )

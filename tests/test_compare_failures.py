@@ -97,6 +97,10 @@ def test_compare_lists_failed_tasks_and_averages_over_the_seeds_that_ran(folder)
     assert (zdt2["tasks"], zdt2["seeds"], zdt2["failed"]) == (3, 0, 3)
     assert np.isnan(zdt2["hv_mean"])
     assert "zdt2" not in cmp.bounds
+    # a method none of whose tasks ran covers nothing and is covered by nothing: left out
+    assert cmp.coverage[cmp.coverage["scenario"] == "zdt2"].empty
+    zdt1 = cmp.coverage[cmp.coverage["scenario"] == "zdt1"]
+    assert set(zdt1["a"]) == {"weighted-sum", "nsga2"}
 
 
 def test_compare_md_names_the_failures(folder):
@@ -126,6 +130,9 @@ def test_compare_and_report_commands_show_the_failures(folder, capsys):
     assert "note: 7 failed task(s) have no front; compare.md lists them" in out
     csv = pd.read_csv(folder / "compare" / "compare.csv")
     assert len(csv) == 12 and (csv["status"] == "failed").sum() == 7
+    assert main(["compare", str(folder), "--out", str(folder / "elsewhere")]) == 0
+    names = {p.name for p in (folder / "elsewhere").iterdir()}
+    assert {"compare.md", "compare.csv", "fronts_zdt1.png", "fronts_zdt2.png"} <= names
     assert main(["report", str(folder)]) == 0
     page = (folder / "report.html").read_text(encoding="utf-8")
     assert "7 failed" in page

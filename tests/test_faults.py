@@ -333,7 +333,59 @@ def test_solve_is_deterministic_across_processes(work):
                    cwd=work)  # fmt: skip
         assert proc.returncode == 0, proc.stderr
         record = json.loads((work / f"sol{k}" / "solution.json").read_text(encoding="utf-8"))
+        assert record["format"] == "pareto_rovers.solution/1"
         records.append({k: v for k, v in record.items() if k not in ("seconds", "payoff")})
         records[-1]["payoff"] = {k: v for k, v in record["payoff"].items() if k != "seconds"}
     assert records[0] == records[1]
     assert records[0]["feasible"] is True
+
+
+DYING = """\
+import os
+
+from pymoo.core.problem import Problem
+
+
+class Dying(Problem):
+    def __init__(self):
+        super().__init__(n_var=2, n_obj=2, xl=0.0, xu=1.0)
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        os._exit(3)  # the worker process dies, as when killed or out of memory
+"""
+
+
+def test_a_worker_that_dies_fails_its_tasks_in_one_line_each(tmp_path):
+    (tmp_path / "dying_problem.py").write_text(DYING, encoding="utf-8")
+    spec = '[sweep]\nscenarios = ["dying_problem:Dying"]\nmethods = ["nsga2"]\nseeds = [0, 1]\n'
+    spec += "[methods.nsga2]\npop_size = 8\nn_gen = 2\n"
+    (tmp_path / "spec.toml").write_text(spec, encoding="utf-8")
+    env = dict(
+        os.environ,
+        PYTHONPATH=os.pathsep.join([str(REPO_ROOT), str(tmp_path)]),
+        MPLCONFIGDIR=str(tmp_path / ".mpl"),
+    )
+    proc = subprocess.run(
+        [sys.executable, "-m", "pareto_rovers.cli", "sweep", "spec.toml", "--out", "out",
+         "--quiet", "--workers", "2"],
+        capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300,
+    )  # fmt: skip
+    assert proc.returncode == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 2 and all("worker process died" in line for line in lines), lines
+    assert (tmp_path / "out" / "fronts.parquet").exists()
+
+
+def test_out_below_a_folder_that_cannot_be_entered_is_refused(work, tmp_path_factory):
+    preexec = unprivileged()
+    closed = tmp_path_factory.mktemp("closed")
+    closed.chmod(0o000)
+    out = closed / "sub" / "figs"
+    try:
+        proc = cli("plot", "done", "--out", str(out), cwd=work, preexec=preexec)
+        assert proc.returncode == 2, proc.stderr
+        line = one_error_line(proc)
+        assert str(out) in line and "permission denied" in line, line
+    finally:
+        closed.chmod(0o755)

@@ -314,20 +314,18 @@ def test_search_model_has_no_sign_flips_of_its_own():
 
 
 def test_hybrid_seeds_are_a_spread_along_the_front():
-    from pymoo.problems import get_problem
-
-    model = PymooSearchModel(get_problem("zdt1", n_var=2))
-    # 11 points on the front x1 in [0, 1], x2 = 0, plus 4 dominated ones (x2 = 1)
-    front_x = np.column_stack([np.linspace(0, 1, 11), np.zeros(11)])
-    dominated = np.column_stack([np.linspace(0.1, 0.9, 4), np.ones(4)])
-    X = np.vstack([dominated, front_x[::-1]])
-    picked = _spread_seeds(model, X, 5)
+    # 11 points on a front (u, 1 - u), u in [0, 1], plus 4 dominated ones (u, 2 - u)
+    front_F = np.column_stack([np.linspace(0, 1, 11), 1 - np.linspace(0, 1, 11)])
+    dominated_F = np.column_stack([np.linspace(0.1, 0.9, 4), 2 - np.linspace(0.1, 0.9, 4)])
+    F = np.vstack([dominated_F, front_F[::-1]])
+    X = np.column_stack([F[:, 0], F[:, 1] > 1])  # designs that say which group they are
+    picked = _spread_seeds(X, F, 5)
     assert len(picked) == 5
     np.testing.assert_array_equal(picked[:, 1], 0.0)  # non-dominated ones first
     np.testing.assert_allclose(np.sort(picked[:, 0]), [0.0, 0.2, 0.5, 0.8, 1.0], atol=1e-12)
-    more = _spread_seeds(model, X, 13)
+    more = _spread_seeds(X, F, 13)
     assert len(more) == 13 and (more[:11, 1] == 0).all() and (more[11:, 1] == 1).all()
-    np.testing.assert_array_equal(_spread_seeds(model, X, 20), X)  # all fit: kept as given
+    np.testing.assert_array_equal(_spread_seeds(X, F, 20), X)  # all fit: kept as given
 
 
 def test_package_has_one_place_per_file_format():

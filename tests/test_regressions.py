@@ -131,3 +131,42 @@ def test_close_leader_path_leaves_paths_on_target_alone():
     front = evolve_front(s, pop_size=12, n_gen=3, seed=1)
     assert len(front)
     np.testing.assert_array_equal(close_leader_path(s, front.X), front.X)
+
+
+def test_a_rover_only_sweep_without_any_feasible_point_reads_back(tmp_path, capsys):
+    """Review: empty fronts lost their design columns, and compare/plot/report crashed."""
+    bad = tmp_path / "tight.toml"
+    bad.write_text(
+        'name = "tight"\nsteps = 20\ntarget = [-3.0, 11.0]\nmin_spacing = 0.1\nmax_spacing = 0.5\n'
+    )
+    body = f'[sweep]\nscenarios = ["{bad.as_posix()}"]\nmethods = ["nsga2"]\n' + TINY
+    _, out = run_sweep_cli(tmp_path, body)
+    data = load_sweep(out)
+    assert len(data.front("tight__nsga2__seed0")) == 0
+    assert data.front("tight__nsga2__seed0").design_columns[:2] == ["w_0_0", "w_0_1"]
+    for argv in (["compare", str(out)], ["plot", str(out)], ["report", str(out)]):
+        assert main(argv) == 0, argv
+    capsys.readouterr()
+    assert main(["animate", str(out), "--scenario", "tight"]) == 2
+    assert "no feasible point" in capsys.readouterr().err
+
+
+def test_a_pymoo_problem_named_otherwise_keeps_its_label(tmp_path):
+    """Review: pymoo:welded_beam's fronts were stored as 'weldedbeam' and then not found."""
+    body = '[sweep]\nscenarios = ["pymoo:welded_beam"]\nmethods = ["nsga2"]\n' + TINY
+    _, out = run_sweep_cli(tmp_path, body)
+    data = load_sweep(out)
+    assert set(data.fronts["scenario"]) <= {"welded_beam"}
+    front = data.front("welded_beam__nsga2__seed0")
+    assert len(front) == int(data.runs["n_points"].iloc[0]) > 0
+
+
+def test_resume_accepts_an_option_spelled_out_at_its_default(tmp_path, capsys):
+    """Review: --resume compared options as written, so a default spelled out was refused."""
+    body = f'[sweep]\nscenarios = ["{SIM1}"]\nmethods = ["weighted-sum"]\n'
+    body += "[methods.weighted-sum]\nn_weights = 2\nstarts = 1\n"
+    spec, out = run_sweep_cli(tmp_path, body)
+    spec.write_text(body + 'scalarization = "normalized"\n')  # the default, now written
+    capsys.readouterr()
+    assert main(["sweep", str(spec), "--out", str(out), "--quiet", "--resume"]) == 0
+    assert "(0 run now, 1 already finished, 0 failed)" in capsys.readouterr().out

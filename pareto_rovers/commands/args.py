@@ -6,7 +6,14 @@ import argparse
 import math
 from collections.abc import Sequence
 
-__all__ = ["unit_interval", "positive_int", "nonnegative_int", "int_list", "name_list"]
+__all__ = [
+    "unit_interval",
+    "positive_int",
+    "nonnegative_int",
+    "seed",
+    "seed_list",
+    "name_list",
+]
 
 
 def _float(text: str) -> float:
@@ -61,9 +68,19 @@ def _comma_list(text: str, item) -> list:
     return values
 
 
-def int_list(text: str) -> list[int]:
-    """Comma-separated integers ``>= 0``, at least one, no repeats."""
-    return _comma_list(text, nonnegative_int)
+def seed(text: str) -> int:
+    """A seed: an integer in ``[0, 2**32)`` (see :mod:`pareto_rovers.streams`)."""
+    from ..streams import MAX_SEED
+
+    v = nonnegative_int(text)
+    if v >= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"must be < 2**32, got {text}")
+    return v
+
+
+def seed_list(text: str) -> list[int]:
+    """Comma-separated seeds, at least one, no repeats."""
+    return _comma_list(text, seed)
 
 
 def name_list(options: Sequence[str]):

@@ -12,11 +12,16 @@ HELP = "hypervolume, IGD+, coverage, points and spacing of a stored sweep; front
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
     p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
-    p.add_argument("--out", type=Path, help="output folder (default DIR/compare)")
+    p.add_argument(
+        "--out",
+        type=Path,
+        help="output folder of the tables and the front figures (default: DIR/compare for "
+        "the tables, DIR/figures for the figures)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
-    """Read, compute, write compare.csv, coverage.csv, compare.md and DIR/figures/fronts_*."""
+    """Read, compute, write compare.csv, coverage.csv, compare.md and the front figures."""
     from ..compare import compare_sweep, summary_markdown
     from ..figures import render_figures
     from ..storage import atomic_write_text, csv_text, prepare_output_dir
@@ -26,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
     data = load_sweep(args.dir)
     chosen = chosen_points(data, data.scenarios, None)
     out = prepare_output_dir(args.out if args.out is not None else args.dir / "compare")
-    figures = prepare_output_dir(args.dir / "figures")
+    figures = out if args.out is not None else prepare_output_dir(args.dir / "figures")
     cmp = compare_sweep(data)
     atomic_write_text(out / "compare.csv", csv_text(cmp.runs))
     atomic_write_text(out / "coverage.csv", csv_text(cmp.coverage))

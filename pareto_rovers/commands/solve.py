@@ -11,9 +11,10 @@ import pandas as pd
 from ..errors import InputError
 from ..paper import PAPER_RUNS
 from ..scenario import Scenario, load_scenario
-from ..solvers.scalarize import SCALARIZATIONS
-from ..storage import check_writable_dir, prepare_output_dir, versions, write_json, write_parquet
-from .args import nonnegative_int, positive_int, unit_interval
+from ..solvers.options import SOLVE_DEFAULTS
+from ..solvers.scalarize import SCALARIZATIONS, make_scalar
+from ..storage import check_writable_dir, prepare_output_dir, save_solution
+from .args import positive_int, seed, unit_interval
 
 NAME = "solve"
 HELP = "solve one weighted sum with multistart SLSQP (the paper's method) and save it"
@@ -23,13 +24,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
     p.add_argument("scenario", metavar="SCENARIO.toml", help="scenario file")
     p.add_argument("--a1", type=unit_interval, help="weight of explored area (default: file's)")
-    p.add_argument("--starts", type=positive_int, default=8, help="SLSQP starts (default 8)")
-    p.add_argument("--seed", type=nonnegative_int, default=0, help="seed (default 0)")
+    p.add_argument(
+        "--starts",
+        type=positive_int,
+        default=SOLVE_DEFAULTS.starts,
+        help=f"SLSQP starts (default {SOLVE_DEFAULTS.starts})",
+    )
+    p.add_argument("--seed", type=seed, default=0, help="seed (default 0)")
     p.add_argument(
         "--scalarization",
         choices=SCALARIZATIONS,
-        default="normalized",
-        help="normalized (default) or paper",
+        default=SOLVE_DEFAULTS.scalarization,
+        help=f"{' or '.join(SCALARIZATIONS)} (default {SOLVE_DEFAULTS.scalarization})",
     )
     p.add_argument("--out", type=Path, help="output folder (default results/solve/<name>)")
 
@@ -42,13 +48,12 @@ def run(args: argparse.Namespace) -> int:
     out = args.out if args.out is not None else Path("results") / "solve" / scenario.name
     check_writable_dir(out)
     payoff = payoff_table(scenario, starts=args.starts, seed=args.seed)
-    if args.scalarization == "paper" and not payoff.ideal[1] > 0:
+    try:  # the scalarization's own checks, before the solve
+        make_scalar(args.scalarization, 0.5, payoff.ideal, payoff.nadir, payoff.senses)
+    except ValueError as e:
         raise InputError(
-            "--scalarization",
-            None,
-            f"paper needs f2* > 0, but {scenario.name}'s best consensus error is "
-            f"{payoff.ideal[1]:g} (use normalized)",
-        )
+            "--scalarization", None, f"{e} for {scenario.name} (use normalized)"
+        ) from None
     res = solve_weighted_sum(
         scenario,
         args.a1,
@@ -60,14 +65,9 @@ def run(args: argparse.Namespace) -> int:
     print(report(scenario, res, payoff))
     row, record = solution_records(scenario, res, args)
     record["payoff"] = payoff.to_dict()
-    prepare_output_dir(out)
-    write_parquet(out / "solution.parquet", row, meta={k: record[k] for k in _META_KEYS})
-    write_json(out / "solution.json", record)
-    print(f"wrote {out / 'solution.json'} and {out / 'solution.parquet'}")
+    json_file, parquet_file = save_solution(prepare_output_dir(out), row, record)
+    print(f"wrote {json_file} and {parquet_file}")
     return 0
-
-
-_META_KEYS = ("scenario", "scenario_toml", "method", "options", "seed", "versions", "seconds")
 
 
 def solution_records(scenario: Scenario, res, args) -> tuple[pd.DataFrame, dict]:
@@ -109,7 +109,6 @@ def solution_records(scenario: Scenario, res, args) -> tuple[pd.DataFrame, dict]
         "weights": np.asarray(res.weights),
         "headings": np.asarray(res.headings),
         "design": dict(zip(names, map(float, res.x), strict=True)),
-        "versions": versions(),
     }
     return row, record
 

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..sweep.spec import METHODS
-from .args import int_list, name_list, positive_int
+from .args import name_list, positive_int, seed_list
 
 NAME = "sweep"
 HELP = "run every method and seed on every problem of a sweep (or scenario) file"
@@ -18,7 +18,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("spec", metavar="SPEC.toml", help="sweep file or scenario file")
     p.add_argument("--out", type=Path, help="output folder (default results/<spec name>)")
     p.add_argument("--methods", type=name_list(METHODS), help="comma-separated methods")
-    p.add_argument("--seeds", type=int_list, help="comma-separated seeds, e.g. 0,1,2")
+    p.add_argument("--seeds", type=seed_list, help="comma-separated seeds, e.g. 0,1,2")
     p.add_argument("--workers", type=positive_int, default=1, help="local processes (default 1)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler")
     p.add_argument("--resume", action="store_true", help="skip finished tasks in --out")

@@ -37,7 +37,7 @@ def solve_epsilon(
     *,
     payoff: PayoffTable,
     x0: np.ndarray | None = None,
-    starts: int = 4,
+    starts: int = EpsilonOptions.starts,
     seed: int = 0,
     stream: tuple[Stream, int] = (Stream.EPSILON, 0),
     options: dict | None = None,

@@ -94,7 +94,7 @@ def hybrid_front(
     opts = HybridOptions.from_mapping(options)
     model = search_model(target)
     st = _slsqp_stages(model, opts, seed, stages)
-    all_seeds = np.unique(np.vstack([st.weighted_sum.X, st.epsilon.X]), axis=0)
+    all_seeds, F = _seed_designs(st.weighted_sum, st.epsilon)
     evo = evolve_front(
         model,
         algorithm="nsga2",
@@ -102,7 +102,7 @@ def hybrid_front(
         method="hybrid",
         pop_size=opts.pop_size,
         n_gen=opts.n_gen,
-        initial=_spread_seeds(model, all_seeds, opts.pop_size),
+        initial=_spread_seeds(all_seeds, F, opts.pop_size),
     )
     polished, polish_evals = _polish(model, evo, st.bounds, opts.n_polish, seed)
     meta = {
@@ -160,23 +160,33 @@ def _slsqp_stages(
     )
 
 
-def _spread_seeds(model: SearchModel, X: np.ndarray, n: int) -> np.ndarray:
-    """At most ``n`` of the seed designs ``X``: all of them, or a spread along f1.
+def _seed_designs(*fronts: Front) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct designs of some fronts, sorted as ``np.unique`` sorts, and their objectives.
+
+    The objectives (minimized) are those stored with the fronts: no design is simulated
+    again.
+    """
+    X = np.vstack([f.X for f in fronts])
+    F = np.vstack([f.F for f in fronts])
+    X, first = np.unique(X, axis=0, return_index=True)
+    return X, F[first]
+
+
+def _spread_seeds(X: np.ndarray, F: np.ndarray, n: int) -> np.ndarray:
+    """At most ``n`` of the seed designs ``X`` (minimized objectives ``F``): all, or a spread.
 
     With more than ``n``, the non-dominated ones come first; from each group (non-dominated,
-    then the rest, as many as still fit) designs are taken evenly along ascending f1.
+    then the rest, as many as still fit) designs are taken evenly along the first objective.
     """
     if len(X) <= n:
         return X
-    f1, f2, _ = model.exact(X)
-    F = model.senses.minimized_columns(f1, f2)
     nd = nondominated_mask(F)
     picked: list[np.ndarray] = []
     for group in (np.flatnonzero(nd), np.flatnonzero(~nd)):
         room = n - sum(len(p) for p in picked)
         if room <= 0 or not len(group):
             continue
-        group = group[np.lexsort((f2[group], f1[group]))]
+        group = group[np.lexsort((F[group, 1], F[group, 0]))]
         take = min(room, len(group))
         picked.append(group[np.linspace(0, len(group) - 1, take).round().astype(int)])
     return X[np.concatenate(picked)]

@@ -24,6 +24,8 @@ __all__ = [
     "EpsilonOptions",
     "EvolutionaryOptions",
     "HybridOptions",
+    "SolveOptions",
+    "SOLVE_DEFAULTS",
     "METHOD_OPTIONS",
     "METHODS",
 ]
@@ -198,6 +200,25 @@ class HybridOptions(MethodOptions):
     weighted_sum: WeightedSumOptions = dataclasses.field(default_factory=WeightedSumOptions)
     epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)
 
+
+@dataclasses.dataclass(frozen=True)
+class SolveOptions(MethodOptions):
+    """One weighted-sum solve (``solve_weighted_sum``, ``pareto-rovers solve``).
+
+    Attributes
+    ----------
+    starts : int
+        SLSQP starts (and starts per payoff objective), ``>= 1``.
+    scalarization : {"normalized", "paper"}
+        See :mod:`pareto_rovers.solvers.scalarize`.
+    """
+
+    starts: int = _option(8, _int_at_least(1))
+    scalarization: str = _option("normalized", _one_of(SCALARIZATIONS))
+
+
+#: The defaults of a single solve: the signatures and the CLI read them here.
+SOLVE_DEFAULTS = SolveOptions()
 
 #: Every method a sweep can run, and the class of its options.
 METHOD_OPTIONS: dict[str, type[MethodOptions]] = {

@@ -12,6 +12,7 @@ from pymoo.core.problem import Problem
 from ..scenario import Scenario
 from ..senses import Senses
 from ..streams import Stream
+from .options import SOLVE_DEFAULTS
 from .search import SearchModel, search_model
 from .slsqp import multistart, slsqp_run
 from .starts import make_starts
@@ -63,7 +64,7 @@ class PayoffTable:
 
 
 def payoff_table(
-    target: Scenario | Problem | SearchModel, *, starts: int = 8, seed: int = 0
+    target: Scenario | Problem | SearchModel, *, starts: int = SOLVE_DEFAULTS.starts, seed: int = 0
 ) -> PayoffTable:
     """Optimize f1 alone and f2 alone (multistart SLSQP), then refine lexicographically.
 

@@ -15,12 +15,15 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
+from ..constraints import constraint_names, constraints
 from ..design import DesignLayout
 from ..front import Front
+from ..objectives import bounding_area, consensus_error, objectives
 from ..problem import RoverProblem, evaluate_designs
 from ..repair import close_leader_path, repair_weights
 from ..scenario import Scenario
 from ..senses import MIN_SENSES, ROVER_SENSES, Senses
+from ..swarm import simulate
 
 __all__ = [
     "SearchValues",
@@ -31,6 +34,12 @@ __all__ = [
     "SPACING_MARGIN",
 ]
 
+#: Spacing constraints within this many step lengths of binding are shown to SLSQP.
+WORKING_MARGIN = 1.0
+#: With fewer spacing constraints than this, SLSQP is shown all of them: its dense
+#: subproblem is cheap there, and working-set re-solves would cost more than they save
+#: (Simulation I, 8 starts: 5.4 s with every constraint, 14.5 s with a working set).
+WORKING_SET_MIN_ROWS = 1000
 #: SLSQP keeps rover spacing constraints this far (length units) inside their bounds, so that
 #: its answers, which meet active constraints only to about 1e-10, are exactly feasible.
 SPACING_MARGIN = 1e-7
@@ -68,6 +77,10 @@ class SearchModel:
     names: tuple[str, ...] = ()
     lower: np.ndarray
     upper: np.ndarray
+    #: SLSQP is shown only the inequality constraints whose slack is below this (a working
+    #: set, grown as needed; see :func:`~pareto_rovers.solvers.slsqp.slsqp_run`); ``None``
+    #: shows every constraint.
+    working_margin: float | None = None
 
     @property
     def n_var(self) -> int:
@@ -84,6 +97,13 @@ class SearchModel:
     def anchor(self, x: np.ndarray) -> Any:
         """State that makes the objectives smooth near ``x`` for one round (None: none)."""
         return None
+
+    def working_set(self, slack: np.ndarray) -> np.ndarray:
+        """Indices of the inequality constraints to show SLSQP, given their slack at a point.
+
+        By default those with slack below :attr:`working_margin` (violated ones included).
+        """
+        return np.flatnonzero(slack < self.working_margin)
 
     def polish(self, x: np.ndarray) -> np.ndarray:
         """Make a solver's output exactly feasible where that is cheap (bounds, repairs)."""
@@ -166,22 +186,47 @@ class RoverSearchModel(SearchModel):
         self.names = self.layout.names
         self.lower = self.layout.lower
         self.upper = self.layout.upper
+        n_spacing = len(constraint_names(scenario)) - 2
+        if n_spacing >= WORKING_SET_MIN_ROWS:
+            self.working_margin = WORKING_MARGIN * scenario.step_length
 
     def anchor(self, x: np.ndarray) -> int:
         """The cell count at ``x``: held fixed in f1 for one SLSQP round."""
         return int(evaluate_designs(self.scenario, x, margin=False).objectives.n_cells[0])
 
+    def working_set(self, slack: np.ndarray) -> np.ndarray:
+        """Per follower and spacing kind: the tightest time step, and the near-binding minima.
+
+        A near-binding minimum is a local minimum of the slack along time that is below the
+        margin. Spacing constraints of neighbouring time steps are nearly the same constraint (rows
+        SLSQP's least-squares subproblem would carry twice for nothing); the minima along
+        time stand for them, and a constraint that later gets tighter joins on its own.
+        """
+        s = self.scenario
+        S = slack.reshape(-1, s.steps, s.n_followers)  # (kind, t, follower), time-major
+        lower = np.concatenate([np.full_like(S[:, :1], np.inf), S[:, :-1]], axis=1)
+        upper = np.concatenate([S[:, 1:], np.full_like(S[:, :1], np.inf)], axis=1)
+        local = (S <= lower) & (S <= upper) & (S < self.working_margin)
+        tightest = np.zeros_like(local)
+        k, i = np.meshgrid(np.arange(S.shape[0]), np.arange(S.shape[2]), indexing="ij")
+        tightest[k, S.argmin(axis=1), i] = True
+        return np.flatnonzero(local | tightest)
+
     def values(self, X: np.ndarray, anchor: int | None = None) -> SearchValues:  # noqa: D102
-        ev = evaluate_designs(self.scenario, X, margin=False)
-        ob, c = ev.objectives, ev.constraints
+        s = self.scenario
+        X = self.layout.as_batch(X)
+        tr = simulate(s, X)
+        c = constraints(s, tr, X)
+        area, f2 = bounding_area(tr), consensus_error(tr)
         if anchor is None:  # exact values, derivatives with the base design's cell count
-            F = ev.F
-            F_smooth = np.column_stack([-ob.area * ob.n_cells[0], ob.f2])
+            ob = objectives(s, tr, margin=False)
+            F = self.senses.minimized_columns(ob.f1, f2)
+            F_smooth = self.senses.minimized_columns(area * ob.n_cells[0], f2)
             F_smooth[0] = F[0]
-        else:  # one round of the cell-count continuation: f1 = area * anchor, smooth
-            F = F_smooth = np.column_stack([-ob.area * anchor, ob.f2])
-        end = ev.trajectory.end(self.scenario.leader)
-        eq = np.concatenate([c.H, end - self.scenario.target_array], axis=1)
+        else:  # one round of the cell-count continuation: f1 = area * anchor, smooth; the
+            # cell count is not needed
+            F = F_smooth = self.senses.minimized_columns(area * anchor, f2)
+        eq = np.concatenate([c.H, tr.end(s.leader) - s.target_array], axis=1)
         return SearchValues(F=F, F_smooth=F_smooth, eq=eq, ineq=-c.G[:, 2:] - SPACING_MARGIN)
 
     def polish(self, x: np.ndarray) -> np.ndarray:  # noqa: D102

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import OptimizeResult, minimize
@@ -25,6 +26,8 @@ Scalar = Callable[[np.ndarray], np.ndarray]
 Extra = Callable[[np.ndarray], np.ndarray]
 
 SLSQP_OPTIONS = {"maxiter": 300, "ftol": 1e-9}
+#: Working-set solves per round at most; the last shows SLSQP every constraint.
+MAX_WORKING_SOLVES = 6
 _FD_REL = np.sqrt(np.finfo(float).eps)
 
 
@@ -39,15 +42,26 @@ class BatchedProblem:
         Minimized objectives ``(n, 2)`` to the scalar to minimize ``(n,)``.
     extra : callable, optional
         Extra inequality constraints on the objectives (epsilon constraints), ``>= 0``.
+    anchor : optional
+        The model's anchor for this round (:meth:`SearchModel.anchor`).
+    active : numpy.ndarray, optional
+        Indices of the model's inequality constraints SLSQP is shown (the working set);
+        ``None`` shows every one. The extra constraints are always shown.
     """
 
     def __init__(
-        self, model: SearchModel, scalar: Scalar, extra: Extra | None = None, anchor=None
+        self,
+        model: SearchModel,
+        scalar: Scalar,
+        extra: Extra | None = None,
+        anchor=None,
+        active: np.ndarray | None = None,
     ) -> None:
         self.model = model
         self.anchor = anchor
         self.scalar = scalar
         self.extra = extra
+        self.active = active
         self.n_designs = 0
         self.n_batches = 0
         self._base_key: bytes | None = None
@@ -62,6 +76,10 @@ class BatchedProblem:
 
     def _extra(self, F: np.ndarray) -> np.ndarray:
         return np.zeros((len(F), 0)) if self.extra is None else self.extra(F)
+
+    def _shown(self, ineq: np.ndarray) -> np.ndarray:
+        """The working set's columns of the model's inequalities."""
+        return ineq if self.active is None else ineq[:, self.active]
 
     def base(self, x: np.ndarray) -> SearchValues:
         """Values at ``x`` (cached for the last point)."""
@@ -83,7 +101,7 @@ class BatchedProblem:
         v = self._evaluate(X)
         self._base, self._base_key = SearchValues(v.F[:1], v.F[:1], v.eq[:1], v.ineq[:1]), key
         s = self.scalar(v.F_smooth)
-        ineq = np.concatenate([v.ineq, self._extra(v.F_smooth)], axis=1)
+        ineq = np.concatenate([self._shown(v.ineq), self._extra(v.F_smooth)], axis=1)
         self._jac = {
             "fun": (s[1:] - s[0]) / h,
             "eq": ((v.eq[1:] - v.eq[0]) / h[:, None]).T,
@@ -111,7 +129,7 @@ class BatchedProblem:
     def ineq(self, x: np.ndarray) -> np.ndarray:
         """Inequality constraints (``>= 0``) at ``x``, the extra ones last."""
         b = self.base(x)
-        return np.concatenate([b.ineq[0], self._extra(b.F)[0]])
+        return np.concatenate([self._shown(b.ineq)[0], self._extra(b.F)[0]])
 
     def ineq_jac(self, x: np.ndarray) -> np.ndarray:
         """Jacobian of the inequality constraints."""
@@ -123,7 +141,7 @@ class BatchedProblem:
         out = []
         if probe.eq.shape[1]:
             out.append({"type": "eq", "fun": self.eq, "jac": self.eq_jac})
-        if probe.ineq.shape[1] or self.extra is not None:
+        if self._shown(probe.ineq).shape[1] or self.extra is not None:
             out.append({"type": "ineq", "fun": self.ineq, "jac": self.ineq_jac})
         return out
 
@@ -153,9 +171,10 @@ def slsqp_run(
         ``x`` (polished), ``fun`` (exact scalar at ``x``), ``f1``, ``f2`` (natural units),
         ``feasible`` (the model's feasibility rule at ``x``), ``extra_ok``,
         ``extra_violation`` (how far the exact answer misses the extra constraints, 0 when
-        met), ``success``, ``status`` and ``message`` (what SLSQP said of the winning round,
-        scipy's meaning), ``nit`` (iterations over all rounds), ``nfev`` (designs simulated),
-        ``nbatch`` (vectorized calls), ``rounds``, ``seconds``.
+        met), ``success``, ``status`` and ``message`` (what SLSQP said of the winning round's
+        last solve, scipy's meaning), ``nit`` (iterations over all rounds and working-set
+        solves), ``nfev`` (designs simulated), ``nbatch`` (vectorized calls), ``rounds``,
+        ``seconds``.
     """
     t0 = time.perf_counter()
     opts = dict(SLSQP_OPTIONS, **(options or {}))
@@ -165,19 +184,7 @@ def slsqp_run(
     for _ in range(max_rounds):
         anchor = model.anchor(x)
         seen.append(anchor)
-        bp = BatchedProblem(model, scalar, extra, anchor)
-        # SLSQP's subproblems call BLAS; threaded BLAS both thrashes on these tiny matrices
-        # and changes the summation order, so results would depend on the thread count.
-        with threadpool_limits(limits=1, user_api="blas"):
-            res = minimize(
-                bp.fun,
-                x,
-                jac=bp.grad,
-                method="SLSQP",
-                bounds=bounds,
-                constraints=bp.constraints(x),
-                options=opts,
-            )
+        res, used = _working_set_solve(model, x, scalar, extra, anchor, bounds, opts)
         x = model.polish(res.x)
         f1, f2, ok = model.exact(x[None])
         F = model.senses.minimized_columns(f1, f2)
@@ -195,9 +202,9 @@ def slsqp_run(
             status=int(res.status),
             message=str(res.message),
         )
-        nit += int(res.nit)
-        nfev += bp.n_designs + 1  # + the exact evaluation of the answer
-        nbatch += bp.n_batches + 1
+        nit += used.nit
+        nfev += used.n_designs + 1  # + the exact evaluation of the answer
+        nbatch += used.n_batches + 1
         if best is None or _rank(cand) < _rank(best):
             best = cand
         if anchor is None or model.anchor(x) in seen:
@@ -205,6 +212,68 @@ def slsqp_run(
     best.update(nit=nit, nfev=nfev, nbatch=nbatch, rounds=len(seen))
     best.seconds = time.perf_counter() - t0
     return best
+
+
+class _Used(NamedTuple):
+    """What one round's SLSQP solves cost: iterations, designs simulated, batches, solves."""
+
+    nit: int
+    n_designs: int
+    n_batches: int
+    solves: int
+
+
+def _working_set_solve(
+    model: SearchModel, x: np.ndarray, scalar: Scalar, extra, anchor, bounds, opts
+) -> tuple[OptimizeResult, _Used]:
+    """SLSQP on a working set of the model's inequalities, grown until nothing is left out.
+
+    The working set starts with the model's :meth:`~SearchModel.working_set` at ``x`` (the
+    constraints near binding there); after each solve every constraint is evaluated at the
+    answer, the working set of the answer joins, and SLSQP runs again from the answer, until
+    nothing joins (at most :data:`MAX_WORKING_SOLVES` solves; the last one shows every
+    constraint). The solves share the round's ``maxiter``: a round costs at most that many
+    iterations, with or without a working set. Models without a
+    :attr:`~SearchModel.working_margin` show every constraint at once. The exact feasibility
+    check of the polished answer, on every constraint, follows in the caller.
+    """
+    margin = model.working_margin
+    active = None if margin is None else model.working_set(_slack(model, x, anchor))
+    budget = int(opts.get("maxiter", 100))
+    nit = n_designs = n_batches = solves = 0
+    while True:
+        bp = BatchedProblem(model, scalar, extra, anchor, active)
+        # SLSQP's subproblems call BLAS; threaded BLAS both thrashes on these tiny matrices
+        # and changes the summation order, so results would depend on the thread count.
+        with threadpool_limits(limits=1, user_api="blas"):
+            res = minimize(
+                bp.fun,
+                x,
+                jac=bp.grad,
+                method="SLSQP",
+                bounds=bounds,
+                constraints=bp.constraints(x),
+                options={**opts, "maxiter": budget - nit},
+            )
+        solves += 1
+        nit += int(res.nit)
+        n_designs += bp.n_designs + (active is not None)
+        n_batches += bp.n_batches + (active is not None)
+        if active is None or nit >= budget:
+            break
+        joining = np.setdiff1d(model.working_set(_slack(model, res.x, anchor)), active)
+        if not len(joining):
+            break
+        x = res.x
+        # the last allowed solve shows every constraint
+        last = solves + 1 >= MAX_WORKING_SOLVES
+        active = None if last else np.union1d(active, joining)
+    return res, _Used(nit, n_designs, n_batches, solves)
+
+
+def _slack(model: SearchModel, x: np.ndarray, anchor) -> np.ndarray:
+    """The model's inequality constraints (``>= 0`` is met) at one design."""
+    return model.values(np.asarray(x, float)[None], anchor).ineq[0]
 
 
 def _rank(r: OptimizeResult) -> tuple:

@@ -13,7 +13,7 @@ from scipy.optimize import OptimizeResult
 from ..front import Front
 from ..scenario import Scenario
 from ..streams import Stream
-from .options import WeightedSumOptions
+from .options import SOLVE_DEFAULTS, WeightedSumOptions
 from .payoff import PayoffTable, payoff_table
 from .scalarize import make_scalar
 from .search import SearchModel, search_model
@@ -31,9 +31,9 @@ def solve_weighted_sum(
     ideal: Sequence[float] | None = None,
     nadir: Sequence[float] | None = None,
     x0: np.ndarray | None = None,
-    starts: int = 8,
+    starts: int = SOLVE_DEFAULTS.starts,
     seed: int = 0,
-    scalarization: str = "normalized",
+    scalarization: str = SOLVE_DEFAULTS.scalarization,
     payoff: PayoffTable | None = None,
     stream: tuple[Stream, int] = (Stream.SOLVE, 0),
 ) -> OptimizeResult:

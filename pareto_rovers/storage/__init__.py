@@ -3,7 +3,8 @@
 - :mod:`.files`: atomic writes, output folders, locks;
 - :mod:`.tables`: parquet with JSON metadata, JSON, CSV, package versions;
 - :mod:`.fronts`: front files (schema, metadata, validated reading);
-- :mod:`.sweep_folder`: a sweep's output folder (plan, task files, assembled tables).
+- :mod:`.sweep_folder`: a sweep's output folder (plan, task files, assembled tables);
+- :mod:`.solution`: the files of a single solve.
 
 Nothing else in the package opens a file for writing.
 """
@@ -16,6 +17,7 @@ from .files import (
     save_figure,
 )
 from .fronts import FORMAT, front_metadata, load_front, save_front, validate_front_table
+from .solution import SOLUTION_FORMAT, save_solution
 from .sweep_folder import FRONTS_FORMAT, RUN_COLUMNS, SweepFolder, SweepTables, TaskRecord
 from .tables import (
     csv_text,
@@ -31,6 +33,7 @@ __all__ = [
     "FORMAT",
     "FRONTS_FORMAT",
     "RUN_COLUMNS",
+    "SOLUTION_FORMAT",
     "SweepFolder",
     "SweepTables",
     "TaskRecord",
@@ -45,6 +48,7 @@ __all__ = [
     "read_parquet_with_meta",
     "save_figure",
     "save_front",
+    "save_solution",
     "to_jsonable",
     "validate_front_table",
     "versions",

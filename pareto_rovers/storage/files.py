@@ -96,7 +96,10 @@ def check_writable_dir(path: str | Path) -> Path:
         writable (no permission, a read-only file system), naming the folder and why.
     """
     path = Path(path)
-    existing = next((p for p in (path, *path.parents) if p.exists()), None)
+    try:
+        existing = next((p for p in (path, *path.parents) if p.exists()), None)
+    except OSError as e:  # a parent that cannot be entered
+        raise InputError(str(path), None, f"cannot reach the folder ({_reason(e)})") from None
     if existing is None:
         return path
     if not existing.is_dir():
@@ -132,10 +135,21 @@ def prepare_output_dir(path: str | Path) -> Path:
         os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
         probe.unlink(missing_ok=True)
     except OSError as e:  # what the checks above cannot see (a full disk, say)
-        why = {errno.ENOSPC: "no space left on the device", errno.EROFS: "read-only file system"}
-        reason = why.get(e.errno or 0, e.strerror or str(e))
-        raise InputError(str(path), None, f"cannot create or write the folder ({reason})") from None
+        raise InputError(
+            str(path), None, f"cannot create or write the folder ({_reason(e)})"
+        ) from None
     return path
+
+
+def _reason(e: OSError) -> str:
+    """A few words for an OS error."""
+    why = {
+        errno.EACCES: "permission denied",
+        errno.EPERM: "operation not permitted",
+        errno.ENOSPC: "no space left on the device",
+        errno.EROFS: "read-only file system",
+    }
+    return why.get(e.errno or 0, e.strerror or str(e))
 
 
 @contextlib.contextmanager

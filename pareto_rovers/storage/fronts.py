@@ -70,8 +70,11 @@ def save_front(path: str | Path, front: Front, meta: Mapping[str, Any] | None = 
     return write_parquet(path, front.data, front_metadata(front, meta))
 
 
-def load_front(path: str | Path) -> Front:
+def load_front(path: str | Path, traces: tuple[pd.DataFrame, pd.DataFrame] | None = None) -> Front:
     """Read a front file written by :func:`save_front`, validating schema and metadata.
+
+    ``traces``: an evolutionary run's ``(trace, trace_points)``, read alongside, to build the
+    front with.
 
     Raises
     ------
@@ -87,4 +90,5 @@ def load_front(path: str | Path) -> Front:
         senses = Senses.parse(meta.get("senses", ()))
     except ValueError as e:
         raise ValueError(f"{path}: {e} in metadata") from None
-    return Front(data=df, senses=senses, meta=meta)
+    trace, points = traces if traces is not None else (None, None)
+    return Front(data=df, senses=senses, meta=meta, trace=trace, trace_points=points)

@@ -184,6 +184,13 @@ class SweepFolder:
     def write_task(self, record: TaskRecord) -> None:
         """Write a finished task: trace, CSV, then the task file (which marks it finished)."""
         front, task_id = record.front, record.task_id
+        t = record.task
+        if len(front) and not (
+            (front.data["scenario"] == t["scenario"]).all()
+            and (front.data["method"] == t["method"]).all()
+            and (front.data["seed"] == t["seed"]).all()
+        ):
+            raise ValueError(f"the front of task {task_id} is labelled for another task")
         if front.trace is not None:
             write_parquet(
                 self.trace_file(task_id),
@@ -200,23 +207,28 @@ class SweepFolder:
         }
         write_parquet(self.task_file(task_id), front.data, front_metadata(front, extra))
 
-    def read_task(self, task: Mapping[str, Any]) -> TaskRecord | None:
+    def read_task(
+        self,
+        task: Mapping[str, Any],
+        same: Callable[[Mapping[str, Any], Mapping[str, Any]], bool] | None = None,
+    ) -> TaskRecord | None:
         """The stored record of ``task``, or ``None`` if it is not finished here.
 
         A missing or damaged task file, or one that holds another task (other options, say),
-        does not count as finished: ``--resume`` recomputes it.
+        does not count as finished: ``--resume`` recomputes it. ``same(stored, task)`` says
+        whether the stored task is this one (default: equal dicts).
         """
         path, trace_path = self.task_file(task["task_id"]), self.trace_file(task["task_id"])
         if not path.exists():
             return None
         try:
-            front = load_front(path)
-            m = front.meta
-            if m.get("task") != task:
-                return None
+            traces = None
             if trace_path.exists():
-                trace, points = _decode_trace(read_parquet_with_meta(trace_path)[0])
-                front = Front(front.data, front.senses, m, trace, points)
+                traces = _decode_trace(read_parquet_with_meta(trace_path)[0])
+            front = load_front(path, traces=traces)
+            m = front.meta
+            if not isinstance(m.get("task"), dict) or not (same or _equal)(m["task"], task):
+                return None
             return TaskRecord(
                 task=dict(task),
                 front=front,
@@ -236,13 +248,11 @@ class SweepFolder:
         Records come in plan order; failed tasks have empty fronts and appear in
         ``runs.parquet`` and in the fronts table's task provenance. Returns the runs table.
         """
+        # fronts.parquet marks a finished assembly: it goes first and comes back last, so an
+        # assembly cut short leaves a folder that reads as unfinished (--resume redoes it)
+        (self.path / "fronts.parquet").unlink(missing_ok=True)
         tasks_meta = {r.task_id: _provenance(r) for r in records}
         fronts = _concat_fronts([r.front.data for r in records])
-        write_parquet(
-            self.path / "fronts.parquet",
-            fronts,
-            {"format": FRONTS_FORMAT, "sweep": name, "tasks": tasks_meta, "versions": versions()},
-        )
         runs = pd.DataFrame([_run_row(r) for r in records], columns=RUN_COLUMNS).astype(RUN_DTYPES)
         write_parquet(self.path / "runs.parquet", runs, {"format": RUNS_FORMAT})
         traced = [r for r in records if r.front.trace is not None]
@@ -255,6 +265,11 @@ class SweepFolder:
             self.path / "trace_points.parquet",
             _stack_traces(traced, "trace_points", POINT_COLUMNS),
             {"format": TRACE_POINTS_FORMAT},
+        )
+        write_parquet(
+            self.path / "fronts.parquet",
+            fronts,
+            {"format": FRONTS_FORMAT, "sweep": name, "tasks": tasks_meta, "versions": versions()},
         )
         return runs
 
@@ -288,6 +303,10 @@ class SweepFolder:
                 f"{self.path / 'runs.parquet'}: unexpected columns {list(tables['runs'].columns)}"
             )
         return SweepTables(fronts=fronts, tasks=meta["tasks"], **tables)
+
+
+def _equal(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
+    return a == b
 
 
 def _encode_trace(trace: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
@@ -339,15 +358,19 @@ def _run_row(r: TaskRecord) -> dict[str, Any]:
 
 
 def _concat_fronts(frames: list[pd.DataFrame]) -> pd.DataFrame:
-    """Every task's front in one table; design columns unioned (absent ones NaN)."""
-    frames = [f for f in frames if len(f)]
-    if not frames:
-        return pd.DataFrame({c: pd.Series(dtype=t) for c, t in KEY_DTYPES.items()})
+    """Every task's front in one table; design columns unioned (absent ones NaN).
+
+    The columns come from every front, empty ones included, so a scenario whose tasks found
+    nothing still has its design columns.
+    """
     design: list[str] = []
     for f in frames:
         design += [c for c in f.columns if c not in KEY_COLUMNS and c not in design]
     cols = [*KEY_COLUMNS, *design]
     parts = [f.reindex(columns=cols).astype({c: "float64" for c in design}) for f in frames]
+    parts = [p for p in parts if len(p)] or [
+        pd.DataFrame({c: pd.Series(dtype="float64") for c in cols})
+    ]
     return pd.concat(parts, ignore_index=True).astype(KEY_DTYPES)
 
 

@@ -14,6 +14,7 @@ import signal
 import threading
 from collections.abc import Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 
 from ..errors import InputError
 from ..front import Front
@@ -64,14 +65,17 @@ class ProcessExecutor:
         pool = ProcessPoolExecutor(
             max_workers=self.workers, mp_context=ctx, initializer=_ignore_sigint
         )
-        futures: list[Future] = []
+        futures: dict[Future, TaskSpec] = {}
         try:
             # workers are spawned by submit: with SIGINT blocked here they start blocked,
             # and a Ctrl-C meanwhile is delivered (to this process only) right after
             with _sigint_blocked():
-                futures = [pool.submit(run_task, t, st) for t, st in jobs]
+                futures = {pool.submit(run_task, t, st): t for t, st in jobs}
             for fut in as_completed(futures):
-                yield fut.result()
+                try:
+                    yield fut.result()
+                except BrokenProcessPool as e:  # a worker died (killed, out of memory)
+                    yield TaskOutcome.failure(futures[fut], f"worker process died ({e})")
         except BaseException:
             for fut in futures:
                 fut.cancel()
@@ -120,13 +124,18 @@ class DaskExecutor:
 
         if not jobs:
             return
-        futures = [self.client.submit(run_task, t, st, key=t.task_id, pure=False) for t, st in jobs]
+        futures: dict = {}
         try:
+            for t, st in jobs:
+                futures[self.client.submit(run_task, t, st, key=t.task_id, pure=False)] = t
             # the client is not the process default (no global state): give its loop
-            for fut in dask_completed(futures, loop=self.client.loop):
-                yield fut.result()
+            for fut in dask_completed(list(futures), loop=self.client.loop):
+                try:
+                    yield fut.result()
+                except Exception as e:  # the cluster lost the task (a worker died, ...)
+                    yield TaskOutcome.failure(futures[fut], f"the cluster lost the task ({e})")
         except BaseException:
-            self.client.cancel(futures)
+            self.client.cancel(list(futures))
             raise
 
     def close(self) -> None:

@@ -105,7 +105,7 @@ class SweepData:
             & (self.fronts["seed"] == t["seed"])
         ]
         # the scenario's own columns in its variable order (the table unions every scenario's)
-        rows = rows[[*KEY_COLUMNS, *self.design_columns(t["scenario"], rows)]]
+        rows = rows.reindex(columns=[*KEY_COLUMNS, *self.design_columns(t["scenario"], rows)])
         return Front(data=rows.reset_index(drop=True), senses=meta["senses"], meta=meta)
 
     def design_columns(self, scenario: str, rows: pd.DataFrame | None = None) -> list[str]:

@@ -65,13 +65,16 @@ def check_output_dir(out: Path, plan: SweepPlan, resume: bool) -> None:
     InputError
         With the folder as source.
     """
-    if not out.exists():
-        return
-    if not out.is_dir():
-        raise InputError(str(out), None, "output path exists and is not a folder")
-    # hidden files (the lock of a sweep just starting here, a write probe) do not count
-    if not any(not p.name.startswith(".") for p in out.iterdir()):
-        return
+    try:
+        if not out.exists():
+            return
+        if not out.is_dir():
+            raise InputError(str(out), None, "output path exists and is not a folder")
+        # hidden files (the lock of a sweep just starting here, a write probe) do not count
+        if not any(not p.name.startswith(".") for p in out.iterdir()):
+            return
+    except PermissionError:
+        raise InputError(str(out), None, "cannot read the folder (permission denied)") from None
     if not resume:
         raise InputError(
             str(out), None, "output folder is not empty (use --resume or another --out)"
@@ -91,11 +94,29 @@ def _check_same_plan(folder: SweepFolder, plan: SweepPlan, *, missing_ok: bool) 
         raise InputError(
             str(folder.path), "plan.json", "missing: the folder holds no sweep to resume"
         )
-    mine = {k: v for k, v in to_jsonable(plan.to_dict()).items() if k != "source"}
-    if {k: v for k, v in stored.items() if k != "source"} != mine:
+    if _comparable(stored) != _comparable(to_jsonable(plan.to_dict())):
         raise InputError(
             str(folder.plan_file), None, "the folder holds a different sweep; use another --out"
         )
+
+
+def _same_task(stored: dict[str, Any], task: dict[str, Any]) -> bool:
+    """A stored task is this task when they compare equal with their options resolved."""
+    return _comparable({"tasks": [stored]}) == _comparable({"tasks": [task]})
+
+
+def _comparable(plan: dict[str, Any]) -> Any:
+    """A plan as compared on ``--resume``: without its source path, options resolved.
+
+    The same tasks make the same sweep however the spec's path was spelled, and an option
+    spelled out at its default is the same option.
+    """
+    try:
+        tasks = [TaskSpec(**t) for t in plan["tasks"]]
+        resolved = [{**t.to_dict(), "options": t.method_options().to_dict()} for t in tasks]
+    except (KeyError, TypeError, ValueError):  # another version's plan: compare as written
+        return {k: v for k, v in plan.items() if k != "source"}
+    return {"name": plan.get("name"), "tasks": resolved}
 
 
 def run_sweep(
@@ -136,34 +157,41 @@ def run_sweep(
         The folder came to hold another sweep while this one waited for it.
     """
     folder = SweepFolder(out)
+    done: set[str] = set()
     with folder.lock(on_busy=on_wait):
-        _check_same_plan(folder, plan, missing_ok=True)
-        folder.remove_temporaries()
-        folder.write_plan(plan.to_dict())
-        done = {t.task_id for t in plan.tasks if folder.read_task(t.to_dict()) is not None}
-        pending = [t for t in plan.tasks if t.task_id not in done]
-        if on_start:
-            on_start(len(plan.tasks), len(done))
-        failures: dict[str, TaskOutcome] = {}
-
-        def record(outcome: TaskOutcome) -> None:
-            if outcome.status == "failed":
-                failures[outcome.task.task_id] = outcome
-            else:
-                folder.write_task(_record(outcome))
-                done.add(outcome.task.task_id)
-            if on_done:
-                on_done(outcome)
-
         try:
+            _check_same_plan(folder, plan, missing_ok=True)
+            folder.remove_temporaries()
+            folder.write_plan(plan.to_dict())
+            done |= {
+                t.task_id
+                for t in plan.tasks
+                if folder.read_task(t.to_dict(), _same_task) is not None
+            }
+            pending = [t for t in plan.tasks if t.task_id not in done]
+            if on_start:
+                on_start(len(plan.tasks), len(done))
+            failures: dict[str, TaskOutcome] = {}
+
+            def record(outcome: TaskOutcome) -> None:
+                if outcome.status == "failed":
+                    failures[outcome.task.task_id] = outcome
+                else:
+                    folder.write_task(_record(outcome))
+                    done.add(outcome.task.task_id)
+                if on_done:
+                    on_done(outcome)
+
             _run_pending(plan, folder, executor, pending, record)
+            records = [
+                _record(failures[t.task_id])
+                if t.task_id in failures
+                else folder.read_task(t.to_dict(), _same_task)
+                for t in plan.tasks
+            ]
+            runs = folder.write_tables(plan.name, records)
         except KeyboardInterrupt:
             raise SweepInterrupted(len(done), len(plan.tasks)) from None
-        records = [
-            _record(failures[t.task_id]) if t.task_id in failures else folder.read_task(t.to_dict())
-            for t in plan.tasks
-        ]
-        runs = folder.write_tables(plan.name, records)
     return SweepResult(out=out, runs=runs, ran=len(pending), skipped=len(plan.tasks) - len(pending))
 
 
@@ -184,14 +212,14 @@ def _run_pending(plan, folder: SweepFolder, executor, pending, record) -> None:
     _run_jobs(executor, [(t, None) for t in now], record)
     jobs = []
     for t in later:
-        stored = [folder.read_task(s.to_dict()) for s in staged[t.task_id]]
+        stored = [folder.read_task(s.to_dict(), _same_task) for s in staged[t.task_id]]
         # a stage that failed: the hybrid computes its stages itself
         fronts = None if None in stored else tuple(r.front for r in stored)
         jobs.append((t, fronts))
     _run_jobs(executor, jobs, record)
     for t in copies:
         src = first[fingerprint(t)]
-        stored = folder.read_task(src.to_dict())
+        stored = folder.read_task(src.to_dict(), _same_task)
         if stored is None:
             record(TaskOutcome.failure(t, f"same computation as {src.task_id}, which failed"))
         else:

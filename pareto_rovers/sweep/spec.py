@@ -33,6 +33,7 @@ from ..senses import Senses
 from ..solvers.options import METHOD_OPTIONS, METHODS, MethodOptions, OptionError
 from ..solvers.search import PymooSearchModel, RoverSearchModel
 from ..storage import to_jsonable
+from ..streams import MAX_SEED
 
 __all__ = [
     "METHODS",
@@ -226,8 +227,8 @@ def _parse_sweep(data: dict, path: Path):
     seeds = None
     if "seeds" in sweep:
         seeds = _nonempty_list(sweep["seeds"], src, "sweep.seeds", int)
-        if any(isinstance(s, bool) or s < 0 for s in seeds):
-            raise InputError(src, "sweep.seeds", "seeds must be integers >= 0")
+        if any(isinstance(s, bool) or not 0 <= s < MAX_SEED for s in seeds):
+            raise InputError(src, "sweep.seeds", "seeds must be integers >= 0 and < 2**32")
     for key, lst in (("sweep.methods", methods), ("sweep.seeds", seeds), ("sweep.scenarios", refs)):
         if lst is not None and len(set(lst)) != len(lst):
             raise InputError(src, key, "has repeated entries")

@@ -10,6 +10,7 @@ from ..front import Front
 from ..solvers import epsilon_constraint_front, weighted_sum_front
 from ..solvers.evolutionary import ALGORITHMS, evolve_front
 from ..solvers.hybrid import hybrid_front
+from ..solvers.search import search_model
 from .spec import TaskSpec, build_problem
 
 __all__ = ["TaskOutcome", "run_task"]
@@ -69,7 +70,8 @@ def run_task(task: TaskSpec, stages: tuple[Front, Front] | None = None) -> TaskO
     """
     t0 = time.perf_counter()
     try:
-        target = build_problem(task)
+        # fronts carry the task's label (a pymoo problem's own name may differ from it)
+        target = search_model(build_problem(task), name=task.scenario)
         front = _run_method(target, task, stages)
     except Exception as e:  # a task's failure is its result; the sweep goes on
         detail = traceback.format_exception_only(type(e), e)[-1].strip()
