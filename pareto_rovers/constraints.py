@@ -10,7 +10,7 @@ from .design import DesignLayout
 from .scenario import Scenario
 from .swarm import Trajectory
 
-__all__ = ["Constraints", "constraints", "constraint_names", "ROW_SUM_TOL"]
+__all__ = ["Constraints", "constraints", "constraint_names", "spacing_rows", "ROW_SUM_TOL"]
 
 #: Largest ``|sum_j w_ij - 1|`` a feasible design may have.
 ROW_SUM_TOL = 1e-9
@@ -59,7 +59,9 @@ def constraint_names(scenario: Scenario) -> tuple[str, ...]:
     ``target_x``, ``target_y``; then for every ``t = 1 .. T`` and follower ``i``:
     ``min_spacing_t<t>_a<i>`` (Euclidean) or ``min_spacing_x_t<t>_a<i>`` and
     ``min_spacing_y_t<t>_a<i>`` (``spacing_norm = "axis"``); then ``max_spacing_x_t<t>_a<i>``
-    and ``max_spacing_y_t<t>_a<i>``. The spacing blocks are each ordered time-major.
+    and ``max_spacing_y_t<t>_a<i>``. The spacing blocks are each ordered time-major. With
+    ``symmetric_weights``, last: ``diagonal_min_a<i>`` and ``diagonal_max_a<i>`` for every
+    follower (its derived diagonal weight within ``[weight_min, weight_max]``).
     """
     T, f = scenario.steps, scenario.n_followers
     ta = [(t, i) for t in range(1, T + 1) for i in range(f)]
@@ -71,7 +73,15 @@ def constraint_names(scenario: Scenario) -> tuple[str, ...]:
         names += [f"min_spacing_y_t{t}_a{i}" for t, i in ta]
     names += [f"max_spacing_x_t{t}_a{i}" for t, i in ta]
     names += [f"max_spacing_y_t{t}_a{i}" for t, i in ta]
+    if scenario.symmetric_weights:
+        names += [f"diagonal_{b}_a{i}" for b in ("min", "max") for i in range(f)]
     return tuple(names)
+
+
+def spacing_rows(scenario: Scenario) -> int:
+    """How many of the ``G`` columns (after the two target ones) are spacing constraints."""
+    blocks = 3 if scenario.spacing_norm == "euclidean" else 4
+    return blocks * scenario.steps * scenario.n_followers
 
 
 def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Constraints:
@@ -98,12 +108,13 @@ def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Co
     k = scenario.steps * L
     dx = (tr.x[1:, :L] - tr.x[1:, L, None]).reshape(k, tr.n)  # (T (m-1), n), time-major
     dy = (tr.y[1:, :L] - tr.y[1:, L, None]).reshape(k, tr.n)
-    n_blocks = 3 if scenario.spacing_norm == "euclidean" else 4
+    n_spacing = spacing_rows(scenario)
+    n_diag = 2 * L if scenario.symmetric_weights else 0
     # built constraint-major (contiguous per row); G is its transpose, a view
-    Gt = np.empty((2 + k * n_blocks, tr.n))
+    Gt = np.empty((2 + n_spacing + n_diag, tr.n))
     np.subtract(np.abs(tr.x[-1, L] - tx), tol, out=Gt[0])
     np.subtract(np.abs(tr.y[-1, L] - ty), tol, out=Gt[1])
-    rows = iter(range(2, Gt.shape[0] + 1, k))
+    rows = iter(range(2, 2 + n_spacing + 1, k))
     adx, ady = np.abs(dx), np.abs(dy)
     if scenario.spacing_norm == "euclidean":
         r = next(rows)
@@ -115,6 +126,11 @@ def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Co
     for a in (adx, ady):
         r = next(rows)
         np.subtract(a, scenario.max_spacing, out=Gt[r : r + k])
+    if n_diag:
+        diag = np.diagonal(tr.weights[:, :, :L], axis1=1, axis2=2).T  # (m-1, n)
+        r = 2 + n_spacing
+        np.subtract(scenario.weight_min, diag, out=Gt[r : r + L])
+        np.subtract(diag, scenario.weight_max, out=Gt[r + L : r + 2 * L])
     G = Gt.T
     H = tr.weights.sum(axis=2) - 1.0
     bounds_ok = np.all((X >= layout.lower) & (X <= layout.upper), axis=1)

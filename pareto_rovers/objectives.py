@@ -26,7 +26,7 @@ class Objectives:
     Attributes
     ----------
     f1 : numpy.ndarray
-        ``(n,)`` explored area ``area * n_cells`` (to be maximized).
+        ``(n,)`` explored area ``area * cell_value`` (to be maximized).
     f2 : numpy.ndarray
         ``(n,)`` consensus error, the residual sum of squares of follower headings against
         the leader's over ``t = 1 .. T`` (to be minimized).
@@ -34,6 +34,9 @@ class Objectives:
         ``(n,)`` bounding box ``(max X - min X) * (max Y - min Y)`` of all positions.
     n_cells : numpy.ndarray
         ``(n,)`` int, distinct grid cells holding at least one position.
+    cell_value : numpy.ndarray
+        ``(n,)`` what those cells are worth: their number, or with a value map the sum of
+        their values.
     boundary_margin : numpy.ndarray or None
         ``(n,)`` smallest distance, in cells, from a cell boundary of any coordinate that went
         through a turn (see :func:`boundary_margin`); ``None`` when not asked for. Below about
@@ -44,6 +47,7 @@ class Objectives:
     f2: np.ndarray
     area: np.ndarray
     n_cells: np.ndarray
+    cell_value: np.ndarray
     boundary_margin: np.ndarray | None
 
 
@@ -67,19 +71,28 @@ def cell_indices(positions: np.ndarray, cell_size: float) -> np.ndarray:
     return np.floor(np.asarray(positions, float) / cell_size).astype(np.int64)
 
 
-def _count_cells_time_major(xs: np.ndarray, ys: np.ndarray, cell_size: float) -> np.ndarray:
-    """Distinct cells per column of two ``(K, n)`` coordinate arrays.
+def _visited_cells(xs: np.ndarray, ys: np.ndarray, cell_size: float, value_map=None):
+    """Distinct cells per column of two ``(K, n)`` coordinate arrays, and their value.
 
     Cell indices stay float64 (exact integers far below 2**53) and are folded into one key
-    per position before a single transpose and sort.
+    per position before a single transpose and sort. Returns the counts and, with a value
+    map, the summed values of the distinct cells (each row summed along its contiguous
+    sorted keys, so the same bits whatever the batch); without one, the counts again.
     """
     cx = np.floor(xs if cell_size == 1.0 else xs / cell_size)
     cy = np.floor(ys if cell_size == 1.0 else ys / cell_size)
-    cy_min = cy.min()
+    cx_min, cy_min = cx.min(), cy.min()
     span = cy.max() - cy_min + 1.0
-    keys = np.ascontiguousarray(((cx - cx.min()) * span + (cy - cy_min)).T)
+    keys = np.ascontiguousarray(((cx - cx_min) * span + (cy - cy_min)).T)
     keys.sort(axis=1)
-    return 1 + np.count_nonzero(np.diff(keys, axis=1), axis=1)
+    new = np.ones(keys.shape, dtype=bool)
+    new[:, 1:] = np.diff(keys, axis=1) != 0
+    counts = np.count_nonzero(new, axis=1)
+    if value_map is None:
+        return counts, counts
+    k, w = keys.astype(np.int64), int(span)
+    values = value_map.lookup(k // w + cx_min, k % w + cy_min)
+    return counts, np.where(new, values, 0.0).sum(axis=1)
 
 
 def objectives(scenario: Scenario, trajectory: Trajectory, *, margin: bool = True) -> Objectives:
@@ -104,14 +117,15 @@ def objectives(scenario: Scenario, trajectory: Trajectory, *, margin: bool = Tru
     xs, ys = tr.x.reshape(K, n), tr.y.reshape(K, n)
     area = bounding_area(tr)
     if n == 0:
-        n_cells = np.zeros(0, dtype=np.int64)
+        n_cells = value = np.zeros(0, dtype=np.int64)
     else:
-        n_cells = _count_cells_time_major(xs, ys, scenario.cell_size)
+        n_cells, value = _visited_cells(xs, ys, scenario.cell_size, scenario.value_map)
     return Objectives(
-        f1=area * n_cells,
+        f1=area * value,
         f2=consensus_error(tr),
         area=area,
         n_cells=n_cells,
+        cell_value=value,
         boundary_margin=boundary_margin(scenario, tr) if margin else None,
     )
 

@@ -58,7 +58,13 @@ def project_capped_simplex(V: np.ndarray, lower: float, upper: float) -> np.ndar
 
 
 def repair_weights(scenario: Scenario, X: np.ndarray) -> np.ndarray:
-    """Return a copy of ``X`` whose every follower row is projected onto its feasible set.
+    """Return a copy of ``X`` whose weights make every follower row feasible.
+
+    Free weights: each row projected onto ``{weight_min <= w <= weight_max, sum = 1}``.
+    Symmetric weights (rows sum to one by construction; the derived diagonals must stay
+    within the bounds): the variables clipped to the bounds, then moved towards the centre
+    point (every variable :func:`~pareto_rovers.scenario.symmetric_centre`) just as far as
+    keeps every diagonal within the bounds. Fixed weights: nothing to repair.
 
     Parameters
     ----------
@@ -77,7 +83,37 @@ def repair_weights(scenario: Scenario, X: np.ndarray) -> np.ndarray:
     out = layout.as_batch(X).copy()
     for sl in layout.row_slices:
         out[:, sl] = project_capped_simplex(out[:, sl], scenario.weight_min, scenario.weight_max)
+    if scenario.symmetric_weights:
+        out[:, : layout.n_weights] = _towards_centre(scenario, layout, out[:, : layout.n_weights])
     return out[0] if single else out
+
+
+#: A symmetric repair stops this fraction short of a diagonal's bound (rounding room).
+_DIAGONAL_ROOM = 1e-12
+
+
+def _towards_centre(scenario: Scenario, layout: DesignLayout, V: np.ndarray) -> np.ndarray:
+    """Symmetric weight variables ``V`` (``(n, k)``) moved into the feasible set."""
+    from .scenario import symmetric_centre
+
+    lo, hi = scenario.weight_min, scenario.weight_max
+    c = symmetric_centre(scenario.neighbours, lo, hi)
+    V = np.clip(V, lo, hi)
+    rows, cols = layout.weight_index
+    f = scenario.n_followers
+    # each row's off-diagonal sum, minus the centre's: the diagonal is 1 - k c - s * excess
+    excess = np.zeros((V.shape[0], f))
+    for v, (i, j) in enumerate(zip(rows, cols, strict=True)):
+        excess[:, i] += V[:, v] - c
+        if j < f:
+            excess[:, j] += V[:, v] - c
+    k = scenario.neighbours[:f].sum(axis=1) - 1
+    diag_c = 1.0 - k * c
+    room = np.where(excess > 0, diag_c - lo, hi - diag_c) * (1 - _DIAGONAL_ROOM)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        limit = np.where(excess != 0, room / np.abs(excess), np.inf)
+    s = np.minimum(1.0, limit.min(axis=1, initial=np.inf))[:, None]
+    return np.where(s >= 1.0, V, c + s * (V - c))
 
 
 #: A path ending this close to the target (per axis) is left as it is.
@@ -115,13 +151,18 @@ def close_leader_path(scenario: Scenario, X: np.ndarray) -> np.ndarray:
     layout = DesignLayout(scenario)
     single = np.ndim(X) == 1
     out = layout.as_batch(X).copy()
-    n, T, a = out.shape[0], scenario.steps, scenario.step_length
+    # a periodic path repeats its P-step pattern q = T / P times: it ends on the target
+    # exactly when the pattern alone ends on start + (target - start) / q
+    T, a = layout.n_headings, scenario.step_length
+    start_point = scenario.start_array[scenario.leader]
+    target = start_point + (scenario.target_array - start_point) * (T / scenario.steps)
+    n = out.shape[0]
     h = out[:, layout.n_weights :]
     step = a * np.stack([np.sin(h), np.cos(h)], axis=-1)
-    start = np.broadcast_to(scenario.start_array[scenario.leader], (n, 1, 2))
+    start = np.broadcast_to(start_point, (n, 1, 2))
     P = np.cumsum(np.concatenate([start, step], axis=1), axis=1)  # (n, T+1, 2)
     ks = np.arange(2, T + 1)
-    R = scenario.target_array - P[:, T - ks]  # residual from position T-k, (n, T-1, 2)
+    R = target - P[:, T - ks]  # residual from position T-k, (n, T-1, 2)
     dist = np.hypot(R[..., 0], R[..., 1])
     reach = dist <= ks * a * (1 + 1e-12)
     reach[:, -1] = True  # k = T: guaranteed by the scenario's reachability rule
@@ -142,7 +183,7 @@ def close_leader_path(scenario: Scenario, X: np.ndarray) -> np.ndarray:
     # keep the old headings where the re-planned ones are the same angle (avoids -pi/pi flips)
     same = np.abs(_wrap(h_new - h)) == 0
     # and keep paths that already end on the target: arccos is ill-conditioned near 2 alpha
-    there = np.all(np.abs(P[:, T] - scenario.target_array) <= ON_TARGET, axis=1)
+    there = np.all(np.abs(P[:, T] - target) <= ON_TARGET, axis=1)
     out[:, layout.n_weights :] = np.where(same | there[:, None], h, h_new)
     return out[0] if single else out
 

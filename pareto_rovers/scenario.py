@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import re
 import tomllib
 from collections.abc import Mapping
 from functools import cached_property
@@ -19,13 +18,35 @@ from typing import Any
 import numpy as np
 
 from .errors import InputError
-from .topology import NAMED_TOPOLOGIES, neighbour_matrix, unreachable_followers
+from .scenario_rules import (
+    DIAMOND,
+    check_combination,
+    design_space,
+    motion,
+    name_rule,
+    number,
+    spacing,
+    topology_rule,
+    value_map_rule,
+    weight_bounds,
+)
+from .topology import neighbour_matrix
+from .value_map import ValueMap
 
-__all__ = ["SCENARIO_KEYS", "REQUIRED_KEYS", "Scenario", "load_scenario", "parse_scenario"]
+__all__ = [
+    "SCENARIO_KEYS",
+    "REQUIRED_KEYS",
+    "OPTIONAL_KEYS",
+    "Scenario",
+    "load_scenario",
+    "parse_scenario",
+    "symmetric_centre",
+]
 
-DIAMOND = ((-1.0, 0.0), (0.0, -1.0), (1.0, 0.0), (0.0, 1.0))
+from .scenario_rules import symmetric_centre  # noqa: E402  (re-exported)
 
-#: Every key a scenario file may hold, in file order, with its default (``None``: required).
+#: Every key a scenario file may hold, in file order, with its default (``None``: required,
+#: or, for :data:`OPTIONAL_KEYS`, absent).
 SCENARIO_KEYS: dict[str, Any] = {
     "name": None,
     "n_agents": 4,
@@ -42,10 +63,15 @@ SCENARIO_KEYS: dict[str, Any] = {
     "cell_size": 1.0,
     "topology": "complete",
     "a1": 0.5,
+    "path": "free",
+    "period": None,
+    "symmetric_weights": False,
+    "fixed_weights": None,
+    "value_map": None,
 }
-REQUIRED_KEYS = tuple(k for k, v in SCENARIO_KEYS.items() if v is None)
-SPACING_NORMS = ("euclidean", "axis")
-_NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
+#: Keys that may be absent (their default ``None`` means: not used).
+OPTIONAL_KEYS = ("period", "fixed_weights", "value_map")
+REQUIRED_KEYS = tuple(k for k, v in SCENARIO_KEYS.items() if v is None and k not in OPTIONAL_KEYS)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -80,6 +106,16 @@ class Scenario:
         ``"complete"``, ``"ring"``, ``"line"``, ``"star"`` or an ``m x m`` 0/1 matrix.
     a1 : float
         Weight of explored area in the weighted sum; ``a2 = 1 - a1``.
+    path : {"free", "periodic"}
+        ``"periodic"``: the leader's headings are a ``period``-step pattern repeated.
+    period : int or None
+        The pattern's length (divides ``steps``); ``None`` for a free path.
+    symmetric_weights : bool
+        ``w_ij = w_ji`` among followers; each pair is one variable, diagonals derived.
+    fixed_weights : tuple of tuple of float or None
+        An ``(m-1) x m`` weight matrix held fixed (only the leader's path is designed).
+    value_map : ValueMap or None
+        Cell values for f1 (see :mod:`pareto_rovers.value_map`); ``None``: count cells.
     source : str
         Where it was read from (a path, or ``"<dict>"``); not part of equality.
     """
@@ -99,6 +135,11 @@ class Scenario:
     cell_size: float
     topology: str | tuple[tuple[int, ...], ...]
     a1: float
+    path: str = "free"
+    period: int | None = None
+    symmetric_weights: bool = False
+    fixed_weights: tuple[tuple[float, ...], ...] | None = None
+    value_map: ValueMap | None = None
     source: str = dataclasses.field(default="<dict>", compare=False, repr=False)
 
     @property
@@ -140,16 +181,22 @@ class Scenario:
         return self.steps * self.step_length - d
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the scenario as plain TOML-ready values, keys in file order."""
+        """Return the scenario as plain TOML-ready values, keys in file order.
+
+        Optional keys that are not used are left out; a value map is inlined as a table, so
+        the dict (and :meth:`to_toml`) describes the scenario without any other file.
+        """
         out: dict[str, Any] = {}
         for key in SCENARIO_KEYS:
             v = getattr(self, key)
-            if key in ("start",):
+            if v is None and key in OPTIONAL_KEYS:
+                continue
+            if key in ("start", "fixed_weights") or (key == "topology" and not isinstance(v, str)):
                 v = [list(p) for p in v]
             elif key == "target":
                 v = list(v)
-            elif key == "topology" and not isinstance(v, str):
-                v = [list(r) for r in v]
+            elif key == "value_map":
+                v = v.to_table()
             out[key] = v
         return out
 
@@ -171,6 +218,8 @@ class Scenario:
 
 
 def _toml_value(v: Any) -> str:
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + "}"
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
@@ -250,146 +299,16 @@ def parse_scenario(data: Mapping[str, Any], *, source: str = "<dict>") -> Scenar
         if key not in data:
             raise err(key, "required key is missing")
     get = {k: data.get(k, d) for k, d in SCENARIO_KEYS.items()}
-    name = get["name"]
-    if not isinstance(name, str) or not _NAME_RE.fullmatch(name):
-        raise err("name", "must be a non-empty string of letters, digits, '_', '.', '-'")
     values = {
-        "name": name,
-        **_motion(get, "start" in data, err),
-        **_spacing(get, err),
-        **_weight_bounds(get, err),
-        "cell_size": _number(get["cell_size"], "cell_size", err, above=0.0),
-        "a1": _number(get["a1"], "a1", err, within=(0.0, 1.0)),
+        "name": name_rule(get["name"], err),
+        **motion(get, "start" in data, err),
+        **spacing(get, err),
+        **weight_bounds(get, err),
+        "cell_size": number(get["cell_size"], "cell_size", err, above=0.0),
+        "a1": number(get["a1"], "a1", err, within=(0.0, 1.0)),
     }
-    values["topology"] = _topology(get["topology"], err, values["n_agents"])
-    _check_combination(values, err)
+    values["topology"] = topology_rule(get["topology"], err, values["n_agents"])
+    check_combination(values, err)
+    values.update(design_space(get, values, err))
+    values["value_map"] = value_map_rule(get["value_map"], values["cell_size"], source, err)
     return Scenario(**values, source=source)
-
-
-def _motion(get: dict[str, Any], has_start: bool, err: Any) -> dict[str, Any]:
-    """Agents, steps, step length, start formation, target and its tolerance."""
-    m = _integer(get["n_agents"], "n_agents", err, minimum=2)
-    steps = _integer(get["steps"], "steps", err, minimum=2)
-    step_length = _number(get["step_length"], "step_length", err, above=0.0)
-    if not has_start and m != len(DIAMOND):
-        raise err("start", f"required when n_agents != {len(DIAMOND)} (the default is a diamond)")
-    return {
-        "n_agents": m,
-        "steps": steps,
-        "step_length": step_length,
-        "start": _points(get["start"], "start", err, rows=m),
-        "target": _points([get["target"]], "target", err, rows=1, flat=True)[0],
-        "target_tol": _number(get["target_tol"], "target_tol", err, above=0.0),
-    }
-
-
-def _spacing(get: dict[str, Any], err: Any) -> dict[str, Any]:
-    """The paper's minTol and maxTol, and how minimum spacing is measured."""
-    min_sp = _number(get["min_spacing"], "min_spacing", err, at_least=0.0)
-    max_sp = _number(get["max_spacing"], "max_spacing", err, above=0.0)
-    if min_sp >= max_sp:
-        raise err("min_spacing", f"must be < max_spacing ({min_sp} >= {max_sp})")
-    norm = get["spacing_norm"]
-    if norm not in SPACING_NORMS:
-        raise err("spacing_norm", f"must be one of {', '.join(SPACING_NORMS)}, got {norm!r}")
-    return {"min_spacing": min_sp, "max_spacing": max_sp, "spacing_norm": norm}
-
-
-def _weight_bounds(get: dict[str, Any], err: Any) -> dict[str, Any]:
-    """Bounds on every edge weight."""
-    wmin = _number(get["weight_min"], "weight_min", err, at_least=0.0)
-    wmax = _number(get["weight_max"], "weight_max", err)
-    if not 0 < wmax <= 1:
-        raise err("weight_max", f"must be in (0, 1], got {wmax}")
-    if wmin > wmax:
-        raise err("weight_min", f"must be <= weight_max ({wmin} > {wmax})")
-    return {"weight_min": wmin, "weight_max": wmax}
-
-
-def _check_combination(v: dict[str, Any], err: Any) -> None:
-    """What the keys allow together: weight rows, a connected swarm, a reachable target."""
-    m = v["n_agents"]
-    neighbours = neighbour_matrix(v["topology"], m)
-    for i in range(m - 1):
-        k = int(neighbours[i].sum())
-        if k * v["weight_min"] > 1:
-            why = f"agent {i}'s {k} weights cannot sum to 1 when each is >= {v['weight_min']}"
-            raise err("weight_min", why)
-        if k * v["weight_max"] < 1:
-            why = f"agent {i}'s {k} weights cannot sum to 1 when each is <= {v['weight_max']}"
-            raise err("weight_max", why)
-    lost = unreachable_followers(neighbours)
-    if lost:
-        raise err("topology", f"follower(s) {lost} have no path from the leader")
-    (tx, ty), (lx, ly) = v["target"], v["start"][m - 1]
-    dist, reach = math.hypot(tx - lx, ty - ly), v["steps"] * v["step_length"]
-    if dist > reach:
-        raise err(
-            "target",
-            f"{dist:.6g} from the leader's start, farther than steps * step_length = {reach:.6g}",
-        )
-
-
-def _integer(v: Any, key: str, err: Any, *, minimum: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, int):
-        raise err(key, f"must be an integer, got {type(v).__name__} {v!r}")
-    if v < minimum:
-        raise err(key, f"must be >= {minimum}, got {v}")
-    return v
-
-
-def _number(
-    v: Any,
-    key: str,
-    err: Any,
-    *,
-    above: float | None = None,
-    at_least: float | None = None,
-    within: tuple[float, float] | None = None,
-) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float):
-        raise err(key, f"must be a number, got {type(v).__name__} {v!r}")
-    v = float(v)
-    if not math.isfinite(v):
-        raise err(key, f"must be finite, got {v}")
-    if above is not None and not v > above:
-        raise err(key, f"must be > {above:g}, got {v}")
-    if at_least is not None and not v >= at_least:
-        raise err(key, f"must be >= {at_least:g}, got {v}")
-    if within is not None and not within[0] <= v <= within[1]:
-        raise err(key, f"must be in [{within[0]:g}, {within[1]:g}], got {v}")
-    return v
-
-
-def _points(v: Any, key: str, err: Any, *, rows: int, flat: bool = False) -> tuple:
-    what = "[x, y]" if flat else f"a list of {rows} [x, y] points"
-    if not isinstance(v, list | tuple) or len(v) != rows:
-        raise err(key, f"must be {what}")
-    out = []
-    for p in v:
-        if not isinstance(p, list | tuple) or len(p) != 2:
-            raise err(key, f"must be {what}")
-        out.append(tuple(_number(c, key, err) for c in p))
-    return tuple(out)
-
-
-def _topology(v: Any, err: Any, m: int) -> str | tuple[tuple[int, ...], ...]:
-    if isinstance(v, str):
-        if v not in NAMED_TOPOLOGIES:
-            raise err(
-                "topology",
-                f"must be one of {', '.join(NAMED_TOPOLOGIES)} or an {m} x {m} 0/1 matrix, "
-                f"got {v!r}",
-            )
-        return v
-    shape_msg = f"must be a named topology or an {m} x {m} matrix of 0/1"
-    if not isinstance(v, list | tuple) or len(v) != m:
-        raise err("topology", shape_msg)
-    rows = []
-    for r in v:
-        if not isinstance(r, list | tuple) or len(r) != m:
-            raise err("topology", shape_msg)
-        if any(isinstance(x, bool) or x not in (0, 1) or isinstance(x, float) for x in r):
-            raise err("topology", f"matrix entries must be the integers 0 or 1, got {list(r)}")
-        rows.append(tuple(int(x) for x in r))
-    return tuple(rows)

@@ -42,15 +42,54 @@ def describe(s: Scenario) -> str:
         lines.append(f"  agent {i} hears: {[int(j) for j in s.neighbours[i].nonzero()[0]]}")
     lines += [
         f"  steps:        {s.steps} x step_length {s.step_length:g}, cell_size {s.cell_size:g}",
-        f"  variables:    {layout.n_var} ({layout.n_weights} weights "
-        f"{layout.weight_names[0]}..{layout.weight_names[-1]} in [{s.weight_min:g}, "
-        f"{s.weight_max:g}], {s.steps} headings heading_1..heading_{s.steps} in [-pi, pi])",
+        f"  variables:    {layout.n_var} ({_weights_text(s, layout)}, {_headings_text(s, layout)})",
         f"  constraints:  {len(g_names)} inequalities (2 target within {s.target_tol:g}, "
         f"{n_min} min spacing >= {s.min_spacing:g} {s.spacing_norm}, {n_max} max spacing "
-        f"<= {s.max_spacing:g} per axis), {s.n_followers} equalities (weight rows sum to 1)",
+        f"<= {s.max_spacing:g} per axis{_diagonal_text(g_names)}), {_rows_text(s, layout)}",
         f"  target:       ({s.target[0]:g}, {s.target[1]:g}) at distance "
         f"{reach - s.reach_margin:.4g} of {reach:g} reachable: reachability margin "
         f"{s.reach_margin:.4g}",
+        f"  f1:           bounding-box area x {_cells_text(s)}",
         f"  weighted sum: a1 = {s.a1:g} (area), a2 = {s.a2:g} (consensus)",
     ]
     return "\n".join(lines)
+
+
+def _weights_text(s: Scenario, layout: DesignLayout) -> str:
+    if s.fixed_weights is not None:
+        return "no weights: fixed_weights held"
+    kind = (
+        "symmetric weights (one per pair; diagonals derived)" if s.symmetric_weights else "weights"
+    )
+    names = layout.weight_names
+    return (
+        f"{layout.n_weights} {kind} {names[0]}..{names[-1]} in [{s.weight_min:g}, {s.weight_max:g}]"
+    )
+
+
+def _headings_text(s: Scenario, layout: DesignLayout) -> str:
+    k = layout.n_headings
+    periodic = f", a pattern repeated {s.steps // k} times" if s.path == "periodic" else ""
+    return f"{k} headings heading_1..heading_{k} in [-pi, pi]{periodic}"
+
+
+def _diagonal_text(g_names: tuple[str, ...]) -> str:
+    n = sum(g.startswith("diagonal_") for g in g_names)
+    return f", {n} diagonal weights within the bounds" if n else ""
+
+
+def _rows_text(s: Scenario, layout: DesignLayout) -> str:
+    if layout.rows_by_construction:
+        return "weight rows sum to 1 by construction"
+    return f"{s.n_followers} equalities (weight rows sum to 1)"
+
+
+def _cells_text(s: Scenario) -> str:
+    if s.value_map is None:
+        return "cells visited"
+    vm = s.value_map
+    rows, cols = len(vm.values), len(vm.values[0])
+    return (
+        f"value of the cells visited (a {cols} x {rows} map from ({vm.origin[0]:g}, "
+        f"{vm.origin[1]:g}), {vm.default:g} outside)"
+    )

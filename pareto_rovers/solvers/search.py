@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from ..constraints import constraint_names, constraints
+from ..constraints import constraints, spacing_rows
 from ..design import DesignLayout
 from ..front import Front
 from ..objectives import bounding_area, consensus_error, objectives
@@ -186,13 +186,15 @@ class RoverSearchModel(SearchModel):
         self.names = self.layout.names
         self.lower = self.layout.lower
         self.upper = self.layout.upper
-        n_spacing = len(constraint_names(scenario)) - 2
-        if n_spacing >= WORKING_SET_MIN_ROWS:
+        if spacing_rows(scenario) >= WORKING_SET_MIN_ROWS:
             self.working_margin = WORKING_MARGIN * scenario.step_length
 
-    def anchor(self, x: np.ndarray) -> int:
-        """The cell count at ``x``: held fixed in f1 for one SLSQP round."""
-        return int(evaluate_designs(self.scenario, x, margin=False).objectives.n_cells[0])
+    def anchor(self, x: np.ndarray) -> float:
+        """The visited cells' value at ``x`` (their count without a value map).
+
+        Held fixed in f1 for one SLSQP round.
+        """
+        return float(evaluate_designs(self.scenario, x, margin=False).objectives.cell_value[0])
 
     def working_set(self, slack: np.ndarray) -> np.ndarray:
         """Per follower and spacing kind: the tightest time step, and the near-binding minima.
@@ -203,14 +205,16 @@ class RoverSearchModel(SearchModel):
         time stand for them, and a constraint that later gets tighter joins on its own.
         """
         s = self.scenario
-        S = slack.reshape(-1, s.steps, s.n_followers)  # (kind, t, follower), time-major
+        n = spacing_rows(s)
+        S = slack[:n].reshape(-1, s.steps, s.n_followers)  # (kind, t, follower), time-major
         lower = np.concatenate([np.full_like(S[:, :1], np.inf), S[:, :-1]], axis=1)
         upper = np.concatenate([S[:, 1:], np.full_like(S[:, :1], np.inf)], axis=1)
         local = (S <= lower) & (S <= upper) & (S < self.working_margin)
         tightest = np.zeros_like(local)
         k, i = np.meshgrid(np.arange(S.shape[0]), np.arange(S.shape[2]), indexing="ij")
         tightest[k, S.argmin(axis=1), i] = True
-        return np.flatnonzero(local | tightest)
+        # the few other rows (symmetric diagonals) are always shown
+        return np.concatenate([np.flatnonzero(local | tightest), np.arange(n, len(slack))])
 
     def values(self, X: np.ndarray, anchor: int | None = None) -> SearchValues:  # noqa: D102
         s = self.scenario
@@ -221,12 +225,15 @@ class RoverSearchModel(SearchModel):
         if anchor is None:  # exact values, derivatives with the base design's cell count
             ob = objectives(s, tr, margin=False)
             F = self.senses.minimized_columns(ob.f1, f2)
-            F_smooth = self.senses.minimized_columns(area * ob.n_cells[0], f2)
+            F_smooth = self.senses.minimized_columns(area * ob.cell_value[0], f2)
             F_smooth[0] = F[0]
         else:  # one round of the cell-count continuation: f1 = area * anchor, smooth; the
             # cell count is not needed
             F = F_smooth = self.senses.minimized_columns(area * anchor, f2)
-        eq = np.concatenate([c.H, tr.end(s.leader) - s.target_array], axis=1)
+        target = tr.end(s.leader) - s.target_array
+        # rows that sum to one by construction are no constraint (and a zero row of the
+        # equality Jacobian would make SLSQP's subproblem singular)
+        eq = target if self.layout.rows_by_construction else np.concatenate([c.H, target], axis=1)
         return SearchValues(F=F, F_smooth=F_smooth, eq=eq, ineq=-c.G[:, 2:] - SPACING_MARGIN)
 
     def polish(self, x: np.ndarray) -> np.ndarray:  # noqa: D102
@@ -241,7 +248,7 @@ class RoverSearchModel(SearchModel):
         """The paper's guess (equal weights, headings 0), headings dithered by N(0, 0.01)."""
         nb = self.scenario.neighbours[: self.scenario.n_followers]
         W = nb / nb.sum(axis=1, keepdims=True)
-        x = self.layout.encode(W, 0.01 * rng.standard_normal(self.scenario.steps))
+        x = self.layout.encode(W, 0.01 * rng.standard_normal(self.layout.n_headings))
         return repair_weights(self.scenario, x)
 
     def random_starts(self, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -254,7 +261,7 @@ class RoverSearchModel(SearchModel):
         X = rng.uniform(self.lower, self.upper, size=(n, self.n_var))
         bearing = np.arctan2(*(s.target_array - s.start_array[s.leader]))
         scale = rng.uniform(0.05, 0.6, size=(n, 1))
-        walk = np.cumsum(scale * rng.standard_normal((n, s.steps)), axis=1)
+        walk = np.cumsum(scale * rng.standard_normal((n, self.layout.n_headings)), axis=1)
         X[:, self.layout.n_weights :] = np.clip(bearing + walk, -np.pi, np.pi)
         return close_leader_path(s, repair_weights(s, X))
 
