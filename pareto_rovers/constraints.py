@@ -8,9 +8,17 @@ import numpy as np
 
 from .design import DesignLayout
 from .scenario import Scenario
-from .swarm import Trajectory
+from .swarm import Tangents, Trajectory
 
-__all__ = ["Constraints", "constraints", "constraint_names", "spacing_rows", "ROW_SUM_TOL"]
+__all__ = [
+    "Constraints",
+    "constraints",
+    "constraint_names",
+    "constraint_jacobian",
+    "row_sum_jacobian",
+    "spacing_rows",
+    "ROW_SUM_TOL",
+]
 
 #: Largest ``|sum_j w_ij - 1|`` a feasible design may have.
 ROW_SUM_TOL = 1e-9
@@ -135,3 +143,72 @@ def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Co
     H = tr.weights.sum(axis=2) - 1.0
     bounds_ok = np.all((X >= layout.lower) & (X <= layout.upper), axis=1)
     return Constraints(G=G, H=H, bounds_ok=bounds_ok)
+
+
+def constraint_jacobian(scenario: Scenario, tg: Tangents, columns: np.ndarray) -> np.ndarray:
+    """``(len(columns), n_var)``: derivatives of some ``G`` columns of one design.
+
+    ``columns`` index ``G`` as :func:`constraint_names` orders it. ``abs`` and the Euclidean
+    distance are differentiated where they are smooth (a subgradient at 0).
+    """
+    L, T, f = scenario.leader, scenario.steps, scenario.n_followers
+    tr = tg.trajectory
+    columns = np.asarray(columns, dtype=np.int64)
+    out = np.zeros((len(columns), tg.dx.shape[2]))
+    n_spacing = spacing_rows(scenario)
+    euclid = scenario.spacing_norm == "euclidean"
+    # the target: |X_L(T) - x*| - tol
+    for c, (p, dp, goal) in enumerate(
+        ((tr.x, tg.dx, scenario.target[0]), (tr.y, tg.dy, scenario.target[1]))
+    ):
+        hit = columns == c
+        out[hit] = np.sign(p[-1, L, 0] - goal) * dp[-1, L]
+    spacing = (columns >= 2) & (columns < 2 + n_spacing)
+    if spacing.any():
+        r = columns[spacing] - 2
+        block, rest = np.divmod(r, T * f)
+        t, i = np.divmod(rest, f)
+        t = t + 1
+        dx = tr.x[t, i, 0] - tr.x[t, L, 0]
+        dy = tr.y[t, i, 0] - tr.y[t, L, 0]
+        ddx = tg.dx[t, i] - tg.dx[t, L]
+        ddy = tg.dy[t, i] - tg.dy[t, L]
+        kinds = ["min", "max_x", "max_y"] if euclid else ["min_x", "min_y", "max_x", "max_y"]
+        rows = np.zeros((len(r), out.shape[1]))
+        for b, kind in enumerate(kinds):
+            k = block == b
+            if kind == "min":  # min_spacing - hypot(dx, dy)
+                dist = np.hypot(dx[k], dy[k])
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    u = np.where(dist > 0, 1.0 / dist, 0.0)
+                rows[k] = -(dx[k] * u)[:, None] * ddx[k] - (dy[k] * u)[:, None] * ddy[k]
+            elif kind.startswith("min"):  # min_spacing - |d|
+                d, dd = (dx, ddx) if kind == "min_x" else (dy, ddy)
+                rows[k] = -np.sign(d[k])[:, None] * dd[k]
+            else:  # |d| - max_spacing
+                d, dd = (dx, ddx) if kind == "max_x" else (dy, ddy)
+                rows[k] = np.sign(d[k])[:, None] * dd[k]
+        out[spacing] = rows
+    diagonal = columns >= 2 + n_spacing
+    if diagonal.any():
+        layout = DesignLayout(scenario)
+        dW = _weight_derivatives(layout)  # (f, m, n_var)
+        d = columns[diagonal] - 2 - n_spacing
+        i = d % f
+        sign = np.where(d < f, -1.0, 1.0)  # min: weight_min - w_ii; max: w_ii - weight_max
+        out[diagonal] = sign[:, None] * dW[i, i]
+    return out
+
+
+def row_sum_jacobian(scenario: Scenario) -> np.ndarray:
+    """``(m-1, n_var)``: derivatives of the row sums ``H`` (constant: ``H`` is affine)."""
+    return _weight_derivatives(DesignLayout(scenario)).sum(axis=1)
+
+
+def _weight_derivatives(layout: DesignLayout) -> np.ndarray:
+    """``(m-1, m, n_var)``: ``d W[i, j] / d x_v`` (constant)."""
+    s = layout.scenario
+    out = np.zeros((s.n_followers, s.n_agents, layout.n_var))
+    var, row, col, coef = layout.weight_jacobian()
+    np.add.at(out, (row, col, var), coef)
+    return out

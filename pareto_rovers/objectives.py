@@ -7,13 +7,15 @@ import dataclasses
 import numpy as np
 
 from .scenario import Scenario
-from .swarm import Trajectory
+from .swarm import Tangents, Trajectory
 
 __all__ = [
     "Objectives",
     "objectives",
     "bounding_area",
     "consensus_error",
+    "area_gradient",
+    "consensus_error_gradient",
     "boundary_margin",
     "cell_indices",
 ]
@@ -147,6 +149,34 @@ def consensus_error(trajectory: Trajectory) -> np.ndarray:
     d = d.reshape(d.shape[0] * d.shape[1], tr.n)
     # reduce each design along a contiguous row: the same summation order whatever the batch
     return np.ascontiguousarray((d * d).T).sum(axis=1)
+
+
+def area_gradient(tg: Tangents) -> np.ndarray:
+    """``(n_var,)`` derivative of :func:`bounding_area` of one design (tangents ``tg``).
+
+    The box's sides move with the extreme positions (a subgradient where two positions tie).
+    """
+    tr = tg.trajectory
+    xs, ys = tr.x[:, :, 0], tr.y[:, :, 0]
+    drx = _extreme_rate(xs, tg.dx)
+    dry = _extreme_rate(ys, tg.dy)
+    rx, ry = xs.max() - xs.min(), ys.max() - ys.min()
+    return drx * ry + rx * dry
+
+
+def _extreme_rate(c: np.ndarray, dc: np.ndarray) -> np.ndarray:
+    """Derivative of ``max(c) - min(c)`` over every position."""
+    hi = np.unravel_index(np.argmax(c), c.shape)
+    lo = np.unravel_index(np.argmin(c), c.shape)
+    return dc[hi] - dc[lo]
+
+
+def consensus_error_gradient(tg: Tangents) -> np.ndarray:
+    """``(n_var,)`` derivative of :func:`consensus_error` of one design."""
+    h = tg.trajectory.h[1:, :, 0]
+    d = h[:, :-1] - h[:, -1:]  # (T, m-1)
+    dd = tg.dh[1:, :-1] - tg.dh[1:, -1:]  # (T, m-1, n_var)
+    return 2.0 * np.einsum("tf,tfv->v", d, dd)
 
 
 def boundary_margin(scenario: Scenario, trajectory: Trajectory) -> np.ndarray:

@@ -9,7 +9,7 @@ import numpy as np
 from .design import DesignLayout
 from .scenario import Scenario
 
-__all__ = ["Trajectory", "simulate"]
+__all__ = ["Trajectory", "Tangents", "simulate", "tangents"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,6 +106,8 @@ def _consensus(h: np.ndarray, W: np.ndarray, neighbours: np.ndarray) -> None:
     with fewer neighbours repeats itself with weight 0), so each step costs the largest
     neighbourhood, not ``m``. Terms outside ``N_i`` are exact zeros and adding them changes
     no bit, so the result is that of the plain sum over ``N_i`` (or over every ``j``).
+
+    ``W`` is ``(n, m-1, m)``.
     """
     f = W.shape[1]
     slots = [np.flatnonzero(neighbours[i]) for i in range(f)]
@@ -127,3 +129,73 @@ def _consensus(h: np.ndarray, W: np.ndarray, neighbours: np.ndarray) -> None:
         for k in range(1, D):  # each follower's neighbours in agent order, left to right
             acc += w[k] * heard(prev, k)
         h[t + 1, :f] = acc
+
+
+@dataclasses.dataclass(frozen=True)
+class Tangents:
+    """Exact first derivatives of one design's trajectory with respect to its variables.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        The design's trajectory (``n = 1``).
+    dh, dx, dy : numpy.ndarray
+        ``(T+1, m, n_var)``: ``d h_a(t) / d x_v``, ``d X_a(t) / d x_v``, ``d Y_a(t) / d x_v``.
+    """
+
+    trajectory: Trajectory
+    dh: np.ndarray
+    dx: np.ndarray
+    dy: np.ndarray
+
+
+def tangents(scenario: Scenario, x: np.ndarray, trajectory: Trajectory | None = None) -> Tangents:
+    """Simulate one design and differentiate its trajectory exactly (forward mode).
+
+    The headings are linear in the leader's headings and bilinear in weights and headings:
+    ``dh_i(t+1) = sum_j w_ij dh_j(t) + sum_j (dw_ij/dx) h_j(t)`` (one matrix product per
+    step: derivatives need no fixed summation order); the leader's ``dh_L(t)`` is 1 for the
+    variable that sets ``h_L(t)``. Positions follow as
+    ``dX(t) = alpha sum_{s <= t} cos h(s) dh(s)`` and
+    ``dY(t) = -alpha sum_{s <= t} sin h(s) dh(s)``. Costs about one simulation of ``n_var``
+    designs, without their trigonometry.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission.
+    x : numpy.ndarray
+        ``(n_var,)`` one design.
+    trajectory : Trajectory, optional
+        ``simulate(scenario, x)``, when the caller has it already.
+
+    Returns
+    -------
+    Tangents
+    """
+    layout = DesignLayout(scenario)
+    tr = simulate(scenario, x) if trajectory is None else trajectory
+    T, m, L = scenario.steps, scenario.n_agents, scenario.leader
+    nv, nw = layout.n_var, layout.n_weights
+    h = tr.h[:, :, 0]  # (T+1, m)
+    dh = np.zeros((T + 1, m, nv))
+    dh[1 + np.arange(T), L, nw + layout.heading_of_time] = 1.0
+    var, row, col, coef = layout.weight_jacobian()
+    forcing = np.zeros((T, m - 1, nv))
+    if len(set(zip(row.tolist(), var.tolist(), strict=True))) == len(row):  # one per (row, var)
+        forcing[:, row, var] = coef * h[:-1, col]
+    else:
+        np.add.at(forcing, (slice(None), row, var), coef * h[:-1, col])
+    # derivatives need no fixed summation order: one matrix product per step
+    W = tr.weights[0]
+    for t in range(T):
+        np.matmul(W, dh[t], out=dh[t + 1, : m - 1])
+        dh[t + 1, : m - 1] += forcing[t]
+    a = scenario.step_length
+    dx, dy = np.empty_like(dh), np.empty_like(dh)
+    dx[0] = dy[0] = 0.0  # the start does not move
+    np.multiply(dh[1:], (a * np.cos(h[1:]))[:, :, None], out=dx[1:])
+    np.multiply(dh[1:], (-a * np.sin(h[1:]))[:, :, None], out=dy[1:])
+    np.cumsum(dx[1:], axis=0, out=dx[1:])
+    np.cumsum(dy[1:], axis=0, out=dy[1:])
+    return Tangents(trajectory=tr, dh=dh, dx=dx, dy=dy)

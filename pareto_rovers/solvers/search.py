@@ -15,18 +15,30 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from ..constraints import constraints, spacing_rows
+from ..constraints import (
+    constraint_jacobian,
+    constraints,
+    row_sum_jacobian,
+    spacing_rows,
+)
 from ..design import DesignLayout
 from ..front import Front
-from ..objectives import bounding_area, consensus_error, objectives
+from ..objectives import (
+    area_gradient,
+    bounding_area,
+    consensus_error,
+    consensus_error_gradient,
+    objectives,
+)
 from ..problem import RoverProblem, evaluate_designs
 from ..repair import close_leader_path, repair_weights
 from ..scenario import Scenario
 from ..senses import MIN_SENSES, ROVER_SENSES, Senses
-from ..swarm import simulate
+from ..swarm import simulate, tangents
 
 __all__ = [
     "SearchValues",
+    "SearchDerivatives",
     "SearchModel",
     "RoverSearchModel",
     "PymooSearchModel",
@@ -60,10 +72,33 @@ class SearchValues:
         ``(n, n_eq)`` equality constraints, wanted ``= 0``.
     ineq : numpy.ndarray
         ``(n, n_ineq)`` inequality constraints, wanted ``>= 0`` (scipy's sign).
+    state : object, optional
+        What the model computed on the way (the rover trajectory), for
+        :meth:`SearchModel.derivatives` at the same design.
     """
 
     F: np.ndarray
     F_smooth: np.ndarray
+    eq: np.ndarray
+    ineq: np.ndarray
+    state: Any = None
+
+
+@dataclasses.dataclass(frozen=True)
+class SearchDerivatives:
+    """Exact derivatives at one design, as a gradient solver uses them.
+
+    Attributes
+    ----------
+    F : numpy.ndarray
+        ``(2, n_var)``: of the smooth minimized objectives.
+    eq : numpy.ndarray
+        ``(n_eq, n_var)``: of the equality constraints.
+    ineq : numpy.ndarray
+        ``(k, n_var)``: of the inequality constraints asked for.
+    """
+
+    F: np.ndarray
     eq: np.ndarray
     ineq: np.ndarray
 
@@ -96,6 +131,16 @@ class SearchModel:
 
     def anchor(self, x: np.ndarray) -> Any:
         """State that makes the objectives smooth near ``x`` for one round (None: none)."""
+        return None
+
+    def derivatives(
+        self, x: np.ndarray, anchor: Any, active: np.ndarray | None, state: Any = None
+    ) -> Any:
+        """Exact derivatives at ``x`` (:class:`SearchDerivatives`), or ``None``.
+
+        ``None`` (the default) has the solver difference :meth:`values` instead. ``state``:
+        :attr:`SearchValues.state` of ``x`` alone, if the caller has it.
+        """
         return None
 
     def working_set(self, slack: np.ndarray) -> np.ndarray:
@@ -167,26 +212,37 @@ class RoverSearchModel(SearchModel):
     across a cell boundary are spurious. Each SLSQP round therefore optimizes the smooth
     ``area * N`` with ``N`` the cell count where the round starts (:meth:`anchor`); rounds
     repeat from the answer while the count changes, and the exact f1 decides between them.
-    Constraints: row sums and the target as equalities, spacing as inequalities (kept
-    ``SPACING_MARGIN`` inside their bounds). :meth:`polish` projects the weight rows and
-    snaps the leader's last two headings onto the target in closed form.
+    Constraints: row sums (unless they hold by construction) and the target as equalities,
+    spacing (and symmetric diagonals) as inequalities, kept ``SPACING_MARGIN`` inside their
+    bounds. :meth:`polish` repairs the weights and snaps the leader's last two headings onto
+    the target in closed form.
+
+    **Scaled form** (large swarms and long missions; by default from
+    :data:`WORKING_SET_MIN_ROWS` spacing constraints on): SLSQP sees a working set of the
+    spacing constraints (:meth:`working_set`) and gets exact derivatives from one tangent
+    simulation (:meth:`derivatives`) instead of ``n_var + 1`` simulations of finite
+    differences. Below that size the plain form (every constraint, batched finite
+    differences) is cheaper; it is the form Simulations I-III are measured with.
 
     Parameters
     ----------
     scenario : Scenario
         The mission.
+    scaled : bool, optional
+        Force the scaled form on (``True``) or off (``False``); default: by size.
     """
 
     senses = ROVER_SENSES
 
-    def __init__(self, scenario: Scenario) -> None:
+    def __init__(self, scenario: Scenario, scaled: bool | None = None) -> None:
         self.scenario = scenario
         self.layout = DesignLayout(scenario)
         self.name = scenario.name
         self.names = self.layout.names
         self.lower = self.layout.lower
         self.upper = self.layout.upper
-        if spacing_rows(scenario) >= WORKING_SET_MIN_ROWS:
+        self.scaled = spacing_rows(scenario) >= WORKING_SET_MIN_ROWS if scaled is None else scaled
+        if self.scaled:
             self.working_margin = WORKING_MARGIN * scenario.step_length
 
     def anchor(self, x: np.ndarray) -> float:
@@ -234,7 +290,35 @@ class RoverSearchModel(SearchModel):
         # rows that sum to one by construction are no constraint (and a zero row of the
         # equality Jacobian would make SLSQP's subproblem singular)
         eq = target if self.layout.rows_by_construction else np.concatenate([c.H, target], axis=1)
-        return SearchValues(F=F, F_smooth=F_smooth, eq=eq, ineq=-c.G[:, 2:] - SPACING_MARGIN)
+        ineq = -c.G[:, 2:] - SPACING_MARGIN
+        return SearchValues(
+            F=F, F_smooth=F_smooth, eq=eq, ineq=ineq, state=tr if tr.n == 1 else None
+        )
+
+    def derivatives(
+        self, x: np.ndarray, anchor: float, active: np.ndarray | None, state: Any = None
+    ) -> SearchDerivatives | None:
+        """Exact derivatives at one design (the scaled form), or ``None`` (use differences).
+
+        Of the smooth minimized objectives (f1 with the round's anchor), the equalities,
+        and the inequality columns ``active`` (all when ``None``) of :meth:`values`.
+        """
+        if not self.scaled:
+            return None
+        s = self.scenario
+        tg = tangents(s, np.asarray(x, float), state)
+        dF = self.senses.minimized(
+            np.stack([anchor * area_gradient(tg), consensus_error_gradient(tg)], axis=1)
+        ).T
+        L = s.leader
+        d_target = np.stack([tg.dx[-1, L], tg.dy[-1, L]])
+        if self.layout.rows_by_construction:
+            deq = d_target
+        else:
+            deq = np.vstack([row_sum_jacobian(s), d_target])
+        n_ineq = spacing_rows(s) + (2 * s.n_followers if s.symmetric_weights else 0)
+        cols = np.arange(n_ineq) if active is None else np.asarray(active, dtype=np.int64)
+        return SearchDerivatives(F=dF, eq=deq, ineq=-constraint_jacobian(s, tg, 2 + cols))
 
     def polish(self, x: np.ndarray) -> np.ndarray:  # noqa: D102
         x = np.clip(x, self.lower, self.upper)

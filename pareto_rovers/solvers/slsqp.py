@@ -16,7 +16,7 @@ import numpy as np
 from scipy.optimize import OptimizeResult, minimize
 from threadpoolctl import threadpool_limits
 
-from .search import SearchModel, SearchValues
+from .search import SearchDerivatives, SearchModel, SearchValues
 
 __all__ = ["BatchedProblem", "slsqp_run", "multistart", "SLSQP_OPTIONS"]
 
@@ -94,12 +94,18 @@ class BatchedProblem:
         key = x.tobytes()
         if key == self._jac_key:
             return self._jac
+        exact = self.model.derivatives(x, self.anchor, self.active, self.base(x).state)
+        if exact is not None:
+            self._jac = self._chain(x, exact)
+            self._jac_key = key
+            return self._jac
         hi = self.model.upper
         h = _FD_REL * np.maximum(1.0, np.abs(x))
         h = np.where(x + h > hi, -h, h)
         X = np.vstack([x, x + np.diag(h)])
         v = self._evaluate(X)
-        self._base, self._base_key = SearchValues(v.F[:1], v.F[:1], v.eq[:1], v.ineq[:1]), key
+        self._base = SearchValues(v.F[:1], v.F[:1], v.eq[:1], v.ineq[:1])
+        self._base_key = key
         s = self.scalar(v.F_smooth)
         ineq = np.concatenate([self._shown(v.ineq), self._extra(v.F_smooth)], axis=1)
         self._jac = {
@@ -109,6 +115,25 @@ class BatchedProblem:
         }
         self._jac_key = key
         return self._jac
+
+    def _chain(self, x: np.ndarray, d: SearchDerivatives) -> dict[str, np.ndarray]:
+        """Jacobians from the model's exact derivatives.
+
+        The scalar and the extra constraints are functions of the two objectives: they are
+        differentiated in objective space and chained with the objectives' derivatives.
+        """
+        F0 = self.base(x).F_smooth
+        self.n_designs += 1  # the tangents: about one simulation
+        self.n_batches += 1
+        eps = 1e-7 * np.maximum(1.0, np.abs(F0[0]))
+        Fp, Fm = F0 + np.diag(eps), F0 - np.diag(eps)
+        ds = (self.scalar(Fp) - self.scalar(Fm)) / (2 * eps)  # (2,)
+        dx_extra = (self._extra(Fp) - self._extra(Fm)) / (2 * eps)[:, None]  # (2, q)
+        return {
+            "fun": ds @ d.F,
+            "eq": d.eq,
+            "ineq": np.vstack([d.ineq, dx_extra.T @ d.F]),
+        }
 
     def fun(self, x: np.ndarray) -> float:
         """Scalar objective at ``x``."""
