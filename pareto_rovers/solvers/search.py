@@ -133,15 +133,18 @@ class SearchModel:
         """State that makes the objectives smooth near ``x`` for one round (None: none)."""
         return None
 
+    #: Whether :meth:`derivatives` gives exact derivatives (else solvers difference
+    #: :meth:`values`).
+    exact_derivatives: bool = False
+
     def derivatives(
         self, x: np.ndarray, anchor: Any, active: np.ndarray | None, state: Any = None
-    ) -> Any:
-        """Exact derivatives at ``x`` (:class:`SearchDerivatives`), or ``None``.
+    ) -> SearchDerivatives:
+        """Exact derivatives at ``x``, for models with :attr:`exact_derivatives`.
 
-        ``None`` (the default) has the solver difference :meth:`values` instead. ``state``:
-        :attr:`SearchValues.state` of ``x`` alone, if the caller has it.
+        ``state``: :attr:`SearchValues.state` of ``x`` alone, if the caller has it.
         """
-        return None
+        raise NotImplementedError
 
     def working_set(self, slack: np.ndarray) -> np.ndarray:
         """Indices of the inequality constraints to show SLSQP, given their slack at a point.
@@ -244,6 +247,7 @@ class RoverSearchModel(SearchModel):
         self.scaled = spacing_rows(scenario) >= WORKING_SET_MIN_ROWS if scaled is None else scaled
         if self.scaled:
             self.working_margin = WORKING_MARGIN * scenario.step_length
+            self.exact_derivatives = True
 
     def anchor(self, x: np.ndarray) -> float:
         """The visited cells' value at ``x`` (their count without a value map).
@@ -297,14 +301,12 @@ class RoverSearchModel(SearchModel):
 
     def derivatives(
         self, x: np.ndarray, anchor: float, active: np.ndarray | None, state: Any = None
-    ) -> SearchDerivatives | None:
-        """Exact derivatives at one design (the scaled form), or ``None`` (use differences).
+    ) -> SearchDerivatives:
+        """Exact derivatives at one design (the scaled form).
 
         Of the smooth minimized objectives (f1 with the round's anchor), the equalities,
         and the inequality columns ``active`` (all when ``None``) of :meth:`values`.
         """
-        if not self.scaled:
-            return None
         s = self.scenario
         tg = tangents(s, np.asarray(x, float), state)
         dF = self.senses.minimized(

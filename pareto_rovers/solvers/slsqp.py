@@ -94,10 +94,9 @@ class BatchedProblem:
         key = x.tobytes()
         if key == self._jac_key:
             return self._jac
-        exact = self.model.derivatives(x, self.anchor, self.active, self.base(x).state)
-        if exact is not None:
-            self._jac = self._chain(x, exact)
-            self._jac_key = key
+        if self.model.exact_derivatives:
+            exact = self.model.derivatives(x, self.anchor, self.active, self.base(x).state)
+            self._jac, self._jac_key = self._chain(x, exact), key
             return self._jac
         hi = self.model.upper
         h = _FD_REL * np.maximum(1.0, np.abs(x))
