@@ -65,7 +65,7 @@ def render_figures(
         figs["fronts"] = lambda s=scenario, p=pick: plot_front_overlay(
             front_overlay_data(data, s, chosen=p)
         )
-        if set(data.methods(scenario)) & {*ALGORITHMS, "hybrid"}:
+        if set(data.methods(scenario)) & {*ALGORITHMS, "hybrid", "fixed-weights"}:
             figs["convergence"] = lambda s=scenario: plot_convergence(convergence_data(data, s))
         files = []
         for kind in FIGURE_KINDS:

@@ -49,6 +49,7 @@ METHOD_STYLE: dict[str, dict[str, Any]] = {
     "moead": {"color": _OKABE_ITO["sky"], "marker": "P", "label": "MOEA/D"},
     "smsemoa": {"color": _OKABE_ITO["grey"], "marker": "X", "label": "SMS-EMOA"},
     "agemoea2": {"color": _OKABE_ITO["black"], "marker": "*", "label": "AGE-MOEA2"},
+    "fixed-weights": {"color": _OKABE_ITO["yellow"], "marker": "p", "label": "fixed weights"},
 }
 AGENT_COLORS = [_OKABE_ITO[k] for k in ("blue", "orange", "green", "purple", "sky", "grey")]
 LEADER_COLOR = _OKABE_ITO["vermillion"]

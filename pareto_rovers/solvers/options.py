@@ -24,6 +24,8 @@ __all__ = [
     "EpsilonOptions",
     "EvolutionaryOptions",
     "HybridOptions",
+    "FixedWeightsOptions",
+    "FIXED_WEIGHT_RULES",
     "SolveOptions",
     "SOLVE_DEFAULTS",
     "METHOD_OPTIONS",
@@ -201,6 +203,45 @@ class HybridOptions(MethodOptions):
     epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)
 
 
+#: Named rules of the ``fixed-weights`` method (see ``solvers.fixed_weights``).
+FIXED_WEIGHT_RULES = ("metropolis", "uniform", "paper")
+
+
+def _weights_rule(v: Any) -> str | None:
+    if isinstance(v, str):
+        return (
+            None
+            if v in FIXED_WEIGHT_RULES
+            else (f"must be one of {', '.join(FIXED_WEIGHT_RULES)} or a matrix, got {v!r}")
+        )
+    ok = (
+        isinstance(v, list | tuple)
+        and v
+        and all(
+            isinstance(r, list | tuple)
+            and r
+            and all(isinstance(x, int | float) and not isinstance(x, bool) for x in r)
+            for r in v
+        )
+    )
+    return None if ok else f"must be one of {', '.join(FIXED_WEIGHT_RULES)} or a matrix of numbers"
+
+
+@dataclasses.dataclass(frozen=True)
+class FixedWeightsOptions(HybridOptions):
+    """``fixed-weights``: the hybrid on the leader's path alone, the weights held fixed.
+
+    Attributes
+    ----------
+    pop_size, n_gen, n_polish, weighted_sum, epsilon
+        As :class:`HybridOptions`.
+    weights : str or list of list of float
+        ``"metropolis"``, ``"uniform"``, ``"paper"`` or an ``(m-1) x m`` matrix.
+    """
+
+    weights: Any = _option("metropolis", _weights_rule)
+
+
 @dataclasses.dataclass(frozen=True)
 class SolveOptions(MethodOptions):
     """One weighted-sum solve (``solve_weighted_sum``, ``pareto-rovers solve``).
@@ -226,6 +267,7 @@ METHOD_OPTIONS: dict[str, type[MethodOptions]] = {
     "epsilon-constraint": EpsilonOptions,
     **{name: EvolutionaryOptions for name in ALGORITHMS},
     "hybrid": HybridOptions,
+    "fixed-weights": FixedWeightsOptions,
 }
 #: Method names, in help order.
 METHODS = tuple(METHOD_OPTIONS)

@@ -47,6 +47,8 @@ __all__ = [
 DEFAULT_METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
 #: The methods whose options a hybrid's stages take (the stage field, the method).
 HYBRID_STAGES = (("weighted_sum", "weighted-sum"), ("epsilon", "epsilon-constraint"))
+#: Methods with SLSQP stages (they take the stage methods' options).
+STAGED_METHODS = ("hybrid", "fixed-weights")
 
 
 def validate_options(method: str, options: Mapping[str, Any], source: str) -> dict[str, Any]:
@@ -185,6 +187,8 @@ def load_plan(
     stage = {field: method_opts.get(m, {}) for field, m in HYBRID_STAGES}
     tasks = []
     for kind, label, obj in problems:
+        if "fixed-weights" in use_methods:
+            _check_fixed_weights(kind, label, obj, method_opts.get("fixed-weights", {}), src)
         ref = obj.to_toml() if kind == "rover" else obj
         for method, seed in itertools.product(use_methods, use_seeds):
             tasks.append(
@@ -196,10 +200,23 @@ def load_plan(
                     method=method,
                     seed=int(seed),
                     options=dict(method_opts.get(method, {})),
-                    stage_options=stage if method == "hybrid" else {},
+                    stage_options=stage if method in STAGED_METHODS else {},
                 )
             )
     return SweepPlan(name=name, source=src, tasks=tuple(tasks))
+
+
+def _check_fixed_weights(kind: str, label: str, obj: Any, options: dict, src: str) -> None:
+    """``fixed-weights`` runs on rover scenarios whose weights its rule can fix."""
+    from ..solvers.fixed_weights import fixed_scenario
+    from ..solvers.options import FixedWeightsOptions
+
+    if kind != "rover":
+        raise InputError(src, "sweep.methods", f"fixed-weights needs rover scenarios, not {label}")
+    try:
+        fixed_scenario(obj, FixedWeightsOptions.from_mapping(options).weights)
+    except ValueError as e:
+        raise InputError(src, "methods.fixed-weights.weights", f"{e} ({label})") from None
 
 
 def _parse_sweep(data: dict, path: Path):

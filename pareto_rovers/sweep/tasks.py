@@ -9,6 +9,7 @@ import traceback
 from ..front import Front
 from ..solvers import epsilon_constraint_front, weighted_sum_front
 from ..solvers.evolutionary import ALGORITHMS, evolve_front
+from ..solvers.fixed_weights import fixed_weights_front
 from ..solvers.hybrid import hybrid_front
 from ..solvers.search import search_model
 from .spec import TaskSpec, build_problem
@@ -96,4 +97,6 @@ def _run_method(target, task: TaskSpec, stages) -> Front:
         return evolve_front(target, algorithm=task.method, seed=task.seed, **options)
     if task.method == "hybrid":
         return hybrid_front(target, seed=task.seed, stages=stages, **options)
+    if task.method == "fixed-weights":
+        return fixed_weights_front(target.scenario, seed=task.seed, **options)
     raise ValueError(f"unknown method {task.method!r}")
