@@ -14,7 +14,10 @@ from .scenario import Scenario
 from .senses import ROVER_SENSES
 from .swarm import Trajectory, simulate
 
-__all__ = ["Evaluation", "evaluate_designs", "RoverProblem"]
+__all__ = ["Evaluation", "evaluate_designs", "RoverProblem", "EVAL_CHUNK"]
+
+#: RoverProblem evaluates a batch in chunks of about this many agent positions.
+EVAL_CHUNK = 2**20
 
 
 @dataclasses.dataclass(frozen=True)
@@ -120,7 +123,21 @@ class RoverProblem(Problem):
         return self.layout.names
 
     def _evaluate(self, x, out, *args, **kwargs):  # noqa: D102 - pymoo hook
-        ev = evaluate_designs(self.scenario, x, margin=False)
-        out["F"] = ev.F
-        out["G"] = ev.constraints.G
-        out["H"] = ev.constraints.H
+        s = self.scenario
+        step = max(1, EVAL_CHUNK // (s.n_agents * (s.steps + 1)))
+        if len(x) <= step:
+            ev = evaluate_designs(s, x, margin=False)
+            out["F"], out["G"], out["H"] = ev.F, ev.constraints.G, ev.constraints.H
+            return
+        # a large batch in chunks that stay in cache (a design's bits do not depend on it)
+        F = np.empty((len(x), 2))
+        G = np.empty((len(x), self.n_ieq_constr))
+        H = np.empty((len(x), self.n_eq_constr))
+        for k in range(0, len(x), step):
+            ev = evaluate_designs(s, x[k : k + step], margin=False)
+            F[k : k + step], G[k : k + step], H[k : k + step] = (
+                ev.F,
+                ev.constraints.G,
+                ev.constraints.H,
+            )
+        out["F"], out["G"], out["H"] = F, G, H

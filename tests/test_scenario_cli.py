@@ -228,6 +228,96 @@ BAD = [
         "topology",
         topology="[[1, 1, 1, 0], [1, 1, 1, 0], [1, 1, 1, 0], [1, 1, 1, 1]]",
     ),
+    # the paper's future work: periodic paths
+    case("path-unknown", "path", path='"loop"'),
+    case("path-int", "path", path="2"),
+    case("period-missing", "period", path='"periodic"'),
+    case("period-float", "period", path='"periodic"', period="5.0"),
+    case("period-one", "period", path='"periodic"', period="1"),
+    case("period-not-dividing", "period", path='"periodic"', period="7"),
+    case("period-without-periodic-path", "period", period="5"),
+    # symmetric weights
+    case("symmetric-not-bool", "symmetric_weights", symmetric_weights="1"),
+    case("symmetric-string", "symmetric_weights", symmetric_weights='"yes"'),
+    case(
+        "symmetric-one-way-topology",
+        "symmetric_weights",
+        symmetric_weights="true",
+        topology="[[1, 1, 0, 1], [0, 1, 1, 1], [0, 1, 1, 1], [0, 0, 0, 1]]",
+    ),
+    # every row alone is feasible, but a follower hearing only the leader needs its two
+    # weights at 0.5 while one hearing two agents cannot have 0.5 on both edges
+    case(
+        "symmetric-no-feasible-centre",
+        "symmetric_weights",
+        symmetric_weights="true",
+        weight_max="0.5",
+        topology="[[1, 0, 0, 1], [0, 1, 1, 1], [0, 1, 1, 1], [0, 0, 0, 1]]",
+    ),  # fmt: skip
+    # fixed weights
+    case("fixed-not-a-matrix", "fixed_weights", fixed_weights="0.25"),
+    case("fixed-wrong-shape", "fixed_weights", fixed_weights="[[0.25, 0.25, 0.25, 0.25]]"),
+    case(
+        "fixed-row-sum",
+        "fixed_weights",
+        fixed_weights="[[0.1, 0.1, 0.1, 0.6], [0.1, 0.1, 0.1, 0.7], [0.1, 0.1, 0.1, 0.7]]",
+    ),
+    case(
+        "fixed-below-weight_min",
+        "fixed_weights",
+        fixed_weights="[[0.05, 0.15, 0.1, 0.7], [0.1, 0.1, 0.1, 0.7], [0.1, 0.1, 0.1, 0.7]]",
+    ),
+    case(
+        "fixed-off-an-edge",
+        "fixed_weights",
+        topology='"star"',
+        fixed_weights="[[0.3, 0.0, 0.0, 0.7], [0.1, 0.2, 0.0, 0.7], [0.0, 0.0, 0.3, 0.7]]",
+    ),
+    case(
+        "fixed-and-symmetric",
+        "fixed_weights",
+        symmetric_weights="true",
+        fixed_weights="[[0.1, 0.1, 0.1, 0.7], [0.1, 0.1, 0.1, 0.7], [0.1, 0.1, 0.1, 0.7]]",
+    ),
+    case(
+        "fixed-string-entry",
+        "fixed_weights",
+        fixed_weights='[["a", 0.1, 0.1, 0.7], [0.1, 0.1, 0.1, 0.7], [0.1, 0.1, 0.1, 0.7]]',
+    ),
+    # value maps
+    case("value_map-missing-file", "value_map", value_map='"maps/none.csv"'),
+    case("value_map-number", "value_map", value_map="3"),
+    case("value_map-no-values", "value_map", value_map="{origin = [0.0, 0.0], cell_size = 1.0}"),
+    case(
+        "value_map-unknown-key",
+        "value_map",
+        value_map="{origin = [0, 0], cell_size = 1, values = [[1]], colour = 1}",
+    ),
+    case(
+        "value_map-other-cell-size",
+        "value_map",
+        value_map="{origin = [0, 0], cell_size = 2.0, values = [[1]]}",
+    ),
+    case(
+        "value_map-off-grid",
+        "value_map",
+        value_map="{origin = [0.5, 0], cell_size = 1.0, values = [[1]]}",
+    ),
+    case(
+        "value_map-ragged",
+        "value_map",
+        value_map="{origin = [0, 0], cell_size = 1.0, values = [[1, 2], [3]]}",
+    ),
+    case(
+        "value_map-negative",
+        "value_map",
+        value_map="{origin = [0, 0], cell_size = 1.0, values = [[1, -2]]}",
+    ),
+    case(
+        "value_map-nan",
+        "value_map",
+        value_map="{origin = [0, 0], cell_size = 1.0, values = [[1, nan]]}",
+    ),
 ]
 
 MALFORMED = [

@@ -94,6 +94,21 @@ BAD_SPECS = [
     ("hybrid-foreign-option", HEAD + M.format("hybrid", "starts = 2"),
      "methods.hybrid.starts", "unknown option"),
     ("method-not-a-table", HEAD + "[methods]\nnsga2 = 5\n", "methods.nsga2", "table"),
+    # fixed weights
+    ("fixed-weights-rule", sweep_text(methods='["fixed-weights"]')
+     + M.format("fixed-weights", 'weights = "random"'), "methods.fixed-weights.weights",
+     "must be one of metropolis, uniform, paper or a matrix"),
+    ("fixed-weights-paper-of-another", sweep_text(methods='["fixed-weights"]')
+     + "[grid]\nmin_spacing = [0.3]\n" + M.format("fixed-weights", 'weights = "paper"'),
+     "methods.fixed-weights.weights", "not 'sim1-min_spacing-0.3'"),
+    ("fixed-weights-shape", sweep_text(methods='["fixed-weights"]')
+     + M.format("fixed-weights", "weights = [[0.5, 0.5]]"), "methods.fixed-weights.weights",
+     "must be 3 x 4"),
+    ("fixed-weights-bounds", sweep_text(methods='["fixed-weights"]')
+     + M.format("fixed-weights", "weights = [[0.0, 0.2, 0.1, 0.7], [0.1, 0.1, 0.1, 0.7], "
+                "[0.1, 0.1, 0.1, 0.7]]"), "methods.fixed-weights.weights", "outside"),
+    ("fixed-weights-generic", sweep_text(scenarios='["pymoo:zdt1"]', methods='["fixed-weights"]'),
+     "sweep.methods", "fixed-weights needs rover scenarios, not zdt1"),
     # tables and keys
     ("unknown-table", HEAD + "[extra]\nx = 1\n", "extra", "unknown table"),
     ("unknown-top-key", "verbose = true\n" + HEAD, "verbose", "unknown"),
@@ -336,8 +351,16 @@ def test_every_method_accepts_its_documented_options(folder):
     rest += M.format("weighted-sum", 'n_weights = 2\nstarts = 1\nscalarization = "paper"')
     rest += M.format("epsilon-constraint", "n_points = 2\nstarts = 1")
     rest += M.format("hybrid", "pop_size = 8\nn_gen = 2\nn_polish = 0")
+    rest += M.format("fixed-weights", 'pop_size = 8\nn_gen = 2\nn_polish = 0\nweights = "uniform"')
     spec = folder / "all.toml"
     spec.write_text(sweep_text(methods=json.dumps(list(METHODS)), rest=rest), encoding="utf-8")
     plan = load_plan(spec)
     assert [t.method for t in plan.tasks] == list(METHODS)
-    assert plan.tasks[-1].options == {"pop_size": 8, "n_gen": 2, "n_polish": 0}
+    assert plan.tasks[-2].options == {"pop_size": 8, "n_gen": 2, "n_polish": 0}
+    assert plan.tasks[-1].options == {
+        "pop_size": 8,
+        "n_gen": 2,
+        "n_polish": 0,
+        "weights": "uniform",
+    }
+    assert plan.tasks[-1].stage_options == plan.tasks[-2].stage_options

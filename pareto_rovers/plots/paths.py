@@ -29,6 +29,8 @@ class PathData(NamedTuple):
     f1: float
     f2: float
     caption: str
+    value_map: np.ndarray | None = None  # (rows, cols) cell values, north first
+    value_extent: tuple[float, float, float, float] | None = None  # x0, x1, y0, y1
 
 
 def path_data(scenario: Scenario, x: np.ndarray, caption: str = "") -> PathData:
@@ -38,6 +40,12 @@ def path_data(scenario: Scenario, x: np.ndarray, caption: str = "") -> PathData:
     cells = np.unique(cell_indices(P.reshape(-1, 2), scenario.cell_size), axis=0)
     flat = P.reshape(-1, 2)
     lo, hi = flat.min(axis=0), flat.max(axis=0)
+    vm = scenario.value_map
+    extent = None
+    if vm is not None:
+        rows, cols = len(vm.values), len(vm.values[0])
+        ox, oy, c = vm.origin[0], vm.origin[1], vm.cell_size
+        extent = (ox, ox + cols * c, oy, oy + rows * c)
     return PathData(
         scenario=scenario.name,
         positions=P,
@@ -50,6 +58,8 @@ def path_data(scenario: Scenario, x: np.ndarray, caption: str = "") -> PathData:
         f1=float(ev.f1[0]),
         f2=float(ev.f2[0]),
         caption=caption,
+        value_map=None if vm is None else np.array(vm.values, dtype=float),
+        value_extent=extent,
     )
 
 
@@ -73,6 +83,10 @@ def plot_paths(d: PathData, ax=None):
     else:
         fig = ax.figure
     c = d.cell_size
+    if d.value_map is not None:  # what the cells are worth, under everything else
+        im = ax.imshow(d.value_map, extent=d.value_extent, origin="upper", cmap="YlOrBr",
+                       vmin=0.0, alpha=0.55, zorder=-1, interpolation="nearest")  # fmt: skip
+        fig.colorbar(im, ax=ax, shrink=0.7, label="cell value")
     for cx, cy in d.cells:
         ax.add_patch(
             Rectangle(

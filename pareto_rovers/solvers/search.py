@@ -46,6 +46,8 @@ __all__ = [
     "SPACING_MARGIN",
 ]
 
+#: Random start paths longer than this many headings take proportionally smaller steps.
+WALK_STEPS = 30
 #: Spacing constraints within this many step lengths of binding are shown to SLSQP.
 WORKING_MARGIN = 1.0
 #: With fewer spacing constraints than this, SLSQP is shown all of them: its dense
@@ -341,13 +343,17 @@ class RoverSearchModel(SearchModel):
         """Random weights (projected) and a wandering leader path closed on the target.
 
         Headings are the target bearing plus a random walk whose step scale is drawn per
-        start; :func:`close_leader_path` then makes each path end on the target.
+        start (uniform in ``[0.05, 0.6]``, times ``sqrt(30 / k)`` for ``k > 30`` heading
+        variables); :func:`close_leader_path` then makes each path end on the target.
         """
         s = self.scenario
         X = rng.uniform(self.lower, self.upper, size=(n, self.n_var))
         bearing = np.arctan2(*(s.target_array - s.start_array[s.leader]))
-        scale = rng.uniform(0.05, 0.6, size=(n, 1))
-        walk = np.cumsum(scale * rng.standard_normal((n, self.layout.n_headings)), axis=1)
+        k = self.layout.n_headings
+        # a walk's spread grows with the square root of its length: beyond the paper's 30
+        # steps its steps shrink, so that long paths start as smooth as the paper's do
+        scale = rng.uniform(0.05, 0.6, size=(n, 1)) * np.sqrt(min(1.0, WALK_STEPS / k))
+        walk = np.cumsum(scale * rng.standard_normal((n, k)), axis=1)
         X[:, self.layout.n_weights :] = np.clip(bearing + walk, -np.pi, np.pi)
         return close_leader_path(s, repair_weights(s, X))
 
