@@ -20,7 +20,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pareto_rovers import parse_scenario  # noqa: E402
+from pareto_rovers import DesignLayout, parse_scenario  # noqa: E402
 from pareto_rovers.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.solvers import hybrid_front  # noqa: E402
 
@@ -66,18 +66,20 @@ def main() -> None:
                 t0 = time.perf_counter()
                 front = hybrid_front(s, seed=seed, **HYBRID)
                 runs[(period, seed)] = (s, front, time.perf_counter() - t0)
-        ideal, nadir = bounds_of(*(f.F for _, f, _ in runs.values()))
+        nonempty = [f.F for _, f, _ in runs.values() if len(f)]
+        ideal, nadir = bounds_of(*nonempty) if nonempty else (None, None)
         for period in (None, args.period):
             got = [runs[(period, seed)] for seed in seeds]
-            hv = [hypervolume(f.F, ideal, nadir) for _, f, _ in got]
-            n_var = len(got[0][1].design_columns)
+            hv = [hypervolume(f.F, ideal, nadir) if len(f) else 0.0 for _, f, _ in got]
+            n_var = DesignLayout(got[0][0]).n_var
             hv_text = " / ".join(f"{v:.3f}" for v in hv)
             points = sum(len(f) for _, f, _ in got) / len(got)
             secs = sum(t for _, _, t in got) / len(got)
             kind = "free" if period is None else f"periodic, P = {period}"
-            f1 = max(float(f.f1.max()) for _, f, _ in got if len(f))
-            f2 = min(float(f.f2.min()) for _, f, _ in got if len(f))
-            print(f"| {T} | {kind} | {n_var} | {hv_text} | {f1:.4g} | {f2:.3g} | {points:.0f} "
+            found = [f for _, f, _ in got if len(f)]
+            f1 = f"{max(float(f.f1.max()) for f in found):.4g}" if found else "none feasible"
+            f2 = f"{min(float(f.f2.min()) for f in found):.3g}" if found else "none feasible"
+            print(f"| {T} | {kind} | {n_var} | {hv_text} | {f1} | {f2} | {points:.0f} "
                   f"| {secs:.1f} |", flush=True)  # fmt: skip
 
 

@@ -5,7 +5,6 @@ Unlike a weighted sum, an epsilon constraint reaches points in non-convex parts 
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import numpy as np
@@ -16,11 +15,11 @@ from ..front import Front
 from ..scenario import Scenario
 from ..streams import Stream
 from .options import EpsilonOptions
-from .payoff import PayoffTable, payoff_table
+from .payoff import PayoffTable
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
-from .warm_start import warm_started_front
+from .warm_start import start_front, warm_started_front
 
 __all__ = ["solve_epsilon", "epsilon_constraint_front"]
 
@@ -143,11 +142,7 @@ def epsilon_constraint_front(
     OptionError
         An unknown option or a bad value.
     """
-    t0 = time.perf_counter()
-    opts = EpsilonOptions.from_mapping(options)
-    model = search_model(target)
-    if payoff is None:
-        payoff = payoff_table(model, starts=opts.starts, seed=seed)
+    t0, opts, model, payoff = start_front(target, EpsilonOptions, options, seed, payoff)
 
     def solve(k: int, eps: float, x0: np.ndarray | None) -> OptimizeResult:
         return solve_epsilon(

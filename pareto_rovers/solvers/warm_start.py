@@ -9,20 +9,49 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from scipy.optimize import OptimizeResult
 
 from ..front import Front
-from .payoff import PayoffTable
-from .search import SearchModel
+from .options import MethodOptions
+from .payoff import PayoffTable, payoff_table
+from .search import SearchModel, search_model
 
-__all__ = ["warm_started_front"]
+__all__ = ["FrontStart", "start_front", "warm_started_front"]
 
 #: One subproblem: ``(k, parameter, warm start or None) -> result`` with ``x``, ``nfev``,
 #: ``feasible``.
 Solve = Callable[[int, float, "np.ndarray | None"], OptimizeResult]
+
+
+class FrontStart(NamedTuple):
+    """What a front method has before its first subproblem."""
+
+    started: float
+    options: Any
+    model: SearchModel
+    payoff: PayoffTable
+
+
+def start_front(
+    target: Any,
+    options_class: type[MethodOptions],
+    options: dict[str, Any],
+    seed: int,
+    payoff: PayoffTable | None,
+) -> FrontStart:
+    """Start the clock, resolve the options, build the model, compute the payoff table.
+
+    The payoff table uses the method's ``starts`` and the run's seed, unless one is given.
+    """
+    started = time.perf_counter()
+    opts = options_class.from_mapping(options)
+    model = search_model(target)
+    if payoff is None:
+        payoff = payoff_table(model, starts=opts.starts, seed=seed)
+    return FrontStart(started, opts, model, payoff)
 
 
 def warm_started_front(

@@ -19,7 +19,7 @@ from .scalarize import make_scalar
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
-from .warm_start import warm_started_front
+from .warm_start import start_front, warm_started_front
 
 __all__ = ["solve_weighted_sum", "weighted_sum_front"]
 
@@ -137,11 +137,7 @@ def weighted_sum_front(
     OptionError
         An unknown option or a bad value.
     """
-    t0 = time.perf_counter()
-    opts = WeightedSumOptions.from_mapping(options)
-    model = search_model(target)
-    if payoff is None:
-        payoff = payoff_table(model, starts=opts.starts, seed=seed)
+    t0, opts, model, payoff = start_front(target, WeightedSumOptions, options, seed, payoff)
 
     def solve(k: int, a1: float, x0: np.ndarray | None) -> OptimizeResult:
         return solve_weighted_sum(
