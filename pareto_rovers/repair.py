@@ -11,6 +11,7 @@ from .scenario import Scenario
 __all__ = [
     "project_capped_simplex",
     "repair_weights",
+    "bend_leader_path",
     "close_leader_path",
     "WeightRepair",
     "RoverRepair",
@@ -125,7 +126,61 @@ def _wrap(a: np.ndarray) -> np.ndarray:
     return (a + np.pi) % (2 * np.pi) - np.pi
 
 
-def close_leader_path(scenario: Scenario, X: np.ndarray) -> np.ndarray:
+#: Newton steps of :func:`bend_leader_path`.
+BEND_ITERATIONS = 12
+
+
+def bend_leader_path(scenario: Scenario, X: np.ndarray) -> np.ndarray:
+    """Turn and bend each leader path smoothly towards the target (not exactly onto it).
+
+    Adds ``c0 + c1 (t / (k - 1) - 1/2)`` to the ``k`` heading variables, a rotation and a
+    uniform change of curvature, with ``(c0, c1)`` from a few damped Newton steps on the
+    path's end point. Where the steps do not bring the end closer the path is left as it was.
+    The change is spread over the whole path, so a smooth path stays smooth;
+    :func:`close_leader_path` (``smooth=True``) then removes what is left exactly.
+    """
+    layout = DesignLayout(scenario)
+    single = np.ndim(X) == 1
+    out = layout.as_batch(X).copy()
+    k, a = layout.n_headings, scenario.step_length
+    if k < 2:
+        return out[0] if single else out
+    start = scenario.start_array[scenario.leader]
+    target = start + (scenario.target_array - start) * (k / scenario.steps)
+    h0 = out[:, layout.n_weights :]
+    U = np.stack([np.ones(k), np.arange(k) / (k - 1) - 0.5])  # (2, k)
+
+    def residual(h):
+        end = start + a * np.stack([np.sin(h).sum(axis=1), np.cos(h).sum(axis=1)], axis=1)
+        return target - end  # (n, 2)
+
+    c = np.zeros((len(out), 2))
+    r0 = residual(h0)
+    for _ in range(BEND_ITERATIONS):
+        h = h0 + c @ U
+        r = residual(h)
+        # d end / d c_j = a * (sum cos(h) u_j, -sum sin(h) u_j)
+        J = a * np.stack([np.cos(h) @ U.T, -np.sin(h) @ U.T], axis=1)  # (n, 2, 2)
+        det = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
+        ok = np.abs(det) > 1e-12
+        safe = np.where(ok, det, 1.0)
+        dc = np.stack(
+            [
+                (J[:, 1, 1] * r[:, 0] - J[:, 0, 1] * r[:, 1]) / safe,
+                (-J[:, 1, 0] * r[:, 0] + J[:, 0, 0] * r[:, 1]) / safe,
+            ],
+            axis=1,
+        )
+        step = np.minimum(1.0, 0.5 / np.maximum(np.abs(dc).max(axis=1), 1e-300))  # damped
+        c = c + np.where(ok[:, None], step[:, None] * dc, 0.0)
+    w = layout.n_weights
+    h = np.clip(h0 + c @ U, layout.lower[w:], layout.upper[w:])
+    better = np.hypot(*residual(h).T) < np.hypot(*r0.T)
+    out[:, w:] = np.where(better[:, None], h, h0)
+    return out[0] if single else out
+
+
+def close_leader_path(scenario: Scenario, X: np.ndarray, smooth: bool = False) -> np.ndarray:
     """Re-plan the end of each leader path so that it ends exactly on the target.
 
     Two unit steps of length ``alpha`` sum to any residual ``r`` with ``|r| <= 2 alpha``: their
@@ -142,6 +197,10 @@ def close_leader_path(scenario: Scenario, X: np.ndarray) -> np.ndarray:
         Supplies start, target and step length (its validation guarantees ``k = T`` works).
     X : numpy.ndarray
         ``(n, n_var)`` designs or one ``(n_var,)`` vector.
+    smooth : bool
+        First :func:`bend_leader_path` (the whole path turned and bent towards the target),
+        so that the closing steps are small and a smooth path stays smooth; the
+        evolutionary methods' repair does this.
 
     Returns
     -------
@@ -151,6 +210,8 @@ def close_leader_path(scenario: Scenario, X: np.ndarray) -> np.ndarray:
     layout = DesignLayout(scenario)
     single = np.ndim(X) == 1
     out = layout.as_batch(X).copy()
+    if smooth:
+        out = bend_leader_path(scenario, out)
     # a periodic path repeats its P-step pattern q = T / P times: it ends on the target
     # exactly when the pattern alone ends on start + (target - start) / q
     T, a = layout.n_headings, scenario.step_length
@@ -215,11 +276,16 @@ class RoverRepair(Repair):
     ----------
     scenario : Scenario
         The mission whose designs are repaired.
+    smooth : bool
+        Close paths smoothly (``close_leader_path(..., smooth=True)``): the whole path is
+        turned and bent towards the target before its last steps close it.
     """
 
-    def __init__(self, scenario: Scenario) -> None:
+    def __init__(self, scenario: Scenario, smooth: bool = False) -> None:
         super().__init__()
         self.scenario = scenario
+        self.smooth = bool(smooth)
 
     def _do(self, problem, X, **kwargs):  # noqa: D102 - pymoo hook
-        return close_leader_path(self.scenario, repair_weights(self.scenario, X))
+        X = repair_weights(self.scenario, X)
+        return close_leader_path(self.scenario, X, smooth=self.smooth)

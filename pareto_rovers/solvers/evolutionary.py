@@ -1,7 +1,9 @@
 """Evolutionary fronts with pymoo: NSGA-II and friends, an archive, a convergence trace.
 
-On rovers the weight rows and the target hold by construction (:class:`RoverRepair`), so
-every point the archive keeps is exactly feasible once its spacing constraints hold. The front
+On rovers the weight rows and the target hold by construction (:class:`RoverRepair`, which
+turns and bends a whole leader path towards the target before closing it, so that crossover
+and mutation keep smooth paths smooth), so every point the archive keeps is exactly feasible
+once its spacing constraints hold. The front
 of a run is the feasible non-dominated set of *every* design the run evaluated (an external
 archive), not only of its last population.
 """
@@ -127,7 +129,7 @@ def evolve_front(
 
 def _pymoo_problem(model: SearchModel, target) -> tuple[Problem, Any]:
     if isinstance(model, RoverSearchModel):
-        return RoverProblem(model.scenario), RoverRepair(model.scenario)
+        return RoverProblem(model.scenario), RoverRepair(model.scenario, smooth=True)
     return model.problem, None
 
 
