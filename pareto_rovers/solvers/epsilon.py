@@ -19,9 +19,9 @@ from .payoff import PayoffTable
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
-from .warm_start import start_front, warm_started_front
+from .warm_start import Candidate, start_front, warm_started_front
 
-__all__ = ["solve_epsilon", "epsilon_constraint_front"]
+__all__ = ["solve_epsilon", "epsilon_constraint_front", "meeting_the_bound"]
 
 #: Relative margin by which a rover search overshoots its f1 bound (see solve_epsilon).
 EPS_SLACK = 0.02
@@ -115,9 +115,12 @@ def epsilon_constraint_front(
 ) -> Front:
     """A front from epsilon-constraint solves with ``eps`` over the payoff table's f1 range.
 
-    ``eps`` runs from the f1 nadir (f1 at the f2 optimum) to the f1 ideal in ``n_points``
-    steps; each solve is warm-started from the previous answer, then ``starts - 1`` seeded
-    random starts. The payoff optima are candidates too.
+    ``eps`` walks down from the f1 ideal (the area optimum) to the f1 nadir (f1 at the f2
+    optimum) in ``n_points`` even steps. Each solve is warm-started from the best design met
+    so far that already meets its bound (the feasible one with the best f2 among every
+    start's answer and the payoff optima), so SLSQP starts inside its feasible set and only
+    has to trade f1 surplus for f2; then ``starts - 1`` seeded random starts. The payoff
+    optima are candidates too.
 
     Parameters
     ----------
@@ -160,10 +163,28 @@ def epsilon_constraint_front(
         method="epsilon-constraint",
         seed=seed,
         payoff=payoff,
-        parameters=np.linspace(payoff.nadir[0], payoff.ideal[0], opts.n_points),
+        parameters=np.linspace(payoff.ideal[0], payoff.nadir[0], opts.n_points),
         parameter_name="eps",
         solve=solve,
-        first_start=payoff.x_f2,
+        first_start=payoff.x_f1,
         options=opts.to_dict(),
         started=t0,
+        choose_start=meeting_the_bound(model.senses.signs[0]),
     )
+
+
+def meeting_the_bound(sign: float):
+    """Warm start of an epsilon solve: the best-f2 feasible candidate meeting its bound.
+
+    ``sign`` is the first objective's sign (-1 when it is maximized): a candidate meets
+    ``eps`` when its minimized F1 is at most ``sign * eps``. Without one, the previous
+    feasible answer.
+    """
+
+    def choose(eps: float, candidates: list[Candidate], prev):
+        meets = [c for c in candidates if c.feasible and c.F[0] <= sign * eps]
+        if not meets:
+            return prev
+        return min(meets, key=lambda c: c.F[1]).x
+
+    return choose

@@ -19,11 +19,29 @@ from .options import MethodOptions
 from .payoff import PayoffTable, payoff_table
 from .search import SearchModel, search_model
 
-__all__ = ["FrontStart", "start_front", "warm_started_front"]
+__all__ = ["Candidate", "FrontStart", "previous_answer", "start_front", "warm_started_front"]
 
 #: One subproblem: ``(k, parameter, warm start or None) -> result`` with ``x``, ``nfev``,
 #: ``feasible``.
 Solve = Callable[[int, float, "np.ndarray | None"], OptimizeResult]
+
+
+class Candidate(NamedTuple):
+    """A design met on the way (a start's answer or a payoff optimum), evaluated exactly."""
+
+    x: np.ndarray
+    F: np.ndarray  # minimized objectives, (2,)
+    feasible: bool
+
+
+#: Warm start of the next subproblem: ``(parameter, candidates so far, previous feasible
+#: answer or the first start) -> design or None``.
+ChooseStart = Callable[[float, "list[Candidate]", "np.ndarray | None"], "np.ndarray | None"]
+
+
+def previous_answer(parameter: float, candidates: list[Candidate], prev):
+    """The default warm start: the previous subproblem's feasible answer."""
+    return prev
 
 
 class FrontStart(NamedTuple):
@@ -66,6 +84,7 @@ def warm_started_front(
     first_start: np.ndarray | None,
     options: dict[str, Any],
     started: float,
+    choose_start: ChooseStart = previous_answer,
 ) -> Front:
     """Solve one subproblem per parameter, each warm-started, and keep the front.
 
@@ -91,6 +110,10 @@ def warm_started_front(
         The method's resolved options, recorded in ``meta``.
     started : float
         ``time.perf_counter()`` when the method started (its payoff table included).
+    choose_start : callable, optional
+        Picks each subproblem's warm start from everything met so far (every start's
+        answer and the payoff optima, each with its exact objectives and feasibility);
+        default: the previous feasible answer.
 
     Returns
     -------
@@ -99,10 +122,19 @@ def warm_started_front(
     """
     nfev = payoff.nfev
     X, prev = [payoff.x_f1, payoff.x_f2], first_start
+    candidates: list[Candidate] = []
+    if choose_start is not previous_answer:
+        f1, f2, ok = model.exact(np.array(X))
+        nfev += len(X)
+        F = model.senses.minimized_columns(f1, f2)
+        candidates = [Candidate(x, F[i], bool(ok[i])) for i, x in enumerate(X)]
     for k, value in enumerate(parameters):
-        res = solve(k, float(value), prev)
+        res = solve(k, float(value), choose_start(float(value), candidates, prev))
         nfev += res.nfev
         X.append(res.x)
+        for r in res.get("runs", [res]):
+            F = model.senses.minimized_columns([r.f1], [r.f2])[0]
+            candidates.append(Candidate(r.x, F, bool(r.feasible)))
         prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
     meta = {
         "options": options,

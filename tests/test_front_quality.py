@@ -1,0 +1,130 @@
+"""The front-quality changes (#10): smooth path closing, epsilon walking down from the f1 optimum,
+and the best-known front tooling of benchmarks/."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pareto_rovers import load_scenario, parse_scenario, simulate
+from pareto_rovers.repair import RoverRepair, bend_leader_path, close_leader_path
+from pareto_rovers.solvers import RoverSearchModel, epsilon_constraint_front
+from pareto_rovers.solvers.epsilon import meeting_the_bound
+from pareto_rovers.solvers.evolutionary import _pymoo_problem
+from pareto_rovers.solvers.warm_start import Candidate
+
+ROOT = Path(__file__).resolve().parents[1]
+SIM1 = load_scenario(ROOT / "configs" / "sim1.toml")
+
+
+def _wandering(s, n, seed, scale=0.2):
+    rng = np.random.default_rng(seed)
+    k = s.steps
+    W = np.full((n, 12), 0.25)
+    return np.c_[W, np.cumsum(scale * rng.standard_normal((n, k)), axis=1)]
+
+
+def _end(s, x):
+    return simulate(s, x).positions[0, -1, s.leader]
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**31), scale=st.floats(0.01, 0.6))
+def test_smooth_closing_ends_on_the_target(seed, scale):
+    X = _wandering(SIM1, 4, seed, scale)
+    Y = close_leader_path(SIM1, X, smooth=True)
+    for y in Y:
+        np.testing.assert_allclose(_end(SIM1, y), SIM1.target_array, atol=1e-9)
+    # weights untouched
+    np.testing.assert_array_equal(Y[:, :12], X[:, :12])
+
+
+def test_smooth_closing_keeps_a_smooth_path_smooth():
+    """The largest turn between steps stays near the path's own, unlike the plain closing."""
+    X = _wandering(SIM1, 50, 0, 0.1)
+    own = np.abs(np.diff(X[:, 12:], axis=1)).max(axis=1)
+    smooth = np.abs(np.diff(close_leader_path(SIM1, X, smooth=True)[:, 12:], axis=1)).max(1)
+    plain = np.abs(np.diff(close_leader_path(SIM1, X)[:, 12:], axis=1)).max(axis=1)
+    assert np.median(smooth) < 2 * np.median(own)  # measured: 0.36 against 0.21
+    assert np.median(plain) > 5 * np.median(smooth)  # measured: 4.45
+
+
+def test_bend_is_a_rotation_plus_a_uniform_bend():
+    """Hand check: the change of the headings is affine in t (c0 + c1 (t/(k-1) - 1/2))."""
+    X = _wandering(SIM1, 3, 1)
+    d = bend_leader_path(SIM1, X)[:, 12:] - X[:, 12:]
+    second = np.diff(d, n=2, axis=1)
+    np.testing.assert_allclose(second, 0.0, atol=1e-12)
+
+
+def test_smooth_closing_leaves_paths_on_target_alone():
+    X = close_leader_path(SIM1, _wandering(SIM1, 5, 2), smooth=True)
+    np.testing.assert_allclose(close_leader_path(SIM1, X, smooth=True), X, atol=1e-12)
+
+
+def test_smooth_closing_of_a_periodic_path_reaches_the_target():
+    s = parse_scenario(
+        {
+            "name": "p",
+            "steps": 20,
+            "path": "periodic",
+            "period": 5,
+            "target": [4.0, 14.0],
+            "min_spacing": 0.1,
+            "max_spacing": 5.0,
+        }
+    )
+    rng = np.random.default_rng(3)
+    x = np.r_[np.full(12, 0.25), np.cumsum(0.3 * rng.standard_normal(5))]
+    y = close_leader_path(s, x, smooth=True)
+    np.testing.assert_allclose(_end(s, y), s.target_array, atol=1e-9)
+
+
+def test_evolutionary_repair_closes_smoothly():
+    _, repair = _pymoo_problem(RoverSearchModel(SIM1), SIM1)
+    assert isinstance(repair, RoverRepair) and repair.smooth
+
+
+def test_epsilon_warm_start_meets_its_bound():
+    """Of the feasible candidates meeting f1 >= eps, the one with the best f2 (minimized)."""
+    choose = meeting_the_bound(-1.0)  # f1 maximized: F1 = -f1
+    a, b, c, d = (np.full(2, v) for v in (1.0, 2.0, 3.0, 4.0))
+    cands = [
+        Candidate(a, np.array([-100.0, 9.0]), True),  # f1 100, f2 9
+        Candidate(b, np.array([-80.0, 5.0]), True),  # f1 80, f2 5
+        Candidate(c, np.array([-90.0, 1.0]), False),  # infeasible
+        Candidate(d, np.array([-60.0, 2.0]), True),  # f1 60: misses 70
+    ]
+    np.testing.assert_array_equal(choose(70.0, cands, None), b)
+    np.testing.assert_array_equal(choose(95.0, cands, None), a)
+    prev = np.zeros(2)
+    assert choose(200.0, cands, prev) is prev
+
+
+def test_epsilon_walks_down_from_the_area_optimum():
+    s = parse_scenario(
+        {"name": "small", "steps": 8, "target": [2.0, 6.0], "min_spacing": 0.1, "max_spacing": 3.0}
+    )
+    front = epsilon_constraint_front(s, seed=0, n_points=4, starts=1)
+    eps = front.meta["eps"]
+    p = front.meta["payoff"]
+    assert eps[0] == pytest.approx(p["ideal"][0]) and eps[-1] == pytest.approx(p["nadir"][0])
+    assert all(np.diff(eps) < 0)
+    assert len(front) >= 2
+
+
+def test_best_known_tools_score_a_front(tmp_path, monkeypatch):
+    """bench_fronts' convex hull: supported points of a front with a dent."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        from bench_fronts import supported
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+    F = np.array([[0.0, 1.0], [0.4, 0.7], [0.5, 0.4], [1.0, 0.0]])  # (0.4, 0.7) is in a dent
+    H = supported(F)
+    assert [tuple(p) for p in H] == [(0.0, 1.0), (0.5, 0.4), (1.0, 0.0)]
