@@ -47,7 +47,7 @@ LONG_HYBRID = {
     "weighted_sum": {"n_weights": 31, "starts": 4},
     "epsilon": {"n_points": 31, "starts": 4},
 }
-LONG_SMSEMOA = {"pop_size": 200, "n_gen": 600}
+LONG_SMSEMOA = {"pop_size": 200, "n_gen": 2000}
 RUNS = ("hybrid", "smsemoa")
 
 
