@@ -1,6 +1,13 @@
-"""Which stored solution to show: the scenario's weighted-sum choice, or point N.
+"""Which stored solution to show: a rule (``--by``) applied to a stored sweep.
 
-The default is the weighted-sum point that minimizes the scenario's normalized weighted sum
+Rules (:meth:`Rule.parse`): ``a1=A`` (the weighted-sum choice at ``a1 = A``; the default,
+with the scenario's own ``a1``), ``knee`` (pymoo's ``HighTradeoffPoints`` on the pooled
+front), ``ref=F1,F2`` (the pooled-front point nearest a reference point in natural units by
+pymoo's achievement scalarizing function ``ASF``), ``point=N`` (entry N of the pooled front;
+``--point N`` is the same). pymoo's decision making minimizes: every rule works on the
+minimized objectives normalized by the pooled front's ideal and nadir (0 ideal, 1 nadir).
+
+The ``a1`` choice is the weighted-sum point that minimizes the scenario's normalized weighted sum
 at its ``a1``, each point scalarized with the payoff table (ideal and nadir) of its own run,
 the normalization that run's SLSQP solves used; over several seeds the smallest such value
 wins. Without a weighted-sum front (or payoff table), it is the point of all stored fronts
@@ -21,15 +28,91 @@ import numpy as np
 import pandas as pd
 
 from .front import KEY_COLUMNS, nondominated_mask
-from .indicators import bounds_of
+from .indicators import bounds_of, normalize
 from .solvers.scalarize import normalized
 from .sweep.results import SweepData
 
-__all__ = ["Chosen", "NoSuchPoint", "pooled_front", "choose_point", "choose_points"]
+__all__ = [
+    "Chosen",
+    "NoSuchPoint",
+    "Rule",
+    "RULE_FORMS",
+    "pooled_front",
+    "choose_point",
+    "choose_points",
+]
+
+#: The forms ``--by`` takes.
+RULE_FORMS = ("knee", "a1=A", "ref=F1,F2", "point=N")
 
 
 class NoSuchPoint(ValueError):
     """The asked-for point does not exist (no feasible point, or N beyond the front)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Rule:
+    """How a point is chosen; see the module docstring.
+
+    Attributes
+    ----------
+    kind : {"a1", "knee", "ref", "point"}
+    a1 : float or None
+        For ``"a1"``: the weight of f1 (``None``: the scenario's).
+    ref : (float, float) or None
+        For ``"ref"``: the reference point, natural units.
+    point : int or None
+        For ``"point"``: the index on the pooled front.
+    """
+
+    kind: str = "a1"
+    a1: float | None = None
+    ref: tuple[float, float] | None = None
+    point: int | None = None
+
+    @classmethod
+    def parse(cls, text: str) -> Rule:
+        """Read ``knee``, ``a1=0.3``, ``ref=25000,3`` or ``point=4``.
+
+        Raises
+        ------
+        ValueError
+            Anything else, with the reason.
+        """
+        key, sep, value = str(text).strip().partition("=")
+        forms = ", ".join(RULE_FORMS)
+        if key == "knee" and not sep:
+            return cls("knee")
+        if not sep or key not in ("a1", "ref", "point"):
+            raise ValueError(f"{text!r} is not a rule (use one of {forms})")
+        try:
+            if key == "a1":
+                a1 = float(value)
+                if not 0.0 <= a1 <= 1.0:
+                    raise ValueError
+                return cls("a1", a1=a1)
+            if key == "ref":
+                f1, f2 = (float(v) for v in value.split(","))
+                if not np.isfinite([f1, f2]).all():
+                    raise ValueError
+                return cls("ref", ref=(f1, f2))
+            point = int(value)
+            if point < 0:
+                raise ValueError
+            return cls("point", point=point)
+        except ValueError:
+            want = {"a1": "a number in [0, 1]", "ref": "two finite numbers F1,F2",
+                    "point": "an integer >= 0"}[key]  # fmt: skip
+            raise ValueError(f"{text!r}: {key} needs {want}") from None
+
+    def __str__(self) -> str:
+        if self.kind == "knee":
+            return "knee"
+        if self.kind == "ref":
+            return f"ref={self.ref[0]:g},{self.ref[1]:g}"
+        if self.kind == "point":
+            return f"point={self.point}"
+        return "a1" if self.a1 is None else f"a1={self.a1:g}"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,8 +150,21 @@ def pooled_front(data: SweepData, scenario: str) -> pd.DataFrame:
     return nd.sort_values(["f1", "f2"], kind="stable").reset_index(drop=True)
 
 
-def choose_point(data: SweepData, scenario: str, point: int | None = None) -> Chosen:
-    """The solution to show for a scenario (see the module docstring).
+def choose_point(
+    data: SweepData, scenario: str, point: int | None = None, rule: Rule | None = None
+) -> Chosen:
+    """The solution to show for a scenario by a rule (see the module docstring).
+
+    Parameters
+    ----------
+    data : SweepData
+        The sweep.
+    scenario : str
+        Its label.
+    point : int, optional
+        Shorthand for ``Rule("point", point=point)``.
+    rule : Rule, optional
+        The rule (default: the weighted-sum choice at the scenario's ``a1``).
 
     Raises
     ------
@@ -76,6 +172,12 @@ def choose_point(data: SweepData, scenario: str, point: int | None = None) -> Ch
         No stored feasible point, or ``point`` beyond the pooled front.
     """
     if point is not None:
+        rule = Rule("point", point=point)
+    rule = rule or Rule()
+    if rule.kind in ("knee", "ref"):
+        return _by_pooled_rule(data, scenario, rule)
+    if rule.kind == "point":
+        point = rule.point
         front = pooled_front(data, scenario)
         if not len(front):
             raise NoSuchPoint(f"{scenario} has no feasible point to pick from")
@@ -87,7 +189,9 @@ def choose_point(data: SweepData, scenario: str, point: int | None = None) -> Ch
         return _chosen(
             front.iloc[point], f"point {point} of {len(front)} on the pooled front (by f1)"
         )
-    a1 = data.scenario(scenario).a1 if data.is_rover(scenario) else 0.5
+    a1 = rule.a1
+    if a1 is None:
+        a1 = data.scenario(scenario).a1 if data.is_rover(scenario) else 0.5
     ws = [t for t in data.task_ids(scenario, "weighted-sum") if data.payoff(t) is not None]
     best: tuple[float, pd.Series] | None = None
     for t in ws:  # each run's points on that run's own payoff normalization
@@ -108,21 +212,61 @@ def choose_point(data: SweepData, scenario: str, point: int | None = None) -> Ch
 
 
 def choose_points(
-    data: SweepData, scenarios: Sequence[str], point: int | None = None
+    data: SweepData,
+    scenarios: Sequence[str],
+    point: int | None = None,
+    rule: Rule | None = None,
 ) -> dict[str, Chosen | None]:
     """The chosen solution of each scenario, or ``None``.
 
-    Without ``point``: the default choice of every rover scenario with a stored feasible
-    point, ``None`` for the others (generic problems, rover scenarios without points). With
-    ``point``: point N of every scenario's pooled front, generic problems included; a
+    Without ``point`` or ``rule``: the default choice of every rover scenario with a stored
+    feasible point, ``None`` for the others (generic problems, rover scenarios without
+    points). With either: that rule on every scenario, generic problems included; a
     scenario without points, or with a front shorter than ``point``, raises
     :class:`NoSuchPoint`.
     """
+    asked = point is not None or rule is not None
     out: dict[str, Chosen | None] = {}
     for s in scenarios:
         has_points = data.is_rover(s) and len(pooled_front(data, s)) > 0
-        out[s] = choose_point(data, s, point) if has_points or point is not None else None
+        out[s] = choose_point(data, s, point, rule) if has_points or asked else None
     return out
+
+
+def _by_pooled_rule(data: SweepData, scenario: str, rule: Rule) -> Chosen:
+    """The knee or the reference-point choice on the pooled front's normalization."""
+    from pymoo.decomposition.asf import ASF
+    from pymoo.mcdm.high_tradeoff import HighTradeoffPoints
+
+    front = pooled_front(data, scenario)
+    if not len(front):
+        raise NoSuchPoint(f"{scenario} has no feasible point to pick from")
+    F = data.minimized(scenario, front)
+    ideal, nadir = bounds_of(F)
+    Z = normalize(F, ideal, nadir)
+    asf = ASF()
+    if rule.kind == "ref":
+        senses = data.senses(scenario)
+        r = normalize(senses.minimized(rule.ref)[None], ideal, nadir)[0]
+        k = int(np.argmin(asf.do(Z, np.ones(2), utopian_point=r)))
+        how = (
+            f"nearest the reference point f1 = {rule.ref[0]:g}, f2 = {rule.ref[1]:g} "
+            "(ASF, pooled-front normalization)"
+        )
+        return _chosen(front.iloc[k], how)
+    knees = HighTradeoffPoints().do(Z) if len(Z) >= 3 else None
+    if knees is None or not len(knees):
+        k = int(np.argmin(asf.do(Z, np.ones(2), utopian_point=np.zeros(2))))
+        how = (
+            "no pronounced knee on the pooled front (pymoo HighTradeoffPoints); "
+            "the point nearest the ideal (ASF)"
+        )
+        return _chosen(front.iloc[k], how)
+    knees = np.asarray(knees, int)
+    # of several high trade-off points, the one nearest the ideal
+    k = int(knees[np.argmin(asf.do(Z[knees], np.ones(2), utopian_point=np.zeros(2)))])
+    how = f"knee of the pooled front (pymoo HighTradeoffPoints, {len(knees)} candidate(s))"
+    return _chosen(front.iloc[k], how)
 
 
 def _rows(data: SweepData, task_ids: Sequence[str]) -> pd.DataFrame:

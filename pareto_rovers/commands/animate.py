@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from .args import nonnegative_int
+from .args import add_choice_arguments
 
 NAME = "animate"
 HELP = "animate the chosen solution of a scenario step by step (GIF)"
@@ -15,7 +15,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
     p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
     p.add_argument("--scenario", required=True, help="a rover scenario of DIR")
-    p.add_argument("--point", type=nonnegative_int, help="point N of the pooled front")
+    add_choice_arguments(p)
     p.add_argument("--out", type=Path, help="GIF file (default DIR/figures/swarm_<name>.gif)")
 
 
@@ -35,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or args.dir / "figures" / f"swarm_{scenario}.gif"
     if out.suffix.lower() != ".gif":
         raise InputError("--out", None, f"must end in .gif, got {out.name!r}")
-    chosen = chosen_points(data, [scenario], args.point)[scenario]
+    chosen = chosen_points(data, [scenario], args.point, args.by)[scenario]
     if chosen is None:
         raise InputError("--scenario", None, f"{scenario!r} has no feasible point to animate")
     prepare_output_dir(out.parent)

@@ -13,6 +13,8 @@ __all__ = [
     "seed",
     "seed_list",
     "name_list",
+    "rule",
+    "add_choice_arguments",
 ]
 
 
@@ -100,3 +102,26 @@ def name_list(options: Sequence[str]):
 
     parse.__name__ = "list"
     return parse
+
+
+def rule(text: str):
+    """A selection rule (``knee``, ``a1=A``, ``ref=F1,F2``, ``point=N``)."""
+    from ..selection import Rule
+
+    try:
+        return Rule.parse(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def add_choice_arguments(p: argparse.ArgumentParser) -> None:
+    """``--by RULE`` and its shorthand ``--point N`` (one or the other)."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument(
+        "--by",
+        type=rule,
+        metavar="RULE",
+        help="how the shown solution is chosen: knee, a1=A, ref=F1,F2 or point=N "
+        "(default: a1 = the scenario's)",
+    )
+    g.add_argument("--point", type=nonnegative_int, help="point N of the pooled front (by f1)")

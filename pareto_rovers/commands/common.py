@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..errors import InputError
-from ..selection import Chosen, NoSuchPoint, choose_points
+from ..selection import Chosen, NoSuchPoint, Rule, choose_points
 from ..sweep.results import SweepData
 
 __all__ = ["resolve_scenarios", "chosen_points"]
@@ -20,10 +20,11 @@ def resolve_scenarios(data: SweepData, name: str | None) -> list[str]:
 
 
 def chosen_points(
-    data: SweepData, scenarios: list[str], point: int | None
+    data: SweepData, scenarios: list[str], point: int | None, rule: Rule | None = None
 ) -> dict[str, Chosen | None]:
-    """Each scenario's chosen solution, before anything is drawn; a bad ``--point`` refused."""
+    """Each scenario's chosen solution, before anything is drawn; a bad choice refused."""
     try:
-        return choose_points(data, scenarios, point)
+        return choose_points(data, scenarios, point, rule)
     except NoSuchPoint as e:
-        raise InputError("--point", None, str(e)) from None
+        flag = "--point" if point is not None else "--by"
+        raise InputError(flag, None, str(e)) from None

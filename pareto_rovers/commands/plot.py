@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from ..figures import FORMATS
-from .args import name_list, nonnegative_int
+from .args import add_choice_arguments, name_list
 
 NAME = "plot"
 HELP = "draw paths, headings, fronts, convergence and weights from a stored sweep"
@@ -23,11 +23,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="comma-separated: png (default), pdf, svg",
     )
     p.add_argument("--scenario", help="only this scenario")
-    p.add_argument(
-        "--point",
-        type=nonnegative_int,
-        help="show point N of the pooled front (by f1) instead of the a1 choice",
-    )
+    add_choice_arguments(p)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -38,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
     from .common import chosen_points, resolve_scenarios
 
     data = load_sweep(args.dir)
-    chosen = chosen_points(data, resolve_scenarios(data, args.scenario), args.point)
+    chosen = chosen_points(data, resolve_scenarios(data, args.scenario), args.point, args.by)
     out = prepare_output_dir(args.out if args.out is not None else args.dir / "figures")
     written = render_figures(data, out, chosen, formats=args.format)
     for scenario, files in written.items():

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .args import add_choice_arguments
+
 NAME = "report"
 HELP = "write DIR/report.html: figures, comparison, payoff tables, settings"
 
@@ -12,6 +14,7 @@ HELP = "write DIR/report.html: figures, comparison, payoff tables, settings"
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
     p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
+    add_choice_arguments(p)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -24,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
     from .common import chosen_points
 
     data = load_sweep(args.dir)
-    chosen = chosen_points(data, data.scenarios, None)
+    chosen = chosen_points(data, data.scenarios, args.point, args.by)
     prepare_output_dir(args.dir)
     figures = render_figures(data, prepare_output_dir(args.dir / "figures"), chosen)
     for scenario in data.scenarios:

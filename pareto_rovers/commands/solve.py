@@ -10,10 +10,11 @@ import pandas as pd
 
 from ..errors import InputError
 from ..paper import PAPER_RUNS
+from ..plan import build_plan
 from ..scenario import Scenario, load_scenario
 from ..solvers.options import SOLVE_DEFAULTS
 from ..solvers.scalarize import SCALARIZATIONS, make_scalar
-from ..storage import check_writable_dir, prepare_output_dir, save_solution
+from ..storage import check_writable_dir, prepare_output_dir, save_plan, save_solution
 from .args import positive_int, seed, unit_interval
 
 NAME = "solve"
@@ -41,7 +42,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Validate, solve, print the report, write solution.json and solution.parquet."""
+    """Validate, solve, print the report, write solution.json, solution.parquet, the plan."""
     from ..solvers import payoff_table, solve_weighted_sum
 
     scenario = load_scenario(args.scenario)
@@ -65,8 +66,19 @@ def run(args: argparse.Namespace) -> int:
     print(report(scenario, res, payoff))
     row, record = solution_records(scenario, res, args)
     record["payoff"] = payoff.to_dict()
-    json_file, parquet_file = save_solution(prepare_output_dir(out), row, record)
-    print(f"wrote {json_file} and {parquet_file}")
+    folder = prepare_output_dir(out)
+    json_file, parquet_file = save_solution(folder, row, record)
+    a1 = res.a1
+    plan = build_plan(
+        scenario,
+        res.x,
+        method="weighted-sum",
+        seed=args.seed,
+        rule=f"a1={a1:g}",
+        how=f"solve: one weighted sum at a1 = {a1:g}, {args.starts} starts",
+    )
+    files = save_plan(folder, plan)
+    print(f"wrote {json_file}, {parquet_file}, {files[0].name} and {len(files) - 1} rover CSVs")
     return 0
 
 

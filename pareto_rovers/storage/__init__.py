@@ -4,7 +4,8 @@
 - :mod:`.tables`: parquet with JSON metadata, JSON, CSV, package versions;
 - :mod:`.fronts`: front files (schema, metadata, validated reading);
 - :mod:`.sweep_folder`: a sweep's output folder (plan, task files, assembled tables);
-- :mod:`.solution`: the files of a single solve.
+- :mod:`.solution`: the files of a single solve;
+- :mod:`.plan`: a chosen plan (plan.json and one waypoint CSV per rover).
 
 Nothing else in the package opens a file for writing.
 """
@@ -17,6 +18,7 @@ from .files import (
     save_figure,
 )
 from .fronts import FORMAT, front_metadata, load_front, save_front, validate_front_table
+from .plan import save_plan
 from .solution import SOLUTION_FORMAT, save_solution
 from .sweep_folder import FRONTS_FORMAT, RUN_COLUMNS, SweepFolder, SweepTables, TaskRecord
 from .tables import (
@@ -48,6 +50,7 @@ __all__ = [
     "read_parquet_with_meta",
     "save_figure",
     "save_front",
+    "save_plan",
     "save_solution",
     "to_jsonable",
     "validate_front_table",

@@ -1,0 +1,50 @@
+"""``pareto-rovers export DIR --scenario NAME [--by RULE]``: the chosen plan, for robots."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .args import add_choice_arguments
+
+NAME = "export"
+HELP = "write the chosen solution's plan: plan.json and one waypoint CSV per rover"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Add the command's arguments."""
+    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
+    p.add_argument("--scenario", required=True, help="a rover scenario of DIR")
+    add_choice_arguments(p)
+    p.add_argument("--out", type=Path, help="output folder (default DIR/plans/<scenario>)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Choose, simulate, write the plan atomically."""
+    from ..errors import InputError
+    from ..plan import build_plan
+    from ..storage import check_writable_dir, prepare_output_dir, save_plan
+    from ..sweep.results import load_sweep
+    from .common import chosen_points, resolve_scenarios
+
+    data = load_sweep(args.dir)
+    [scenario] = resolve_scenarios(data, args.scenario)
+    if not data.is_rover(scenario):
+        raise InputError("--scenario", None, f"{scenario!r} is not a rover scenario")
+    out = args.out if args.out is not None else args.dir / "plans" / scenario
+    check_writable_dir(out)
+    chosen = chosen_points(data, [scenario], args.point, args.by)[scenario]
+    rule = f"point={args.point}" if args.point is not None else str(args.by or "a1")
+    plan = build_plan(
+        data.scenario(scenario),
+        chosen.x,
+        method=chosen.method,
+        seed=chosen.seed,
+        rule=rule,
+        how=chosen.how,
+    )
+    files = save_plan(prepare_output_dir(out), plan)
+    print(f"{scenario}: f1 = {plan.f1:.6g}, f2 = {plan.f2:.6g} ({chosen.method}, seed "
+          f"{chosen.seed}; {chosen.how})")  # fmt: skip
+    print(f"wrote {files[0]} and {len(files) - 1} rover CSVs (t, x, y, z, yaw)")
+    return 0
