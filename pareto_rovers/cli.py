@@ -12,14 +12,25 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from .commands import animate, check, compare, export, pick, plot, report, solve, sweep
+from .commands import (
+    animate,
+    check,
+    compare,
+    explore,
+    export,
+    pick,
+    plot,
+    report,
+    solve,
+    sweep,
+)
 from .errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, InputError
 
 __all__ = ["main", "build_parser", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED"]
 
 
 #: The subcommands, in help order.
-COMMANDS = (check, solve, sweep, compare, pick, export, plot, animate, report)
+COMMANDS = (check, solve, sweep, compare, pick, export, explore, plot, animate, report)
 
 
 class _Parser(argparse.ArgumentParser):

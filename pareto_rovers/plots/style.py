@@ -16,6 +16,8 @@ from matplotlib.figure import Figure
 __all__ = [
     "METHOD_STYLE",
     "method_style",
+    "bokeh_marker",
+    "BOKEH_MARKERS",
     "agent_color",
     "styled",
     "legend",
@@ -66,6 +68,25 @@ RC = {
     "lines.linewidth": 1.2,
     "savefig.dpi": DPI,
 }
+
+
+#: Bokeh's names for the matplotlib markers of METHOD_STYLE (the explorer page's glyphs).
+BOKEH_MARKERS = {
+    "o": "circle",
+    "s": "square",
+    "^": "triangle",
+    "D": "diamond",
+    "v": "inverted_triangle",
+    "P": "plus",
+    "X": "x",
+    "*": "star",
+    "p": "hex",
+}
+
+
+def bokeh_marker(method: str) -> str:
+    """The Bokeh marker of a method: the same shape as its matplotlib marker."""
+    return BOKEH_MARKERS.get(method_style(method)["marker"], "circle")
 
 
 def method_style(method: str) -> dict[str, Any]:

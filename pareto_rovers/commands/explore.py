@@ -1,0 +1,51 @@
+"""``pareto-rovers explore DIR``: one self-contained HTML page to explore a stored sweep."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+NAME = "explore"
+HELP = "write an interactive front explorer page (one HTML file, works offline)"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Add the command's arguments."""
+    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
+    p.add_argument("--out", type=Path, help="HTML file (default DIR/explore.html)")
+    p.add_argument("--scenario", help="only this scenario")
+    p.add_argument(
+        "--ref", type=_ref, metavar="F1,F2", help="also mark the point nearest this reference"
+    )
+
+
+def _ref(text: str) -> tuple[float, float]:
+    from ..selection import Rule
+
+    try:
+        return Rule.parse(f"ref={text}").ref
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"needs two finite numbers F1,F2, got {text!r}") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    """Simulate every stored point, build the page, write it atomically."""
+    from ..errors import InputError
+    from ..explorer_data import explorer_data
+    from ..plots.explorer import explorer_page
+    from ..storage import atomic_write_text, check_writable_dir
+    from ..sweep.results import load_sweep
+    from .common import resolve_scenarios
+
+    data = load_sweep(args.dir)
+    scenarios = resolve_scenarios(data, args.scenario)
+    out = args.out if args.out is not None else args.dir / "explore.html"
+    if out.suffix.lower() not in (".html", ".htm"):
+        raise InputError("--out", None, f"must end in .html, got {out.name!r}")
+    check_writable_dir(out.parent)
+    views = explorer_data(data, scenarios, args.ref)
+    page = explorer_page(views, f"pareto_rovers: {data.path.name}")
+    atomic_write_text(out, page)
+    n = sum(len(v.points) for v in views)
+    print(f"wrote {out} ({len(page) / 1e6:.1f} MB, {len(views)} scenario(s), {n} points)")
+    return 0

@@ -1,0 +1,194 @@
+"""What the explorer page shows, computed by the model: every stored point, simulated.
+
+For each scenario of a sweep: every stored point (method, seed, f1, f2, its design), the
+pooled non-dominated front, ideal and nadir, the decision-making picks (knee, the weighted-sum
+choice at the scenario's ``a1``, the reference-point choice when asked for), and for rover
+missions each point's trajectory, headings, weights, visited cells and bounding box from
+:func:`~pareto_rovers.swarm.simulate`, stored as float32 so the page stays small and shows
+what the model computes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pandas as pd
+
+from .front import KEY_COLUMNS, nondominated_mask
+from .indicators import bounds_of
+from .objectives import cell_indices, objectives
+from .selection import NoSuchPoint, Rule, choose_point
+from .swarm import simulate
+from .sweep.results import SweepData
+
+__all__ = ["RoverViews", "ScenarioView", "explorer_data"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class RoverViews:
+    """Per-point views of a rover scenario (``n`` points, ``m`` agents, ``T`` steps).
+
+    Attributes
+    ----------
+    positions : numpy.ndarray
+        ``(n, m, T+1, 2)`` float32.
+    headings : numpy.ndarray
+        ``(n, m, T+1)`` float32, radians.
+    weights : numpy.ndarray
+        ``(n, m-1, m)`` float32.
+    cells : list of numpy.ndarray
+        Per point, ``(k, 2)`` integer indices of the visited cells.
+    bbox : numpy.ndarray
+        ``(n, 4)``: min x, max x, min y, max y.
+    area : numpy.ndarray
+        ``(n,)`` bounding-box area.
+    leader, cell_size, start, target
+        The scenario's.
+    """
+
+    positions: np.ndarray
+    headings: np.ndarray
+    weights: np.ndarray
+    cells: list[np.ndarray]
+    bbox: np.ndarray
+    area: np.ndarray
+    leader: int
+    cell_size: float
+    start: np.ndarray
+    target: np.ndarray
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ScenarioView:
+    """One scenario of the page.
+
+    Attributes
+    ----------
+    label : str
+        The scenario's label in the sweep.
+    points : pandas.DataFrame
+        Every stored point: ``method, seed, f1, f2, n_cells`` (rovers) and ``point`` (its
+        row number, the id the page uses).
+    designs : numpy.ndarray
+        ``(n, n_var)`` design vectors, row ``point``.
+    design_names : list of str
+        Their names.
+    pooled : numpy.ndarray
+        ``(k, 2)`` natural-unit f1, f2 of the pooled non-dominated front, by ascending f1.
+    ideal, nadir : (float, float)
+        Of the pooled front, natural units.
+    picks : dict
+        ``name -> (point, how)`` of the decision-making picks.
+    rover : RoverViews or None
+        ``None`` for generic problems.
+    """
+
+    label: str
+    points: pd.DataFrame
+    designs: np.ndarray
+    design_names: list[str]
+    pooled: np.ndarray
+    ideal: tuple[float, float]
+    nadir: tuple[float, float]
+    picks: dict[str, tuple[int, str]]
+    rover: RoverViews | None
+
+
+def explorer_data(
+    data: SweepData, scenarios: list[str], ref: tuple[float, float] | None = None
+) -> list[ScenarioView]:
+    """The page's data for some scenarios of a sweep (see the module docstring)."""
+    return [_scenario_view(data, s, ref) for s in scenarios]
+
+
+def _scenario_view(data: SweepData, label: str, ref) -> ScenarioView:
+    names = data.design_columns(label)
+    frames = [data.front(t).data for t in data.task_ids(label)]
+    rows = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    if rows.empty:
+        rows = pd.DataFrame(columns=[*KEY_COLUMNS, *names])
+    X = rows.reindex(columns=names).to_numpy(dtype=float)
+    points = pd.DataFrame(
+        {
+            "point": np.arange(len(rows), dtype="int64"),
+            "method": rows["method"].astype(str).to_numpy(),
+            "seed": rows["seed"].astype("int64").to_numpy(),
+            "f1": rows["f1"].astype(float).to_numpy(),
+            "f2": rows["f2"].astype(float).to_numpy(),
+        }
+    )
+    pooled = np.zeros((0, 2))
+    ideal = nadir = (float("nan"), float("nan"))
+    senses = data.senses(label)
+    if len(rows):
+        F = data.minimized(label, rows)
+        nd = nondominated_mask(F)
+        pooled = points.loc[nd, ["f1", "f2"]].sort_values(["f1", "f2"]).to_numpy()
+        lo, hi = bounds_of(F)
+        ideal = tuple(float(v) for v in senses.natural(lo))
+        nadir = tuple(float(v) for v in senses.natural(hi))
+    rover = _rover_views(data, label, X) if data.is_rover(label) and len(rows) else None
+    if rover is not None:
+        points["n_cells"] = np.array([len(c) for c in rover.cells], dtype="int64")
+        points["area"] = rover.area
+    return ScenarioView(
+        label=label,
+        points=points,
+        designs=X,
+        design_names=names,
+        pooled=pooled,
+        ideal=ideal,
+        nadir=nadir,
+        picks=_picks(data, label, points, X, ref),
+        rover=rover,
+    )
+
+
+def _rover_views(data: SweepData, label: str, X: np.ndarray) -> RoverViews:
+    s = data.scenario(label)
+    tr = simulate(s, X)
+    P = tr.positions.transpose(0, 2, 1, 3)  # (n, m, T+1, 2)
+    H = tr.headings.transpose(0, 2, 1)  # (n, m, T+1)
+    ob = objectives(s, tr, margin=False)
+    cells = [
+        np.unique(cell_indices(P[i].reshape(-1, 2), s.cell_size), axis=0) for i in range(len(X))
+    ]
+    flat = P.reshape(len(X), -1, 2)
+    bbox = np.column_stack(
+        [flat[..., 0].min(1), flat[..., 0].max(1), flat[..., 1].min(1), flat[..., 1].max(1)]
+    )
+    return RoverViews(
+        positions=P.astype(np.float32),
+        headings=H.astype(np.float32),
+        weights=tr.weights.astype(np.float32),
+        cells=cells,
+        bbox=bbox,
+        area=np.asarray(ob.area, float),
+        leader=s.leader,
+        cell_size=float(s.cell_size),
+        start=np.asarray(s.start_array, float),
+        target=np.asarray(s.target_array, float),
+    )
+
+
+def _picks(data, label, points, X, ref) -> dict[str, tuple[int, str]]:
+    """The decision-making picks, as row numbers of ``points``."""
+    rules = {"knee": Rule("knee"), "a1": Rule("a1")}
+    if ref is not None:
+        rules["ref"] = Rule("ref", ref=tuple(ref))
+    out: dict[str, tuple[int, str]] = {}
+    for name, rule in rules.items():
+        try:
+            c = choose_point(data, label, rule=rule)
+        except NoSuchPoint:
+            continue
+        same = (
+            (points["method"] == c.method).to_numpy()
+            & (points["seed"] == c.seed).to_numpy()
+            & np.all(X == c.x[None, :], axis=1)
+        )
+        hits = np.flatnonzero(same)
+        if len(hits):
+            out[name] = (int(hits[0]), c.how)
+    return out

@@ -1,0 +1,323 @@
+"""The explorer page: one self-contained Bokeh HTML file for a stored sweep.
+
+Per scenario (one tab each): the front (every stored point, coloured and marked per method as
+in the matplotlib figures, the pooled front, ideal, nadir and the decision-making picks), and
+for a clicked point its rovers' paths (start, target, bounding box, visited cells, a time
+slider and a play button), its headings against t and its weight matrix; a table of the
+selected points with a CSV download. Everything the page draws is embedded (float32) when the
+page is written; the page needs no server and no network (Bokeh's INLINE resources).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..explorer_data import ScenarioView
+from .style import agent_color, bokeh_marker, method_style
+
+__all__ = ["explorer_page", "PICK_STYLE"]
+
+#: How the decision-making picks are drawn: marker, legend label.
+PICK_STYLE = {
+    "knee": ("square_pin", "knee"),
+    "a1": ("circle_cross", "weighted-sum choice (a1)"),
+    "ref": ("square_x", "reference-point choice"),
+}
+
+# the JavaScript that draws point i at step t (shared by every callback of a scenario)
+_JS_DRAW = """
+function draw(i, t) {
+  const d = store.data, m = nagents, T1 = nsteps + 1;
+  if (i === null || i === undefined || i < 0) return;
+  if (path) {
+    const px = d.px[i], py = d.py[i], ph = d.ph[i];
+    const xs = [], ys = [], tx = [], ty = [], rx = [], ry = [], hs = [], ts = [];
+    for (let a = 0; a < m; a++) {
+      xs.push(Array.from(px.slice(a * T1, (a + 1) * T1)));
+      ys.push(Array.from(py.slice(a * T1, (a + 1) * T1)));
+      tx.push(xs[a].slice(0, t + 1)); ty.push(ys[a].slice(0, t + 1));
+      rx.push(xs[a][t]); ry.push(ys[a][t]);
+      hs.push(Array.from(ph.slice(a * T1, (a + 1) * T1)));
+      ts.push(Array.from({length: T1}, (_, k) => k));
+    }
+    path.data = {xs: xs, ys: ys, color: colors};
+    trails.data = {xs: tx, ys: ty, color: colors};
+    rovers.data = {x: rx, y: ry, color: colors};
+    heads.data = {xs: ts, ys: hs, color: colors};
+    const cx = d.cx[i], cy = d.cy[i], cs = cellsize;
+    cells.data = {x: Array.from(cx, v => (v + 0.5) * cs), y: Array.from(cy, v => (v + 0.5) * cs)};
+    box.data = {left: [d.bx0[i]], right: [d.bx1[i]], bottom: [d.by0[i]], top: [d.by1[i]]};
+    const w = d.w[i], wx = [], wy = [], wv = [], wt = [];
+    for (let r = 0; r < m - 1; r++) for (let c = 0; c < m; c++) {
+      wx.push(c); wy.push(r); wv.push(w[r * m + c]); wt.push(w[r * m + c].toFixed(3));
+    }
+    weights.data = {x: wx, y: wy, value: wv, text: wt};
+    span.location = t;
+  } else {
+    const v = d.design[i];
+    bars.data = {x: Array.from({length: v.length}, (_, k) => k), top: Array.from(v)};
+  }
+  info.text = "<b>point " + i + "</b>: " + d.method[i] + ", seed " + d.seed[i]
+    + "<br>f1 = " + d.f1[i].toPrecision(6) + ", f2 = " + d.f2[i].toPrecision(6)
+    + (path ? "<br>cells " + d.n_cells[i] + ", area " + d.area[i].toPrecision(6) : "");
+  current.tags = [i];
+}
+"""
+
+_JS_SELECT = (
+    _JS_DRAW
+    + """
+const ids = [];
+for (const s of sources) for (const k of s.selected.indices) ids.push(s.data.point[k]);
+const t = {};
+for (const c of columns) t[c] = ids.map(i => store.data[c][i]);
+table.data = t;
+if (ids.length) draw(ids[ids.length - 1], slider ? slider.value : 0);
+"""
+)
+
+_JS_SLIDER = _JS_DRAW + "draw(current.tags.length ? current.tags[0] : -1, slider.value);"
+
+_JS_PLAY = """
+if (button.tags.length) {
+  clearInterval(button.tags[0]); button.tags = []; button.label = "play"; return;
+}
+const id = setInterval(() => {
+  slider.value = slider.value >= slider.end ? 0 : slider.value + 1;
+}, 150);
+button.tags = [id]; button.label = "pause";
+"""
+
+_JS_DOWNLOAD = """
+const d = table.data, cols = columns;
+const n = cols.length ? d[cols[0]].length : 0;
+const lines = [cols.join(",")];
+for (let r = 0; r < n; r++) lines.push(cols.map(c => String(d[c][r])).join(","));
+const blob = new Blob([lines.join("\\n") + "\\n"], {type: "text/csv"});
+const a = document.createElement("a");
+a.href = URL.createObjectURL(blob); a.download = filename;
+document.body.appendChild(a); a.click(); a.remove();
+"""
+
+
+def explorer_page(views: list[ScenarioView], title: str) -> str:
+    """The whole page as HTML text (INLINE resources: no network needed to open it).
+
+    Parameters
+    ----------
+    views : list of ScenarioView
+        From :func:`~pareto_rovers.explorer_data.explorer_data`.
+    title : str
+        The page title.
+    """
+    from bokeh.document import Document
+    from bokeh.embed import file_html
+    from bokeh.models import TabPanel, Tabs
+    from bokeh.resources import INLINE
+
+    doc = Document()
+    panels = []
+    for v in views:
+        layout, on_ready = _scenario_layout(v)
+        panels.append(TabPanel(child=layout, title=v.label))
+        if on_ready is not None:
+            doc.js_on_event("document_ready", on_ready)
+    doc.add_root(Tabs(tabs=panels, name="scenarios"))
+    return file_html(doc, INLINE, title)
+
+
+def _store(v: ScenarioView):
+    """One row per point: what the page shows of it (float32 arrays, agent-major)."""
+    from bokeh.models import ColumnDataSource
+
+    d = {c: v.points[c].to_numpy() for c in v.points.columns}
+    for k, name in enumerate(v.design_names):
+        d[name] = v.designs[:, k]
+    if v.rover is not None:
+        r = v.rover
+        n = len(v.points)
+        d["px"] = [r.positions[i, :, :, 0].reshape(-1) for i in range(n)]
+        d["py"] = [r.positions[i, :, :, 1].reshape(-1) for i in range(n)]
+        d["ph"] = [r.headings[i].reshape(-1) for i in range(n)]
+        d["w"] = [r.weights[i].reshape(-1) for i in range(n)]
+        d["cx"] = [c[:, 0].astype(np.int32) for c in r.cells]
+        d["cy"] = [c[:, 1].astype(np.int32) for c in r.cells]
+        for k, key in enumerate(("bx0", "bx1", "by0", "by1")):
+            d[key] = r.bbox[:, k]
+    else:
+        d["design"] = [v.designs[i].astype(np.float32) for i in range(len(v.points))]
+    return ColumnDataSource(d, name=f"{v.label}:store")
+
+
+def _scenario_layout(v: ScenarioView):
+    from bokeh.layouts import column, row
+    from bokeh.models import (
+        Button,
+        ColumnDataSource,
+        CustomJS,
+        DataTable,
+        Div,
+        HoverTool,
+        TableColumn,
+    )
+    from bokeh.plotting import figure
+
+    lb = v.label
+    store = _store(v)
+    front = figure(
+        width=680,
+        height=430,
+        title=f"{lb}: front (click a point; box or lasso to select)",
+        tools="tap,box_select,lasso_select,pan,wheel_zoom,reset,save",
+        active_drag="box_select",
+        x_axis_label="f1 (explored area)" if v.rover else "f1",
+        y_axis_label="f2 (consensus error)" if v.rover else "f2",
+        name=f"{lb}:front",
+    )
+    sources, renderers = [], []
+    for method in dict.fromkeys(v.points["method"]):
+        rows = v.points[v.points["method"] == method]
+        st = method_style(method)
+        src = ColumnDataSource(
+            {c: rows[c].to_numpy() for c in rows.columns}, name=f"{lb}:front:{method}"
+        )
+        r = front.scatter(
+            "f1", "f2", source=src, marker=bokeh_marker(method), size=8, color=st["color"],
+            fill_alpha=0.7, legend_label=st["label"], name=f"{lb}:points:{method}",
+        )  # fmt: skip
+        sources.append(src)
+        renderers.append(r)
+    tips = [("f1", "@f1{0.000}"), ("f2", "@f2{0.000}"), ("method", "@method"), ("seed", "@seed")]
+    if v.rover is not None:
+        tips.append(("cells", "@n_cells"))
+    front.add_tools(HoverTool(renderers=renderers, tooltips=tips))
+    if len(v.pooled):
+        front.line(v.pooled[:, 0], v.pooled[:, 1], color="black", line_width=1,
+                   legend_label="pooled front", name=f"{lb}:pooled")  # fmt: skip
+        front.scatter([v.ideal[0]], [v.ideal[1]], marker="star", size=13, color="black",
+                      fill_alpha=0.0, legend_label="ideal")  # fmt: skip
+        front.scatter([v.nadir[0]], [v.nadir[1]], marker="x", size=13, color="black",
+                      legend_label="nadir")  # fmt: skip
+    for name, (i, _how) in v.picks.items():
+        marker, label = PICK_STYLE[name]
+        p = v.points.iloc[i]
+        front.scatter([p["f1"]], [p["f2"]], marker=marker, size=18, line_color="black",
+                      fill_alpha=0.0, line_width=2, legend_label=label,
+                      name=f"{lb}:pick:{name}")  # fmt: skip
+    front.legend.click_policy = "hide"
+    front.legend.label_text_font_size = "8pt"
+    front.add_layout(front.legend[0], "right")
+
+    columns = ["point", "method", "seed", "f1", "f2"]
+    if v.rover is not None:
+        columns += ["n_cells", "area"]
+    columns += list(v.design_names)
+    table = ColumnDataSource({c: [] for c in columns}, name=f"{lb}:selection")
+    grid = DataTable(
+        source=table, columns=[TableColumn(field=c, title=c) for c in columns[:7]],
+        width=680, height=180, reorderable=False, name=f"{lb}:table",
+    )  # fmt: skip
+    download = Button(label="download CSV of the selection", name=f"{lb}:download")
+    download.js_on_click(
+        CustomJS(
+            args={"table": table, "columns": columns, "filename": f"selection_{lb}.csv"},
+            code=_JS_DOWNLOAD,
+        )
+    )
+    info = Div(text="click a point", width=420, name=f"{lb}:info")
+    first = v.picks.get("a1", v.picks.get("knee", (0, "")))[0] if len(v.points) else -1
+    current = ColumnDataSource({"i": []}, name=f"{lb}:current", tags=[first])
+    args = {"store": store, "info": info, "current": current, "sources": sources,
+            "table": table, "columns": columns}  # fmt: skip
+    if v.rover is not None:
+        panels, extra = _rover_panels(v, first)
+        args.update(extra)
+    else:
+        panels, extra = _generic_panels(v)
+        args.update(extra)
+    select = CustomJS(args=args, code=_JS_SELECT)
+    for src in sources:
+        src.selected.js_on_change("indices", select)
+    left = column(front, grid, download)
+    if v.rover is not None and first >= 0:
+        slider = args["slider"]
+        slider.js_on_change("value", CustomJS(args=args, code=_JS_SLIDER))
+        play = Button(label="play", width=80, name=f"{lb}:play")
+        play.js_on_click(CustomJS(args={"button": play, "slider": slider}, code=_JS_PLAY))
+        right = column(info, panels[0], row(slider, play), panels[1], panels[2])
+    else:
+        right = column(info, *panels)
+    on_ready = None
+    if len(v.points) and first >= 0:  # draw the first point once the page is loaded
+        t = "slider.value" if v.rover is not None else "0"
+        on_ready = CustomJS(args=args, code=_JS_DRAW + f"draw({first}, {t});")
+    return row(left, right), on_ready
+
+
+def _rover_panels(v: ScenarioView, first: int):
+    from bokeh.models import ColumnDataSource, LinearColorMapper, Slider, Span
+    from bokeh.plotting import figure
+    from bokeh.transform import transform
+
+    r, lb = v.rover, v.label
+    m = r.positions.shape[1]
+    T = r.positions.shape[2] - 1
+    colors = [agent_color(a, r.leader) for a in range(m)]
+    empty = {"xs": [], "ys": [], "color": []}
+    path = ColumnDataSource(dict(empty), name=f"{lb}:path")
+    trails = ColumnDataSource(dict(empty), name=f"{lb}:trails")
+    rovers = ColumnDataSource({"x": [], "y": [], "color": []}, name=f"{lb}:rovers")
+    cells = ColumnDataSource({"x": [], "y": []}, name=f"{lb}:cells")
+    box = ColumnDataSource({"left": [], "right": [], "bottom": [], "top": []}, name=f"{lb}:bbox")
+    paths = figure(width=430, height=400, title="paths (visited cells shaded)", match_aspect=True,
+                   tools="pan,wheel_zoom,reset,save", name=f"{lb}:paths")  # fmt: skip
+    c = r.cell_size
+    paths.rect("x", "y", width=c, height=c, source=cells, fill_color="#cccccc", fill_alpha=0.5,
+               line_color=None)  # fmt: skip
+    paths.quad(left="left", right="right", bottom="bottom", top="top", source=box,
+               fill_alpha=0.0, line_color="black", line_dash="dashed")  # fmt: skip
+    paths.multi_line("xs", "ys", source=path, color="color", line_alpha=0.25)
+    paths.multi_line("xs", "ys", source=trails, color="color", line_width=2)
+    paths.scatter("x", "y", source=rovers, color="color", size=10, name=f"{lb}:rover-glyphs")
+    paths.scatter(r.start[:, 0], r.start[:, 1], marker="circle", size=7, fill_color="white",
+                  line_color="black", legend_label="start")  # fmt: skip
+    paths.scatter([r.target[0]], [r.target[1]], marker="star", size=14, color="black",
+                  legend_label="target")  # fmt: skip
+    paths.legend.label_text_font_size = "8pt"
+    paths.xaxis.axis_label, paths.yaxis.axis_label = "x", "y"
+    slider = Slider(start=0, end=T, value=T, step=1, title="step t", width=330, name=f"{lb}:slider")
+    heads = ColumnDataSource(dict(empty), name=f"{lb}:headings")
+    hfig = figure(width=430, height=220, title="headings", x_axis_label="t",
+                  y_axis_label="heading (rad)", tools="pan,wheel_zoom,reset,save")  # fmt: skip
+    hfig.multi_line("xs", "ys", source=heads, color="color")
+    span = Span(location=T, dimension="height", line_color="grey", line_dash="dotted")
+    hfig.add_layout(span)
+    weights = ColumnDataSource({"x": [], "y": [], "value": [], "text": []}, name=f"{lb}:weights")
+    wfig = figure(width=430, height=60 + 45 * (m - 1), title="weights (rows: followers)",
+                  x_range=(-0.5, m - 0.5), y_range=(m - 1.5, -0.5), tools="save",
+                  x_axis_label="agent (last: leader)", y_axis_label="follower")  # fmt: skip
+    cmap = LinearColorMapper(palette="Blues256", low=1.0, high=0.0)
+    wfig.rect(
+        "x", "y", 1, 1, source=weights, fill_color=transform("value", cmap), line_color="white"
+    )
+    wfig.xaxis.ticker = list(range(m))
+    wfig.yaxis.ticker = list(range(m - 1))
+    wfig.text("x", "y", text="text", source=weights, text_align="center",
+              text_baseline="middle", text_font_size="8pt")  # fmt: skip
+    extra = {"path": path, "trails": trails, "rovers": rovers, "cells": cells, "box": box,
+             "heads": heads, "weights": weights, "span": span, "slider": slider,
+             "colors": colors, "nagents": m, "nsteps": T, "cellsize": c, "bars": None}  # fmt: skip
+    return [paths, hfig, wfig], extra
+
+
+def _generic_panels(v: ScenarioView):
+    from bokeh.models import ColumnDataSource
+    from bokeh.plotting import figure
+
+    bars = ColumnDataSource({"x": [], "top": []}, name=f"{v.label}:bars")
+    fig = figure(width=430, height=300, title="design variables", x_axis_label="variable",
+                 tools="save", name=f"{v.label}:design")  # fmt: skip
+    fig.vbar(x="x", top="top", width=0.8, source=bars)
+    extra = {"bars": bars, "path": None, "slider": None, "nagents": 0, "nsteps": 0,
+             "cellsize": 0.0, "colors": []}  # fmt: skip
+    return [fig], extra
