@@ -96,13 +96,33 @@ class ScenarioView:
 
 
 def explorer_data(
-    data: SweepData, scenarios: list[str], ref: tuple[float, float] | None = None
+    data: SweepData,
+    scenarios: list[str],
+    ref: tuple[float, float] | None = None,
+    rule: Rule | None = None,
 ) -> list[ScenarioView]:
-    """The page's data for some scenarios of a sweep (see the module docstring)."""
-    return [_scenario_view(data, s, ref) for s in scenarios]
+    """The page's data for some scenarios of a sweep (see the module docstring).
+
+    Parameters
+    ----------
+    data : SweepData
+        The sweep.
+    scenarios : list of str
+        Which of its scenarios.
+    ref : (float, float), optional
+        A reference point (natural units): its choice is marked too.
+    rule : Rule, optional
+        A ``--by`` rule: its choice is marked (pick ``"by"``) and shown first.
+
+    Raises
+    ------
+    NoSuchPoint
+        ``rule`` names a point that does not exist.
+    """
+    return [_scenario_view(data, s, ref, rule) for s in scenarios]
 
 
-def _scenario_view(data: SweepData, label: str, ref) -> ScenarioView:
+def _scenario_view(data: SweepData, label: str, ref, rule=None) -> ScenarioView:
     names = data.design_columns(label)
     frames = [data.front(t).data for t in data.task_ids(label)]
     rows = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
@@ -140,7 +160,7 @@ def _scenario_view(data: SweepData, label: str, ref) -> ScenarioView:
         pooled=pooled,
         ideal=ideal,
         nadir=nadir,
-        picks=_picks(data, label, points, X, ref),
+        picks=_picks(data, label, points, X, ref, rule),
         rover=rover,
     )
 
@@ -172,9 +192,10 @@ def _rover_views(data: SweepData, label: str, X: np.ndarray) -> RoverViews:
     )
 
 
-def _picks(data, label, points, X, ref) -> dict[str, tuple[int, str]]:
-    """The decision-making picks, as row numbers of ``points``."""
-    rules = {"knee": Rule("knee"), "a1": Rule("a1")}
+def _picks(data, label, points, X, ref, by=None) -> dict[str, tuple[int, str]]:
+    """The decision-making picks, as row numbers of ``points`` (``by`` first, if asked)."""
+    rules = {"by": by} if by is not None else {}
+    rules.update({"knee": Rule("knee"), "a1": Rule("a1")})
     if ref is not None:
         rules["ref"] = Rule("ref", ref=tuple(ref))
     out: dict[str, tuple[int, str]] = {}
@@ -182,6 +203,8 @@ def _picks(data, label, points, X, ref) -> dict[str, tuple[int, str]]:
         try:
             c = choose_point(data, label, rule=rule)
         except NoSuchPoint:
+            if name == "by" and len(points):
+                raise
             continue
         same = (
             (points["method"] == c.method).to_numpy()

@@ -119,7 +119,7 @@ def test_bad_rules_are_refused(text, reason):
         Rule.parse(text)
 
 
-@pytest.mark.parametrize("cmd", ["pick", "export", "plot", "animate"])
+@pytest.mark.parametrize("cmd", ["pick", "export", "explore", "plot", "animate"])
 def test_bad_by_exits_2_with_one_line(sweep_dir, cmd, tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "pareto_rovers.cli", cmd, str(sweep_dir), "--scenario", "sim1",
@@ -175,3 +175,21 @@ def test_export_round_trip(sweep_dir, data, tmp_path):
         np.testing.assert_array_equal([p["x"] for p in poses], tr.positions[0, :, a, 0])
         np.testing.assert_array_equal([p["heading"] for p in poses], tr.headings[0, :, a])
     assert plan["f1"] == chosen.f1 and plan["f2"] == chosen.f2
+
+
+def test_explorer_marks_the_by_choice_and_every_pick(data):
+    from pareto_rovers.explorer_data import explorer_data
+
+    [v] = explorer_data(data, ["sim1"], ref=(9000.0, 12.0), rule=Rule.parse("knee"))
+    assert set(v.picks) == {"by", "knee", "a1", "ref"}
+    assert v.picks["by"][0] == v.picks["knee"][0]
+    knee = choose_point(data, "sim1", rule=Rule.parse("knee"))
+    row = v.points.iloc[v.picks["knee"][0]]
+    assert (row["f1"], row["f2"], row["method"]) == (knee.f1, knee.f2, knee.method)
+    # every stored point, simulated: positions as simulate() computes them (float32)
+    i = 3
+    tr = simulate(data.scenario("sim1"), v.designs[i])
+    np.testing.assert_array_equal(
+        v.rover.positions[i], tr.positions[0].transpose(1, 0, 2).astype(np.float32)
+    )
+    assert len(v.points) == len(data.fronts[data.fronts["scenario"] == "sim1"])

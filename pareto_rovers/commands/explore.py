@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .args import add_choice_arguments
+
 NAME = "explore"
 HELP = "write an interactive front explorer page (one HTML file, works offline)"
 
@@ -17,6 +19,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--ref", type=_ref, metavar="F1,F2", help="also mark the point nearest this reference"
     )
+    add_choice_arguments(p)
 
 
 def _ref(text: str) -> tuple[float, float]:
@@ -33,6 +36,7 @@ def run(args: argparse.Namespace) -> int:
     from ..errors import InputError
     from ..explorer_data import explorer_data
     from ..plots.explorer import explorer_page
+    from ..selection import NoSuchPoint, Rule
     from ..storage import atomic_write_text, check_writable_dir
     from ..sweep.results import load_sweep
     from .common import resolve_scenarios
@@ -43,7 +47,11 @@ def run(args: argparse.Namespace) -> int:
     if out.suffix.lower() not in (".html", ".htm"):
         raise InputError("--out", None, f"must end in .html, got {out.name!r}")
     check_writable_dir(out.parent)
-    views = explorer_data(data, scenarios, args.ref)
+    rule = Rule("point", point=args.point) if args.point is not None else args.by
+    try:
+        views = explorer_data(data, scenarios, args.ref, rule)
+    except NoSuchPoint as e:
+        raise InputError("--point" if args.point is not None else "--by", None, str(e)) from None
     page = explorer_page(views, f"pareto_rovers: {data.path.name}")
     atomic_write_text(out, page)
     n = sum(len(v.points) for v in views)

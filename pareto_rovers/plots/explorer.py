@@ -19,6 +19,7 @@ __all__ = ["explorer_page", "PICK_STYLE"]
 
 #: How the decision-making picks are drawn: marker, legend label.
 PICK_STYLE = {
+    "by": ("hex", "chosen (--by)"),
     "knee": ("square_pin", "knee"),
     "a1": ("circle_cross", "weighted-sum choice (a1)"),
     "ref": ("square_x", "reference-point choice"),
@@ -225,7 +226,8 @@ def _scenario_layout(v: ScenarioView):
         )
     )
     info = Div(text="click a point", width=420, name=f"{lb}:info")
-    first = v.picks.get("a1", v.picks.get("knee", (0, "")))[0] if len(v.points) else -1
+    shown = v.picks.get("by", v.picks.get("a1", v.picks.get("knee", (0, ""))))
+    first = shown[0] if len(v.points) else -1
     current = ColumnDataSource({"i": []}, name=f"{lb}:current", tags=[first])
     args = {"store": store, "info": info, "current": current, "sources": sources,
             "table": table, "columns": columns}  # fmt: skip
