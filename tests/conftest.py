@@ -35,3 +35,30 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+#: A tiny sweep: Simulation I and ZDT1, a 3-point weighted sum and a small NSGA-II, seeds 0-1.
+TINY_SPEC = f"""
+[sweep]
+scenarios = ["{(CONFIGS_DIR / "sim1.toml").as_posix()}", "pymoo:zdt1"]
+methods = ["weighted-sum", "nsga2"]
+seeds = [0, 1]
+
+[methods.weighted-sum]
+n_weights = 3
+starts = 1
+
+[methods.nsga2]
+pop_size = 12
+n_gen = 6
+"""
+
+
+def tiny_sweep(root: Path) -> Path:
+    """Run :data:`TINY_SPEC` into ``root / "tiny"`` the way a user does; its folder."""
+    from pareto_rovers.cli import main
+
+    spec = root / "tiny.toml"
+    spec.write_text(TINY_SPEC)
+    out = root / "tiny"
+    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 0
+    return out

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT
+from conftest import REPO_ROOT, tiny_sweep
 
 from pareto_rovers import simulate
 from pareto_rovers.cli import main
@@ -34,29 +34,10 @@ FLAGS = [
     "--no-first-run",
 ]
 
-SPEC = f"""
-[sweep]
-scenarios = ["{(CONFIGS_DIR / "sim1.toml").as_posix()}", "pymoo:zdt1"]
-methods = ["weighted-sum", "nsga2"]
-seeds = [0, 1]
-
-[methods.weighted-sum]
-n_weights = 3
-starts = 1
-
-[methods.nsga2]
-pop_size = 12
-n_gen = 6
-"""
-
 
 @pytest.fixture(scope="module")
 def sweep_dir(tmp_path_factory):
-    root = tmp_path_factory.mktemp("explore")
-    spec = root / "tiny.toml"
-    spec.write_text(SPEC)
-    out = root / "tiny"
-    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 0
+    out = tiny_sweep(tmp_path_factory.mktemp("explore"))
     assert main(["explore", str(out)]) == 0
     return out
 

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT
+from conftest import REPO_ROOT, tiny_sweep
 
 from pareto_rovers import simulate
 from pareto_rovers.cli import main
@@ -18,29 +18,10 @@ from pareto_rovers.plan import build_plan, yaw_from_heading
 from pareto_rovers.selection import Rule, choose_point
 from pareto_rovers.sweep.results import load_sweep
 
-SPEC = f"""
-[sweep]
-scenarios = ["{(CONFIGS_DIR / "sim1.toml").as_posix()}"]
-methods = ["weighted-sum", "nsga2"]
-seeds = [0]
-
-[methods.weighted-sum]
-n_weights = 3
-starts = 1
-
-[methods.nsga2]
-pop_size = 12
-n_gen = 6
-"""
-
 
 @pytest.fixture(scope="module")
 def sweep_dir(tmp_path_factory):
-    root = tmp_path_factory.mktemp("pick")
-    spec = root / "tiny.toml"
-    spec.write_text(SPEC)
-    out = root / "tiny"
-    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 0
+    out = tiny_sweep(tmp_path_factory.mktemp("pick"))
     return out
 
 

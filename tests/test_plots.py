@@ -6,7 +6,7 @@ import stat
 
 import numpy as np
 import pytest
-from conftest import CONFIGS_DIR
+from conftest import tiny_sweep
 from matplotlib.image import imread
 from PIL import Image
 
@@ -22,29 +22,10 @@ from pareto_rovers.selection import choose_point, pooled_front
 from pareto_rovers.solvers.scalarize import normalized
 from pareto_rovers.sweep.results import load_sweep
 
-SPEC = f"""
-[sweep]
-scenarios = ["{(CONFIGS_DIR / "sim1.toml").as_posix()}", "pymoo:zdt1"]
-methods = ["weighted-sum", "nsga2"]
-seeds = [0, 1]
-
-[methods.weighted-sum]
-n_weights = 3
-starts = 1
-
-[methods.nsga2]
-pop_size = 12
-n_gen = 6
-"""
-
 
 @pytest.fixture(scope="module")
 def sweep_dir(tmp_path_factory):
-    root = tmp_path_factory.mktemp("plots")
-    spec = root / "tiny.toml"
-    spec.write_text(SPEC)
-    out = root / "tiny"
-    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 0
+    out = tiny_sweep(tmp_path_factory.mktemp("plots"))
     return out
 
 
