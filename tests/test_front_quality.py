@@ -128,3 +128,32 @@ def test_best_known_tools_score_a_front(tmp_path, monkeypatch):
     F = np.array([[0.0, 1.0], [0.4, 0.7], [0.5, 0.4], [1.0, 0.0]])  # (0.4, 0.7) is in a dent
     H = supported(F)
     assert [tuple(p) for p in H] == [(0.0, 1.0), (0.5, 0.4), (1.0, 0.0)]
+
+
+def test_path_blend_keeps_paths_whole():
+    """Each child's path is a * p1 + (1 - a) * p2 (one a per mating), clipped to the bounds."""
+    from pareto_rovers.operators import BLEND_RANGE, PathBlend
+    from pareto_rovers.problem import RoverProblem
+
+    problem = RoverProblem(SIM1)
+    rng = np.random.default_rng(5)
+    P = close_leader_path(SIM1, _wandering(SIM1, 8, 4, 0.1), smooth=True)
+    X = np.stack([P[:4], P[4:]])  # (2 parents, 4 matings, n_var)
+    Y = PathBlend(12)._do(problem, X, random_state=rng)
+    assert Y.shape == X.shape
+    for k in range(4):
+        p1, p2, c1, c2 = X[0, k, 12:], X[1, k, 12:], Y[0, k, 12:], Y[1, k, 12:]
+        a = np.linalg.lstsq((p1 - p2)[:, None], c1 - p2, rcond=None)[0][0]
+        np.testing.assert_allclose(c1, a * p1 + (1 - a) * p2, atol=1e-12)
+        np.testing.assert_allclose(c2, (1 - a) * p1 + a * p2, atol=1e-12)
+        assert BLEND_RANGE[0] <= a <= BLEND_RANGE[1]
+    assert np.all(Y[..., :12] >= problem.xl[:12]) and np.all(Y[..., :12] <= problem.xu[:12])
+    same = PathBlend(12)._do(problem, np.stack([P[:2], P[:2]]), random_state=rng)
+    np.testing.assert_allclose(same[:, :, 12:], np.stack([P[:2, 12:]] * 2), atol=1e-12)
+
+
+def test_rover_runs_use_path_blend():
+    from pareto_rovers.operators import PathBlend
+    from pareto_rovers.solvers.evolutionary import _crossover
+
+    assert isinstance(_crossover(RoverSearchModel(SIM1)), PathBlend)

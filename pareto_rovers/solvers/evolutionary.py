@@ -3,9 +3,10 @@
 On rovers the weight rows and the target hold by construction (:class:`RoverRepair`, which
 turns and bends a whole leader path towards the target before closing it, so that crossover
 and mutation keep smooth paths smooth), so every point the archive keeps is exactly feasible
-once its spacing constraints hold. The front
-of a run is the feasible non-dominated set of *every* design the run evaluated (an external
-archive), not only of its last population.
+once its spacing constraints hold. Rovers also get :class:`~pareto_rovers.operators.PathBlend`
+crossover (SBX on the weights, whole leader paths blended), which keeps smooth paths smooth.
+The front of a run is the feasible non-dominated set of *every* design the run evaluated (an
+external archive), not only of its last population.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from pymoo.util.ref_dirs import get_reference_directions
 
 from ..front import Front, nondominated_mask
 from ..indicators import bounds_of, hypervolume
+from ..operators import PathBlend
 from ..problem import RoverProblem
 from ..repair import RoverRepair
 from ..scenario import Scenario
@@ -94,7 +96,8 @@ def evolve_front(
     X0 = _initial_population(model, opts.pop_size, seed, initial)
     penalized = algorithm == "moead" and problem.has_constraints()
     run_problem = _Penalized(problem) if penalized else problem
-    algo = _make_algorithm(algorithm, opts.pop_size, X0, repair)
+    crossover = _crossover(model)
+    algo = _make_algorithm(algorithm, opts.pop_size, X0, repair, crossover)
     archive = _Archive(model)
     res = minimize(
         run_problem,
@@ -133,16 +136,25 @@ def _pymoo_problem(model: SearchModel, target) -> tuple[Problem, Any]:
     return model.problem, None
 
 
+def _crossover(model: SearchModel):
+    """Rovers: SBX on the weights, whole leader paths blended; else pymoo's default."""
+    if isinstance(model, RoverSearchModel):
+        return PathBlend(model.layout.n_weights)
+    return None
+
+
 def _initial_population(model: SearchModel, n: int, seed: int, initial) -> np.ndarray:
     seeds = np.zeros((0, model.n_var)) if initial is None else np.atleast_2d(initial)[:n]
     rest = model.random_starts(n - len(seeds), child_rng(seed, Stream.POPULATION))
     return np.vstack([seeds, rest]) if len(rest) else np.asarray(seeds, float)
 
 
-def _make_algorithm(name: str, pop_size: int, X0: np.ndarray, repair):
+def _make_algorithm(name: str, pop_size: int, X0: np.ndarray, repair, crossover=None):
     common: dict[str, Any] = {"sampling": X0}
     if repair is not None:
         common["repair"] = repair
+    if crossover is not None:
+        common["crossover"] = crossover
     if name == "nsga2":
         return NSGA2(pop_size=pop_size, eliminate_duplicates=True, **common)
     if name == "smsemoa":
