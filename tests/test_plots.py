@@ -110,6 +110,19 @@ def test_front_and_convergence_data(data):
     for s in c.series:
         assert len(s.hv) == 6 and np.all(np.diff(s.hv) >= -1e-12)  # archive never loses HV
         assert np.all(np.diff(s.evaluations) > 0)
+        assert np.all(np.diff(s.seconds) > 0) and s.seconds[-1] == pytest.approx(
+            data.runs.set_index("task_id").loc[f"sim1__nsga2__seed{s.seed}", "seconds"]
+        )
+    # the SLSQP fronts: one point each, at their run's evaluations and seconds
+    assert sorted((s.method, s.seed) for s in c.finals) == [
+        ("weighted-sum", 0),
+        ("weighted-sum", 1),
+    ]
+    runs = data.runs.set_index("task_id")
+    for s in c.finals:
+        row = runs.loc[f"sim1__weighted-sum__seed{s.seed}"]
+        assert (s.evaluations[0], s.seconds[0]) == (row["evaluations"], row["seconds"])
+        assert 0 < s.hv[0] <= 1.1**2
 
 
 def test_plot_command_writes_every_figure(sweep_dir, capsys):

@@ -1,4 +1,12 @@
-"""Convergence: hypervolume of the evolutionary archive against evaluations."""
+"""Anytime convergence: hypervolume against evaluations and against seconds, every method.
+
+Evolutionary runs (and the hybrid's NSGA-II stage) give a curve: their archive's
+hypervolume after each generation. SLSQP fronts (weighted sum, epsilon-constraint) are
+finished only at the end, so each gives one point, at its total evaluations and seconds.
+Seconds along an evolutionary curve are the run's seconds spread in proportion to its
+evaluations (generations cost about the same), the one approximation on this figure; a
+hybrid that reused its sweep's SLSQP fronts starts after their seconds.
+"""
 
 from __future__ import annotations
 
@@ -14,19 +22,24 @@ __all__ = ["ConvergenceSeries", "ConvergenceData", "convergence_data", "plot_con
 
 
 class ConvergenceSeries(NamedTuple):
-    """One run's archive hypervolume per generation."""
+    """One run's hypervolume against its cost (one point for an SLSQP front)."""
 
     method: str
     seed: int
     evaluations: np.ndarray
     hv: np.ndarray
+    seconds: np.ndarray
 
 
 class ConvergenceData(NamedTuple):
-    """Every evolutionary run of a scenario, on the scenario's union normalization."""
+    """Every run of a scenario, on the scenario's union normalization.
+
+    ``series`` holds the evolutionary curves, ``finals`` one point per other run.
+    """
 
     scenario: str
     series: list[ConvergenceSeries]
+    finals: list[ConvergenceSeries] = []
 
 
 def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
@@ -36,15 +49,30 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
     compared at equal cost.
     """
     ids = data.task_ids(scenario)
-    stored = [data.minimized(scenario, data.front(t).data) for t in ids]
+    stored = {t: data.minimized(scenario, data.front(t).data) for t in ids}
     series: list[ConvergenceSeries] = []
-    if not sum(len(s) for s in stored):
-        return ConvergenceData(scenario, series)
-    ideal, nadir = bounds_of(*stored)
+    finals: list[ConvergenceSeries] = []
+    if not sum(len(s) for s in stored.values()):
+        return ConvergenceData(scenario, series, finals)
+    ideal, nadir = bounds_of(*stored.values())
     pts = data.trace_points
+    runs = data.runs.set_index("task_id")
     for t in ids:
+        total_s = float(runs.loc[t, "seconds"]) if t in runs.index else float("nan")
+        total_e = float(runs.loc[t, "evaluations"]) if t in runs.index else float("nan")
         rows = pts[pts["task_id"] == t]
         if rows.empty:
+            if len(stored[t]):
+                hv = hypervolume(stored[t], ideal, nadir)
+                finals.append(
+                    ConvergenceSeries(
+                        data.method(t),
+                        data.seed(t),
+                        np.array([total_e]),
+                        np.array([hv]),
+                        np.array([total_s]),
+                    )
+                )
             continue
         # a hybrid's NSGA-II starts after its SLSQP stages: count those evaluations too
         offset = data.tasks[t].get("stages", {}).get("slsqp_evaluations", 0)
@@ -52,15 +80,52 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
         for (_, e), g in rows.groupby(["generation", "evaluations"], sort=True):
             evals.append(int(e) + int(offset))
             hv.append(hypervolume(data.minimized(scenario, g), ideal, nadir))
+        if total_e > evals[-1] and len(stored[t]):  # the run went on (the hybrid's polish)
+            evals.append(int(total_e))
+            hv.append(hypervolume(stored[t], ideal, nadir))
+        evals = np.array(evals)
         series.append(
-            ConvergenceSeries(data.method(t), data.seed(t), np.array(evals), np.array(hv))
+            ConvergenceSeries(
+                data.method(t),
+                data.seed(t),
+                evals,
+                np.array(hv),
+                _seconds(data, runs, t, evals, offset, total_e, total_s),
+            )
         )
-    return ConvergenceData(scenario, series)
+    return ConvergenceData(scenario, series, finals)
+
+
+def _seconds(data, runs, t, evals, offset, total_e, total_s) -> np.ndarray:
+    """Seconds at each point of an evolutionary curve (see the module docstring).
+
+    A hybrid whose SLSQP stages are tasks of the same sweep (it reused them) starts after
+    their seconds; its own seconds are spread over its own evaluations.
+    """
+    own_e = max(total_e - offset, 1.0)
+    start = 0.0
+    if offset:
+        seed = data.seed(t)
+        scenario = data.tasks[t]["task"]["scenario"]
+        stages = [
+            s
+            for m in ("weighted-sum", "epsilon-constraint")
+            for s in data.task_ids(scenario, m)
+            if data.seed(s) == seed and s in runs.index
+        ]
+        if len(stages) == 2:
+            start = float(runs.loc[stages, "seconds"].sum())
+        else:  # the hybrid computed its stages itself: they are in its own seconds
+            return total_s * evals / max(total_e, 1.0)
+    return start + total_s * (evals - offset) / own_e
 
 
 @styled
 def plot_convergence(d: ConvergenceData, ax=None):
-    """Draw one line per evolutionary run (method colour, seed-wise linestyles).
+    """Hypervolume against evaluations (top) and seconds (bottom), every method.
+
+    One line per evolutionary run (method colour, seed-wise linestyles), one marker per SLSQP
+    front. With ``ax`` (one Axes) only the evaluations panel is drawn into it.
 
     Returns
     -------
@@ -68,26 +133,33 @@ def plot_convergence(d: ConvergenceData, ax=None):
     """
     own = ax is None
     if own:
-        fig, ax = new_figure(width=COLUMN_WIDTH, height=2.9)
+        fig, axes = new_figure(width=COLUMN_WIDTH, height=4.6, nrows=2)
     else:
-        fig = ax.figure
+        fig, axes = ax.figure, [ax]
     styles = ["-", "--", ":", "-."]
-    for s in d.series:
-        st = method_style(s.method)
-        ax.plot(
-            s.evaluations,
-            s.hv,
-            color=st["color"],
-            linestyle=styles[s.seed % len(styles)],
-            label=f"{st['label']}, seed {s.seed}",
-        )
-        ax.plot(s.evaluations[:1], s.hv[:1], color=st["color"], marker=st["marker"])  # start
-    ax.set_xscale("log")
-    ax.set_xlabel("evaluations (log scale)")
-    ax.set_ylabel("hypervolume (union-normalized)")
-    ax.set_title(f"{d.scenario}: convergence")
-    if d.series:
-        legend(fig, ax, own, ncol=2)
+    for k, (a, key, label) in enumerate(
+        zip(axes, ("evaluations", "seconds"), ("evaluations", "seconds"), strict=False)
+    ):
+        seen: set[str] = set()
+        for s in d.series:
+            st = method_style(s.method)
+            x = getattr(s, key)
+            a.plot(x, s.hv, color=st["color"], linestyle=styles[s.seed % len(styles)],
+                   label=f"{st['label']}, seed {s.seed}" if k == 0 else None)  # fmt: skip
+            a.plot(x[:1], s.hv[:1], color=st["color"], marker=st["marker"])  # start
+        for s in d.finals:
+            st = method_style(s.method)
+            first = k == 0 and s.method not in seen
+            seen.add(s.method)
+            a.plot(getattr(s, key), s.hv, linestyle="none", color=st["color"],
+                   marker=st["marker"], markeredgecolor="black", markeredgewidth=0.4,
+                   label=f"{st['label']} (end of run)" if first else None)  # fmt: skip
+        a.set_xscale("log")
+        a.set_xlabel(f"{label} (log scale)")
+        a.set_ylabel("hypervolume")
+    axes[0].set_title(f"{d.scenario}: hypervolume by cost (union-normalized)")
+    if d.series or d.finals:
+        legend(fig, axes[0], own, ncol=2)
     else:
-        ax.text(0.5, 0.5, "no evolutionary runs stored", ha="center", transform=ax.transAxes)
+        axes[0].text(0.5, 0.5, "no runs stored", ha="center", transform=axes[0].transAxes)
     return fig
