@@ -40,7 +40,8 @@ UNITS = {
 def yaw_from_heading(heading: Any) -> np.ndarray:
     """ROS yaw of a heading: ``pi/2 - heading`` wrapped to ``(-pi, pi]``."""
     a = np.pi / 2 - np.asarray(heading, float)
-    return np.pi - np.mod(np.pi - a, 2 * np.pi)
+    yaw = np.pi - np.mod(np.pi - a, 2 * np.pi)
+    return np.where(yaw <= -np.pi, np.pi, yaw)  # np.mod may round up to 2 pi
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -174,3 +174,44 @@ def test_explorer_marks_the_by_choice_and_every_pick(data):
         v.rover.positions[i], tr.positions[0].transpose(1, 0, 2).astype(np.float32)
     )
     assert len(v.points) == len(data.fronts[data.fronts["scenario"] == "sim1"])
+
+
+def test_pick_and_export_default_rule_on_a_generic_problem(sweep_dir, capsys, tmp_path):
+    assert main(["pick", str(sweep_dir), "--scenario", "zdt1"]) == 0
+    out = capsys.readouterr().out
+    assert "zdt1: f1 =" in out and "design: x_0" in out
+    # export refuses a generic problem in one line, nothing written
+    assert main(["export", str(sweep_dir), "--scenario", "zdt1", "--out", str(tmp_path / "p")]) == 2
+    assert not (tmp_path / "p").exists()
+
+
+def test_export_records_the_default_a1_and_removes_stale_rover_files(sweep_dir, data, tmp_path):
+    out = tmp_path / "plan"
+    out.mkdir()
+    (out / "rover_9.csv").write_text("stale\n")
+    assert main(["export", str(sweep_dir), "--scenario", "sim1", "--out", str(out)]) == 0
+    plan = json.loads((out / "plan.json").read_text())
+    assert plan["rule"] == f"a1={data.scenario('sim1').a1:g}"
+    assert sorted(p.name for p in out.glob("rover_*.csv")) == plan["rover_files"]
+
+
+def test_yaw_never_reaches_minus_pi():
+    h = np.nextafter(-np.pi / 2, -np.inf)  # np.mod rounds this up to 2 pi
+    assert yaw_from_heading(h) == np.pi
+
+
+def test_explorer_page_of_a_scenario_without_points(data):
+    from pareto_rovers.explorer_data import explorer_data
+    from pareto_rovers.plots.explorer import explorer_page
+
+    empty = dataclasses.replace(data, fronts=data.fronts.iloc[0:0])
+    views = explorer_data(empty, ["sim1", "zdt1"])
+    assert all(len(v.points) == 0 and not v.picks for v in views)
+    assert "<html" in explorer_page(views, "empty").lower()
+
+
+def test_explore_out_must_not_be_a_folder(sweep_dir, tmp_path, capsys):
+    folder = tmp_path / "page.html"
+    folder.mkdir()
+    assert main(["explore", str(sweep_dir), "--out", str(folder)]) == 2
+    assert "is a folder" in capsys.readouterr().err

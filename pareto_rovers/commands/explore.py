@@ -46,6 +46,8 @@ def run(args: argparse.Namespace) -> int:
     out = args.out if args.out is not None else args.dir / "explore.html"
     if out.suffix.lower() not in (".html", ".htm"):
         raise InputError("--out", None, f"must end in .html, got {out.name!r}")
+    if out.is_dir():
+        raise InputError("--out", None, f"{out} is a folder, not a file")
     check_writable_dir(out.parent)
     rule = Rule("point", point=args.point) if args.point is not None else args.by
     try:

@@ -23,6 +23,7 @@ def run(args: argparse.Namespace) -> int:
     """Choose, simulate, write the plan atomically."""
     from ..errors import InputError
     from ..plan import build_plan
+    from ..selection import Rule
     from ..storage import check_writable_dir, prepare_output_dir, save_plan
     from ..sweep.results import load_sweep
     from .common import chosen_points, resolve_scenarios
@@ -33,8 +34,11 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--scenario", None, f"{scenario!r} is not a rover scenario")
     out = args.out if args.out is not None else args.dir / "plans" / scenario
     check_writable_dir(out)
-    chosen = chosen_points(data, [scenario], args.point, args.by)[scenario]
-    rule = f"point={args.point}" if args.point is not None else str(args.by or "a1")
+    chosen = chosen_points(data, [scenario], args.point, args.by or Rule())[scenario]
+    if args.point is not None:
+        rule = f"point={args.point}"
+    else:
+        rule = str(args.by or Rule(a1=data.scenario(scenario).a1))
     plan = build_plan(
         data.scenario(scenario),
         chosen.x,

@@ -20,12 +20,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Choose, print."""
+    from ..selection import Rule
     from ..sweep.results import load_sweep
     from .common import chosen_points, resolve_scenarios
 
     data = load_sweep(args.dir)
     [scenario] = resolve_scenarios(data, args.scenario)
-    chosen = chosen_points(data, [scenario], args.point, args.by)[scenario]
+    chosen = chosen_points(data, [scenario], args.point, args.by or Rule())[scenario]
     print(describe_choice(data, scenario, chosen))
     return 0
 

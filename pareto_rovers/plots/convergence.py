@@ -58,7 +58,10 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
     pts = data.trace_points
     runs = data.runs.set_index("task_id")
     for t in ids:
-        total_s = float(runs.loc[t, "seconds"]) if t in runs.index else float("nan")
+        # a copied task (same problem as another of the sweep) reports 0 s: take its source's
+        timed = data.tasks[t].get("reused_from", t)
+        timed = timed if timed in runs.index else t
+        total_s = float(runs.loc[timed, "seconds"]) if timed in runs.index else float("nan")
         total_e = float(runs.loc[t, "evaluations"]) if t in runs.index else float("nan")
         rows = pts[pts["task_id"] == t]
         if rows.empty:
@@ -99,8 +102,10 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
 def _seconds(data, runs, t, evals, offset, total_e, total_s) -> np.ndarray:
     """Seconds at each point of an evolutionary curve (see the module docstring).
 
-    A hybrid whose SLSQP stages are tasks of the same sweep (it reused them) starts after
-    their seconds; its own seconds are spread over its own evaluations.
+    A hybrid whose SLSQP stages are finished tasks of the same sweep starts after their
+    seconds (a sweep hands a hybrid its stored stages when their options match the hybrid's;
+    when they do not, the hybrid recomputes them and this counts their time twice, an
+    approximation the figure accepts); its own seconds are spread over its own evaluations.
     """
     own_e = max(total_e - offset, 1.0)
     start = 0.0
@@ -111,7 +116,7 @@ def _seconds(data, runs, t, evals, offset, total_e, total_s) -> np.ndarray:
             s
             for m in ("weighted-sum", "epsilon-constraint")
             for s in data.task_ids(scenario, m)
-            if data.seed(s) == seed and s in runs.index
+            if data.seed(s) == seed and s in runs.index and data.status(s) != "failed"
         ]
         if len(stages) == 2:
             start = float(runs.loc[stages, "seconds"].sum())

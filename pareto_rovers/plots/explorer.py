@@ -205,9 +205,10 @@ def _scenario_layout(v: ScenarioView):
         front.scatter([p["f1"]], [p["f2"]], marker=marker, size=18, line_color="black",
                       fill_alpha=0.0, line_width=2, legend_label=label,
                       name=f"{lb}:pick:{name}")  # fmt: skip
-    front.legend.click_policy = "hide"
-    front.legend.label_text_font_size = "8pt"
-    front.add_layout(front.legend[0], "right")
+    if front.legend:  # a scenario without stored points has no legend
+        front.legend.click_policy = "hide"
+        front.legend.label_text_font_size = "8pt"
+        front.add_layout(front.legend[0], "right")
 
     columns = ["point", "method", "seed", "f1", "f2"]
     if v.rover is not None:

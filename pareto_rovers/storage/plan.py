@@ -16,7 +16,10 @@ def rover_file(agent: int) -> str:
 
 
 def save_plan(folder: str | Path, plan) -> list[Path]:
-    """Write ``plan.json`` and ``rover_<agent>.csv`` for every rover, each atomically.
+    """Write ``rover_<agent>.csv`` for every rover, then ``plan.json``, each atomically.
+
+    ``plan.json`` is written last, so it only ever lists files that are complete; rover files
+    of an earlier plan with more rovers are removed.
 
     Parameters
     ----------
@@ -32,8 +35,13 @@ def save_plan(folder: str | Path, plan) -> list[Path]:
     """
     folder = Path(folder)
     record = {**plan.to_dict(), "versions": versions()}
-    record["rover_files"] = [rover_file(a) for a in range(plan.scenario.n_agents)]
-    written = [write_json(folder / "plan.json", record)]
-    for a in range(plan.scenario.n_agents):
-        written.append(atomic_write_text(folder / rover_file(a), csv_text(plan.rover_table(a))))
-    return written
+    names = [rover_file(a) for a in range(plan.scenario.n_agents)]
+    record["rover_files"] = names
+    # the rovers' files first, plan.json last: a plan.json names only files that are there
+    rovers = [
+        atomic_write_text(folder / n, csv_text(plan.rover_table(a))) for a, n in enumerate(names)
+    ]
+    for old in folder.glob("rover_*.csv"):  # a previous plan with more rovers
+        if old.name not in names:
+            old.unlink()
+    return [write_json(folder / "plan.json", record), *rovers]
