@@ -157,3 +157,25 @@ def test_rover_runs_use_path_blend():
     from pareto_rovers.solvers.evolutionary import _crossover
 
     assert isinstance(_crossover(RoverSearchModel(SIM1)), PathBlend)
+
+
+def test_scaled_refinement_budget_only_in_the_scaled_form(monkeypatch):
+    """The payoff's refinements get SCALED_REFINEMENT in the scaled form, nothing otherwise."""
+    import pareto_rovers.solvers.payoff as P
+
+    seen = []
+    real = P.slsqp_run
+
+    def spy(*args, **kwargs):
+        seen.append({k: kwargs[k] for k in ("options", "max_rounds") if k in kwargs})
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(P, "slsqp_run", spy)
+    small = parse_scenario(
+        {"name": "small", "steps": 6, "target": [1.0, 5.0], "min_spacing": 0.1, "max_spacing": 3.0}
+    )
+    P.payoff_table(RoverSearchModel(small, scaled=False), starts=1, seed=0)
+    assert seen == [{}, {}]
+    seen.clear()
+    P.payoff_table(RoverSearchModel(small, scaled=True), starts=1, seed=0)
+    assert seen == [P.SCALED_REFINEMENT, P.SCALED_REFINEMENT]

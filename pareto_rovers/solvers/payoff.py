@@ -63,6 +63,13 @@ class PayoffTable:
         }
 
 
+#: The lexicographic refinement's budget in the scaled form (large swarms): a local polish.
+#: There an iteration costs tens of milliseconds, and holding the area optimum's f1 exactly
+#: under the cell-count anchor mostly fails (16 rovers x 120 steps: 994 iterations in 23 s,
+#: the bound missed, the refinement discarded). Below the scaled form nothing changes.
+SCALED_REFINEMENT = {"options": {"maxiter": 150}, "max_rounds": 2}
+
+
 def payoff_table(
     target: Scenario | Problem | SearchModel, *, starts: int = SOLVE_DEFAULTS.starts, seed: int = 0
 ) -> PayoffTable:
@@ -71,6 +78,8 @@ def payoff_table(
     Each single-objective optimum is refined once: at the f1 optimum, f2 is minimized subject
     to keeping f1 at least as good; at the f2 optimum, f1 is optimized subject to f2 within
     ``1e-6`` (relative) of its optimum. Degenerate optima thus give the nadir a fair value.
+    In the scaled form (large swarms) a refinement gets :data:`SCALED_REFINEMENT`'s smaller
+    budget.
 
     Parameters
     ----------
@@ -104,6 +113,7 @@ def payoff_table(
             res.x,
             lambda F, o=o, s=o_scale: F[:, o] / s,
             lambda F, k=k, b=F_res[k] + slack, s=scale: ((b - F[:, k]) / s)[:, None],
+            **(SCALED_REFINEMENT if getattr(model, "scaled", False) else {}),
         )
         nfev += ref.nfev
         F_ref = model.senses.minimized([ref.f1, ref.f2])
