@@ -118,16 +118,21 @@ def solve_cli(path: Path) -> float:
     return time.perf_counter() - t0
 
 
-def throughput(scenario, n: int = 1000, repeats: int = 3) -> float:
-    """Agent-steps per second of ``RoverProblem.evaluate`` (objectives and constraints)."""
-    problem = RoverProblem(scenario)
-    X = RoverSearchModel(scenario).random_starts(n, np.random.default_rng(0))
-    best = math.inf
+def throughput(scenarios, n: int = 1000, repeats: int = 7) -> list[float]:
+    """Agent-steps per second of ``RoverProblem.evaluate`` (objectives and constraints).
+
+    The scenarios' repeats are interleaved (a, b, a, b, ...) and the best of each kept, so a
+    drift of the machine's speed during the run does not favour one of them.
+    """
+    problems = [RoverProblem(s) for s in scenarios]
+    designs = [RoverSearchModel(s).random_starts(n, np.random.default_rng(0)) for s in scenarios]
+    best = [math.inf] * len(scenarios)
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        problem.evaluate(X)
-        best = min(best, time.perf_counter() - t0)
-    return n * scenario.n_agents * scenario.steps / best
+        for k, (problem, X) in enumerate(zip(problems, designs, strict=True)):
+            t0 = time.perf_counter()
+            problem.evaluate(X)
+            best[k] = min(best[k], time.perf_counter() - t0)
+    return [n * s.n_agents * s.steps / b for s, b in zip(scenarios, best, strict=True)]
 
 
 def figure(rows: list[dict], path: Path) -> None:
@@ -197,7 +202,7 @@ def main() -> None:
     t_nsga = time.perf_counter() - t0
     print(f"3. NSGA-II 100 x 200 on swarm16: {t_nsga:.1f} s (goal <= 30 s), "
           f"{front.meta['evaluations']} evaluations, {len(front)} feasible points")  # fmt: skip
-    small, large = throughput(load_scenario(CONFIGS / "sim2.toml")), throughput(swarm32())
+    small, large = throughput([load_scenario(CONFIGS / "sim2.toml"), swarm32()])
     print(f"4. throughput: 4 x 30 {small:.3g} agent-steps/s, 32 x 240 {large:.3g} "
           f"agent-steps/s: ratio {large / small:.2f} (goal >= 0.5)")  # fmt: skip
     if not args.no_figure:
