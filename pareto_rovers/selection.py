@@ -177,19 +177,25 @@ def choose_point(
     if rule.kind in ("knee", "ref"):
         return _by_pooled_rule(data, scenario, rule)
     if rule.kind == "point":
-        point = rule.point
-        front = pooled_front(data, scenario)
-        if not len(front):
-            raise NoSuchPoint(f"{scenario} has no feasible point to pick from")
-        if not 0 <= point < len(front):
-            raise NoSuchPoint(
-                f"{point} is out of range: {scenario} has {len(front)} points on its pooled "
-                f"front (0..{len(front) - 1})"
-            )
-        return _chosen(
-            front.iloc[point], f"point {point} of {len(front)} on the pooled front (by f1)"
+        return _by_point(data, scenario, rule.point)
+    return _by_a1(data, scenario, rule.a1)
+
+
+def _by_point(data: SweepData, scenario: str, point: int) -> Chosen:
+    """Entry ``point`` of the pooled front (by f1)."""
+    front = pooled_front(data, scenario)
+    if not len(front):
+        raise NoSuchPoint(f"{scenario} has no feasible point to pick from")
+    if not 0 <= point < len(front):
+        raise NoSuchPoint(
+            f"{point} is out of range: {scenario} has {len(front)} points on its pooled "
+            f"front (0..{len(front) - 1})"
         )
-    a1 = rule.a1
+    return _chosen(front.iloc[point], f"point {point} of {len(front)} on the pooled front (by f1)")
+
+
+def _by_a1(data: SweepData, scenario: str, a1: float | None) -> Chosen:
+    """The weighted-sum choice at ``a1`` (``None``: the scenario's)."""
     if a1 is None:
         a1 = data.scenario(scenario).a1 if data.is_rover(scenario) else 0.5
     ws = [t for t in data.task_ids(scenario, "weighted-sum") if data.payoff(t) is not None]

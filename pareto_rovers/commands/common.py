@@ -6,7 +6,12 @@ from ..errors import InputError
 from ..selection import Chosen, NoSuchPoint, Rule, choose_points
 from ..sweep.results import SweepData
 
-__all__ = ["resolve_scenarios", "chosen_points"]
+__all__ = ["resolve_scenarios", "chosen_points", "choice_rule"]
+
+
+def choice_rule(args) -> Rule | None:
+    """The rule ``--point N`` or ``--by RULE`` asked for, or ``None`` (the default)."""
+    return Rule("point", point=args.point) if args.point is not None else args.by
 
 
 def resolve_scenarios(data: SweepData, name: str | None) -> list[str]:

@@ -36,10 +36,10 @@ def run(args: argparse.Namespace) -> int:
     from ..errors import InputError
     from ..explorer_data import explorer_data
     from ..plots.explorer import explorer_page
-    from ..selection import NoSuchPoint, Rule
+    from ..selection import NoSuchPoint
     from ..storage import atomic_write_text, check_writable_dir
     from ..sweep.results import load_sweep
-    from .common import resolve_scenarios
+    from .common import choice_rule, resolve_scenarios
 
     data = load_sweep(args.dir)
     scenarios = resolve_scenarios(data, args.scenario)
@@ -49,9 +49,8 @@ def run(args: argparse.Namespace) -> int:
     if out.is_dir():
         raise InputError("--out", None, f"{out} is a folder, not a file")
     check_writable_dir(out.parent)
-    rule = Rule("point", point=args.point) if args.point is not None else args.by
     try:
-        views = explorer_data(data, scenarios, args.ref, rule)
+        views = explorer_data(data, scenarios, args.ref, choice_rule(args))
     except NoSuchPoint as e:
         raise InputError("--point" if args.point is not None else "--by", None, str(e)) from None
     page = explorer_page(views, f"pareto_rovers: {data.path.name}")

@@ -26,7 +26,7 @@ def run(args: argparse.Namespace) -> int:
     from ..selection import Rule
     from ..storage import check_writable_dir, prepare_output_dir, save_plan
     from ..sweep.results import load_sweep
-    from .common import chosen_points, resolve_scenarios
+    from .common import choice_rule, chosen_points, resolve_scenarios
 
     data = load_sweep(args.dir)
     [scenario] = resolve_scenarios(data, args.scenario)
@@ -34,17 +34,14 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--scenario", None, f"{scenario!r} is not a rover scenario")
     out = args.out if args.out is not None else args.dir / "plans" / scenario
     check_writable_dir(out)
-    chosen = chosen_points(data, [scenario], args.point, args.by or Rule())[scenario]
-    if args.point is not None:
-        rule = f"point={args.point}"
-    else:
-        rule = str(args.by or Rule(a1=data.scenario(scenario).a1))
+    rule = choice_rule(args) or Rule(a1=data.scenario(scenario).a1)
+    chosen = chosen_points(data, [scenario], args.point, rule)[scenario]
     plan = build_plan(
         data.scenario(scenario),
         chosen.x,
         method=chosen.method,
         seed=chosen.seed,
-        rule=rule,
+        rule=str(rule),
         how=chosen.how,
     )
     files = save_plan(prepare_output_dir(out), plan)

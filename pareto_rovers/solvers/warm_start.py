@@ -122,12 +122,11 @@ def warm_started_front(
     """
     nfev = payoff.nfev
     X, prev = [payoff.x_f1, payoff.x_f2], first_start
-    candidates: list[Candidate] = []
-    if choose_start is not previous_answer:
-        f1, f2, ok = model.exact(np.array(X))
-        nfev += len(X)
-        F = model.senses.minimized_columns(f1, f2)
-        candidates = [Candidate(x, F[i], bool(ok[i])) for i, x in enumerate(X)]
+    # the payoff optima as the table knows them: x_f1 at (ideal f1, nadir f2), x_f2 at
+    # (nadir f1, ideal f2), both exact
+    (i1, i2), (n1, n2) = payoff.ideal, payoff.nadir
+    F_payoff = model.senses.minimized_columns([i1, n1], [n2, i2])
+    candidates = [Candidate(x, F_payoff[k], payoff.feasible[k]) for k, x in enumerate(X)]
     for k, value in enumerate(parameters):
         res = solve(k, float(value), choose_start(float(value), candidates, prev))
         nfev += res.nfev
