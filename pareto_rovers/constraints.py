@@ -92,7 +92,9 @@ def spacing_rows(scenario: Scenario) -> int:
     return blocks * scenario.steps * scenario.n_followers
 
 
-def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Constraints:
+def constraints(
+    scenario: Scenario, trajectory: Trajectory, X: np.ndarray, *, out: np.ndarray | None = None
+) -> Constraints:
     """Evaluate every constraint.
 
     Parameters
@@ -103,6 +105,10 @@ def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Co
         ``simulate(scenario, X)``.
     X : numpy.ndarray
         The designs (for the weight rows and bounds).
+    out : numpy.ndarray, optional
+        ``(n_constraints, n)`` array to write ``G`` into, constraint-major (``G`` is then
+        ``out.T``, a view); a fresh one by default. Lets a caller fill one large ``G`` chunk
+        by chunk without copying.
 
     Returns
     -------
@@ -119,21 +125,28 @@ def constraints(scenario: Scenario, trajectory: Trajectory, X: np.ndarray) -> Co
     n_spacing = spacing_rows(scenario)
     n_diag = 2 * L if scenario.symmetric_weights else 0
     # built constraint-major (contiguous per row); G is its transpose, a view
-    Gt = np.empty((2 + n_spacing + n_diag, tr.n))
+    shape = (2 + n_spacing + n_diag, tr.n)
+    Gt = np.empty(shape) if out is None else out
+    if Gt.shape != shape:
+        raise ValueError(f"out must have shape {shape}, got {Gt.shape}")
     np.subtract(np.abs(tr.x[-1, L] - tx), tol, out=Gt[0])
     np.subtract(np.abs(tr.y[-1, L] - ty), tol, out=Gt[1])
-    rows = iter(range(2, 2 + n_spacing + 1, k))
-    adx, ady = np.abs(dx), np.abs(dy)
+    # row blocks of k: [min spacing (one euclidean block, or x then y)], |dx| - max, |dy| - max
     if scenario.spacing_norm == "euclidean":
-        r = next(rows)
-        np.subtract(scenario.min_spacing, np.sqrt(dx * dx + dy * dy), out=Gt[r : r + k])
+        g = Gt[2 : 2 + k]  # min - sqrt(dx dx + dy dy), in place
+        np.multiply(dx, dx, out=g)
+        g += dy * dy
+        np.sqrt(g, out=g)
+        np.subtract(scenario.min_spacing, g, out=g)
+        lower, upper = (None, None), (2 + k, 2 + 2 * k)
     else:
-        for a in (adx, ady):
-            r = next(rows)
-            np.subtract(scenario.min_spacing, a, out=Gt[r : r + k])
-    for a in (adx, ady):
-        r = next(rows)
-        np.subtract(a, scenario.max_spacing, out=Gt[r : r + k])
+        lower, upper = (2, 2 + k), (2 + 2 * k, 2 + 3 * k)
+    for d, lo, up in zip((dx, dy), lower, upper, strict=True):
+        g = Gt[up : up + k]
+        np.abs(d, out=g)  # |d| computed once, in place (the same bits as separate arrays)
+        if lo is not None:
+            np.subtract(scenario.min_spacing, g, out=Gt[lo : lo + k])
+        g -= scenario.max_spacing
     if n_diag:
         diag = np.diagonal(tr.weights[:, :, :L], axis1=1, axis2=2).T  # (m-1, n)
         r = 2 + n_spacing

@@ -81,14 +81,21 @@ def _visited_cells(xs: np.ndarray, ys: np.ndarray, cell_size: float, value_map=N
     map, the summed values of the distinct cells (each row summed along its contiguous
     sorted keys, so the same bits whatever the batch); without one, the counts again.
     """
-    cx = np.floor(xs if cell_size == 1.0 else xs / cell_size)
-    cy = np.floor(ys if cell_size == 1.0 else ys / cell_size)
+    cx = np.floor(xs) if cell_size == 1.0 else np.floor(xs / cell_size, out=np.empty_like(xs))
+    cy = np.floor(ys) if cell_size == 1.0 else np.floor(ys / cell_size, out=np.empty_like(ys))
     cx_min, cy_min = cx.min(), cy.min()
     span = cy.max() - cy_min + 1.0
-    keys = np.ascontiguousarray(((cx - cx_min) * span + (cy - cy_min)).T)
+    # key = (cx - cx_min) * span + (cy - cy_min), in place: exact integers, so any order of
+    # these operations gives the same key
+    cx -= cx_min
+    cx *= span
+    cx += cy
+    cx -= cy_min
+    keys = np.ascontiguousarray(cx.T)
     keys.sort(axis=1)
-    new = np.ones(keys.shape, dtype=bool)
-    new[:, 1:] = np.diff(keys, axis=1) != 0
+    new = np.empty(keys.shape, dtype=bool)
+    new[:, 0] = True
+    np.not_equal(keys[:, 1:], keys[:, :-1], out=new[:, 1:])
     counts = np.count_nonzero(new, axis=1)
     if value_map is None:
         return counts, counts
@@ -147,8 +154,9 @@ def consensus_error(trajectory: Trajectory) -> np.ndarray:
     tr = trajectory
     d = tr.h[1:, :-1] - tr.h[1:, -1:]
     d = d.reshape(d.shape[0] * d.shape[1], tr.n)
+    d *= d
     # reduce each design along a contiguous row: the same summation order whatever the batch
-    return np.ascontiguousarray((d * d).T).sum(axis=1)
+    return np.ascontiguousarray(d.T).sum(axis=1)
 
 
 def area_gradient(tg: Tangents) -> np.ndarray:

@@ -125,19 +125,15 @@ class RoverProblem(Problem):
     def _evaluate(self, x, out, *args, **kwargs):  # noqa: D102 - pymoo hook
         s = self.scenario
         step = max(1, EVAL_CHUNK // (s.n_agents * (s.steps + 1)))
-        if len(x) <= step:
-            ev = evaluate_designs(s, x, margin=False)
-            out["F"], out["G"], out["H"] = ev.F, ev.constraints.G, ev.constraints.H
-            return
-        # a large batch in chunks that stay in cache (a design's bits do not depend on it)
+        # a large batch in chunks that stay in cache (a design's bits do not depend on it);
+        # G is filled constraint-major, chunk by chunk, and handed over as its transpose
         F = np.empty((len(x), 2))
-        G = np.empty((len(x), self.n_ieq_constr))
+        Gt = np.empty((self.n_ieq_constr, len(x)))
         H = np.empty((len(x), self.n_eq_constr))
         for k in range(0, len(x), step):
-            ev = evaluate_designs(s, x[k : k + step], margin=False)
-            F[k : k + step], G[k : k + step], H[k : k + step] = (
-                ev.F,
-                ev.constraints.G,
-                ev.constraints.H,
-            )
-        out["F"], out["G"], out["H"] = F, G, H
+            xk = x[k : k + step]
+            traj = simulate(s, xk)
+            obj = objectives(s, traj, margin=False)
+            F[k : k + step] = ROVER_SENSES.minimized_columns(obj.f1, obj.f2)
+            H[k : k + step] = constraints(s, traj, xk, out=Gt[:, k : k + step]).H
+        out["F"], out["G"], out["H"] = F, Gt.T, H

@@ -86,7 +86,8 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     for k, trig in ((0, np.sin), (1, np.cos)):
         inc = np.empty((T + 1, m, n))
         inc[0] = start[:, k, None]
-        np.multiply(alpha, trig(h[1:]), out=inc[1:])
+        trig(h[1:], out=inc[1:])
+        inc[1:] *= alpha  # alpha * trig(h), in place (the same product)
         # P(t+1) = P(t) + step, accumulated in time order. Both branches do the same
         # sequential additions (same bits); the in-place loop is faster on large batches.
         if n >= 256:

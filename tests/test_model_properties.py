@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 import reference_model as ref
 from hypothesis import assume, example, given
 from hypothesis import strategies as st
@@ -21,6 +22,7 @@ from pareto_rovers import (
     repair_weights,
     simulate,
 )
+from pareto_rovers.constraints import constraint_names, constraints
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 
@@ -251,6 +253,33 @@ def test_rover_problem_equals_evaluate_designs(data, scenario):
     np.testing.assert_array_equal(out["H"], ev.constraints.H)
     np.testing.assert_array_equal(out["F"][:, 0], -ev.f1)
     np.testing.assert_array_equal(out["F"][:, 1], ev.f2)
+
+
+@pytest.mark.parametrize("chunk", [1, 500, 2**20])
+def test_rover_problem_in_chunks_gives_the_same_bits(monkeypatch, chunk):
+    # RoverProblem fills G chunk by chunk (constraint-major, handed over transposed); any
+    # chunk size, down to one design per chunk, gives the bits of one whole-batch evaluation
+    import pareto_rovers.problem as problem_module
+
+    s = SCENARIOS[0]
+    lay = DesignLayout(s)
+    X = repair_weights(s, np.random.default_rng(3).uniform(lay.lower, lay.upper, (7, lay.n_var)))
+    ev = evaluate_designs(s, X)
+    monkeypatch.setattr(problem_module, "EVAL_CHUNK", chunk)
+    out = RoverProblem(s).evaluate(X, return_as_dictionary=True)
+    for key, want in (("F", ev.F), ("G", ev.constraints.G), ("H", ev.constraints.H)):
+        np.testing.assert_array_equal(out[key], want)
+
+
+def test_constraints_out_must_have_the_constraint_major_shape():
+    s = SCENARIOS[0]
+    x = DesignLayout(s).lower[None]
+    traj = simulate(s, x)
+    n_con = len(constraint_names(s))
+    G = constraints(s, traj, x, out=np.empty((n_con, 1))).G
+    np.testing.assert_array_equal(G, evaluate_designs(s, x).constraints.G)
+    with pytest.raises(ValueError, match="out must have shape"):
+        constraints(s, traj, x, out=np.empty((1, n_con)))
 
 
 @given(data=st.data(), scenario=scenarios)
