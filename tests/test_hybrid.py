@@ -177,6 +177,8 @@ def test_meta_of_the_hybrid(by_itself, pure):
     assert m["stages"]["weighted_sum_points"] == len(pure["weighted-sum"])
     assert m["stages"]["epsilon_points"] == len(pure["epsilon-constraint"])
     assert m["stages"]["polished"] == POLISH
+    # the polished designs that made it into the front, counted bit for bit
+    assert 0 <= m["stages"]["polished_in_front"] <= POLISH
     # every stage counted once: ws + eps (payoff shared) + NSGA-II + polish
     shared = pure["weighted-sum"].meta["payoff"]["nfev"]
     slsqp = (
@@ -243,3 +245,20 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
     a = load_sweep(tmp_path / "all").front("zdt3__hybrid__seed0").data
     b = load_sweep(tmp_path / "alone").front("zdt3__hybrid__seed0").data
     pd.testing.assert_frame_equal(a, b, check_exact=True)
+
+
+def test_rows_in_counts_designs_bit_for_bit():
+    from pareto_rovers.solvers.hybrid import _rows_in
+
+    X = np.array([[0.1, 0.2], [0.3, 0.4]])
+    assert _rows_in([X[1], np.array([0.1, 0.2 + 1e-16]), np.array([9.0, 9.0])], X) == 1
+    assert _rows_in([], X) == 0
+    assert _rows_in([X[0]], X[:0]) == 0
+
+
+def test_hybrid_defaults_spend_the_budget_on_generations():
+    # measured in docs/methods.md: 20 polishes never reached the front; 800 generations pay
+    from pareto_rovers.solvers.options import HybridOptions
+
+    d = HybridOptions.from_mapping({})
+    assert (d.pop_size, d.n_gen, d.n_polish) == (100, 800, 0)

@@ -6,15 +6,19 @@
    stages made with other options are refused.
 2. NSGA-II whose initial population starts with the designs of both fronts (when they are
    more than the population holds, a spread of them along f1, non-dominated ones first).
-3. Up to ``n_polish`` points of NSGA-II's front, evenly spread along f1, each polished by an
-   epsilon-constraint SLSQP solve started from it with its own f1 as the bound (so a polished
-   point is at least as good on f1 and usually better on f2).
+3. Optionally (``n_polish``, off by default), up to ``n_polish`` points of NSGA-II's front,
+   evenly spread along f1, each polished by an epsilon-constraint SLSQP solve started from it
+   with its own f1 as the bound. On the paper's scenarios these solves mostly end below
+   their bound (the cell count changes under them) and no polished point reached the front
+   (``meta["stages"]["polished_in_front"]`` counts them), so the default spends that time
+   on NSGA-II generations instead.
 4. The front: the feasible non-dominated set of everything above. It contains the pure
    SLSQP fronts' points, so its hypervolume is never below theirs.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Any, NamedTuple
 
@@ -73,7 +77,7 @@ def hybrid_front(
         computed with the stage options (a sweep passes its stored ones); skips step 1.
     **options
         :class:`~pareto_rovers.solvers.options.HybridOptions`: ``pop_size`` (100), ``n_gen``
-        (200), ``n_polish`` (20), ``weighted_sum`` and ``epsilon`` (the stages' options, as
+        (800), ``n_polish`` (0), ``weighted_sum`` and ``epsilon`` (the stages' options, as
         mappings; pass the pure methods' options to reuse their exact points). The payoff
         table uses the weighted sum's ``starts``.
 
@@ -119,7 +123,7 @@ def hybrid_front(
         },
     }
     candidates = np.vstack([all_seeds, evo.X, *([np.array(polished)] if polished else [])])
-    return model.front(
+    front = model.front(
         candidates,
         method="hybrid",
         seed=seed,
@@ -127,6 +131,14 @@ def hybrid_front(
         trace=evo.trace,
         trace_points=evo.trace_points,
     )
+    stages_meta = {**front.meta["stages"], "polished_in_front": _rows_in(polished, front.X)}
+    return dataclasses.replace(front, meta={**front.meta, "stages": stages_meta})
+
+
+def _rows_in(rows: list[np.ndarray], X: np.ndarray) -> int:
+    """How many of ``rows`` (designs) are rows of ``X``, bit for bit."""
+    have = {x.tobytes() for x in np.ascontiguousarray(X, dtype=float)}
+    return sum(np.ascontiguousarray(r, dtype=float).tobytes() in have for r in rows)
 
 
 def _slsqp_stages(

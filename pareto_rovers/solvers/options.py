@@ -189,7 +189,9 @@ class HybridOptions(MethodOptions):
     pop_size, n_gen : int
         NSGA-II settings (as :class:`EvolutionaryOptions`).
     n_polish : int
-        NSGA-II points polished by epsilon SLSQP, ``>= 0``.
+        NSGA-II points polished by epsilon SLSQP, ``>= 0``. Off by default: on Simulations
+        I-II the polished points never improved the front (docs/methods.md), and the same
+        time spent on generations does (``n_gen`` 800 instead of 200 with 20 polishes).
     weighted_sum : WeightedSumOptions
         Options of its weighted-sum stage (a sweep passes its ``[methods.weighted-sum]``).
     epsilon : EpsilonOptions
@@ -197,8 +199,8 @@ class HybridOptions(MethodOptions):
     """
 
     pop_size: int = _option(100, _int_at_least(4))
-    n_gen: int = _option(200, _int_at_least(1))
-    n_polish: int = _option(20, _int_at_least(0))
+    n_gen: int = _option(800, _int_at_least(1))
+    n_polish: int = _option(0, _int_at_least(0))
     weighted_sum: WeightedSumOptions = dataclasses.field(default_factory=WeightedSumOptions)
     epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)
 
