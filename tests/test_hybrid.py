@@ -257,8 +257,8 @@ def test_rows_in_counts_designs_bit_for_bit():
 
 
 def test_hybrid_defaults_spend_the_budget_on_generations():
-    # measured in docs/methods.md: 20 polishes never reached the front; 800 generations pay
+    # measured in docs/methods.md: 20 polishes never reached the front; 200 x 400 pays
     from pareto_rovers.solvers.options import HybridOptions
 
     d = HybridOptions.from_mapping({})
-    assert (d.pop_size, d.n_gen, d.n_polish) == (100, 800, 0)
+    assert (d.pop_size, d.n_gen, d.n_polish) == (200, 400, 0)

@@ -76,8 +76,8 @@ def hybrid_front(
         The weighted-sum and epsilon-constraint fronts of this problem and seed, already
         computed with the stage options (a sweep passes its stored ones); skips step 1.
     **options
-        :class:`~pareto_rovers.solvers.options.HybridOptions`: ``pop_size`` (100), ``n_gen``
-        (800), ``n_polish`` (0), ``weighted_sum`` and ``epsilon`` (the stages' options, as
+        :class:`~pareto_rovers.solvers.options.HybridOptions`: ``pop_size`` (200), ``n_gen``
+        (400), ``n_polish`` (0), ``weighted_sum`` and ``epsilon`` (the stages' options, as
         mappings; pass the pure methods' options to reuse their exact points). The payoff
         table uses the weighted sum's ``starts``.
 

@@ -191,15 +191,16 @@ class HybridOptions(MethodOptions):
     n_polish : int
         NSGA-II points polished by epsilon SLSQP, ``>= 0``. Off by default: on Simulations
         I-II the polished points never improved the front (docs/methods.md), and the same
-        time spent on generations does (``n_gen`` 800 instead of 200 with 20 polishes).
+        time spent on a larger population and more generations does (200 x 400 instead of
+        100 x 200 with 20 polishes).
     weighted_sum : WeightedSumOptions
         Options of its weighted-sum stage (a sweep passes its ``[methods.weighted-sum]``).
     epsilon : EpsilonOptions
         Options of its epsilon-constraint stage.
     """
 
-    pop_size: int = _option(100, _int_at_least(4))
-    n_gen: int = _option(800, _int_at_least(1))
+    pop_size: int = _option(200, _int_at_least(4))
+    n_gen: int = _option(400, _int_at_least(1))
     n_polish: int = _option(0, _int_at_least(0))
     weighted_sum: WeightedSumOptions = dataclasses.field(default_factory=WeightedSumOptions)
     epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)
