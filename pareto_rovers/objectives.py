@@ -81,8 +81,8 @@ def _visited_cells(xs: np.ndarray, ys: np.ndarray, cell_size: float, value_map=N
     map, the summed values of the distinct cells (each row summed along its contiguous
     sorted keys, so the same bits whatever the batch); without one, the counts again.
     """
-    cx = np.floor(xs) if cell_size == 1.0 else np.floor(xs / cell_size, out=np.empty_like(xs))
-    cy = np.floor(ys) if cell_size == 1.0 else np.floor(ys / cell_size, out=np.empty_like(ys))
+    cx = np.floor(xs if cell_size == 1.0 else xs / cell_size)  # a fresh array either way
+    cy = np.floor(ys if cell_size == 1.0 else ys / cell_size)
     cx_min, cy_min = cx.min(), cy.min()
     span = cy.max() - cy_min + 1.0
     # key = (cx - cx_min) * span + (cy - cy_min), in place: exact integers, so any order of
