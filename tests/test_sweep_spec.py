@@ -364,3 +364,11 @@ def test_every_method_accepts_its_documented_options(folder):
         "weights": "uniform",
     }
     assert plan.tasks[-1].stage_options == plan.tasks[-2].stage_options
+
+
+@pytest.mark.parametrize("name", ["paper.toml", "seeds.toml", "swarms.toml"])
+def test_every_shipped_sweep_file_plans(name):
+    # the shipped sweep files load and expand (a stale option would stop the README's jobs)
+    plan = load_plan(CONFIGS_DIR / name)
+    spec = tomllib.loads((CONFIGS_DIR / name).read_text())["sweep"]
+    assert len(plan.tasks) == len(spec["scenarios"]) * len(spec["methods"]) * len(spec["seeds"])
