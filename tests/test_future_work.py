@@ -238,3 +238,27 @@ def test_scaled_form_is_feasible_on_the_full_set_and_as_good(name):
                 assert reference_evaluate(s, list(r.x))["feasible"]
         best[scaled] = min(r.fun for r in runs if r.feasible)
     assert best[True] <= best[False] + 0.02
+
+
+def test_the_value_map_is_drawn_under_the_paths_and_the_animation():
+    import matplotlib.pyplot as plt
+
+    from pareto_rovers.plots.animation import animation_data, render_animation
+    from pareto_rovers.plots.paths import draw_value_map, path_data
+
+    s = load_scenario(CONFIGS_DIR / "sim2_craters.toml")
+    x = DesignLayout(s).lower + 0.0
+    d = path_data(s, x)
+    fig, ax = plt.subplots()
+    draw_value_map(d, ax)
+    assert len(ax.images) == 1 and ax.images[0].get_zorder() < 0  # under everything else
+    plain = d._replace(value_map=None)
+    fig2, ax2 = plt.subplots()
+    draw_value_map(plain, ax2)
+    assert not ax2.images
+    plt.close(fig)
+    plt.close(fig2)
+    short = d._replace(positions=d.positions[:3])
+    with_map = render_animation(animation_data(short))
+    without = render_animation(animation_data(short._replace(value_map=None)))
+    assert with_map[:6] == b"GIF89a" and with_map != without

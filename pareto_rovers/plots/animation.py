@@ -1,4 +1,7 @@
-"""The swarm moving step by step: trails, current positions, cells filling in. GIF bytes."""
+"""The swarm moving step by step: trails, current positions, cells filling in. GIF bytes.
+
+Drawn over the scenario's value map when it has one, as the path figure is.
+"""
 
 from __future__ import annotations
 
@@ -11,7 +14,7 @@ from matplotlib.patches import Rectangle
 from PIL import Image
 
 from ..objectives import cell_indices
-from .paths import PathData
+from .paths import PathData, draw_value_map
 from .style import DPI, agent_color, new_figure, styled
 
 __all__ = ["AnimationData", "animation_data", "render_animation"]
@@ -59,6 +62,7 @@ def render_animation(d: AnimationData, fps: int = 4) -> bytes:
     ax.set_ylim(ymin - c, ymax + c)
     ax.set_xlabel("X")
     ax.set_ylabel("Y")
+    draw_value_map(d.path, ax)
     ax.scatter(*d.path.target, marker="*", s=120, color="black", zorder=6)
     m, L = P.shape[1], d.path.leader
     trails = [

@@ -12,7 +12,7 @@ from ..problem import evaluate_designs
 from ..scenario import Scenario
 from .style import COLUMN_WIDTH, agent_color, legend, new_figure, styled
 
-__all__ = ["PathData", "path_data", "plot_paths"]
+__all__ = ["PathData", "draw_value_map", "path_data", "plot_paths"]
 
 
 class PathData(NamedTuple):
@@ -63,6 +63,18 @@ def path_data(scenario: Scenario, x: np.ndarray, caption: str = "") -> PathData:
     )
 
 
+def draw_value_map(d: PathData, ax) -> None:
+    """The value map (when the scenario has one) under everything else, with its colorbar.
+
+    The path figure and the animation draw it the same way.
+    """
+    if d.value_map is None:
+        return
+    im = ax.imshow(d.value_map, extent=d.value_extent, origin="upper", cmap="YlOrBr",
+                   vmin=0.0, alpha=0.55, zorder=-1, interpolation="nearest")  # fmt: skip
+    ax.figure.colorbar(im, ax=ax, shrink=0.7, label="cell value")
+
+
 @styled
 def plot_paths(d: PathData, ax=None):
     """Draw tracks (leader thick, vermillion), start formation, target, cells and box.
@@ -83,10 +95,7 @@ def plot_paths(d: PathData, ax=None):
     else:
         fig = ax.figure
     c = d.cell_size
-    if d.value_map is not None:  # what the cells are worth, under everything else
-        im = ax.imshow(d.value_map, extent=d.value_extent, origin="upper", cmap="YlOrBr",
-                       vmin=0.0, alpha=0.55, zorder=-1, interpolation="nearest")  # fmt: skip
-        fig.colorbar(im, ax=ax, shrink=0.7, label="cell value")
+    draw_value_map(d, ax)
     for cx, cy in d.cells:
         ax.add_patch(
             Rectangle(
