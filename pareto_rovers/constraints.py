@@ -56,7 +56,8 @@ class Constraints:
     @property
     def violation(self) -> np.ndarray:
         """``(n,)`` total violation: sum of positive ``G``, ``|H|`` beyond its tolerance."""
-        g = np.clip(self.G, 0, None).sum(axis=1)
+        # along contiguous rows (G is a constraint-major transpose): bits independent of batch
+        g = np.ascontiguousarray(np.clip(self.G, 0, None)).sum(axis=1)
         h = np.clip(np.abs(self.H) - ROW_SUM_TOL, 0, None).sum(axis=1)
         return g + h
 
@@ -106,7 +107,7 @@ def constraints(
     X : numpy.ndarray
         The designs (for the weight rows and bounds).
     out : numpy.ndarray, optional
-        ``(n_constraints, n)`` array to write ``G`` into, constraint-major (``G`` is then
+        ``(n_constraints, n)`` float64 array to write ``G`` into, constraint-major (``G`` is then
         ``out.T``, a view); a fresh one by default. Lets a caller fill one large ``G`` chunk
         by chunk without copying.
 
@@ -127,8 +128,8 @@ def constraints(
     # built constraint-major (contiguous per row); G is its transpose, a view
     shape = (2 + n_spacing + n_diag, tr.n)
     Gt = np.empty(shape) if out is None else out
-    if Gt.shape != shape:
-        raise ValueError(f"out must have shape {shape}, got {Gt.shape}")
+    if Gt.shape != shape or Gt.dtype != np.float64:
+        raise ValueError(f"out must be float64 of shape {shape}, got {Gt.dtype} {Gt.shape}")
     np.subtract(np.abs(tr.x[-1, L] - tx), tol, out=Gt[0])
     np.subtract(np.abs(tr.y[-1, L] - ty), tol, out=Gt[1])
     # row blocks of k: [min spacing (one euclidean block, or x then y)], |dx| - max, |dy| - max

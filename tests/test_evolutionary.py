@@ -194,3 +194,21 @@ def test_nsga2_on_zdt1_reaches_95_percent_of_the_analytic_hypervolume():
     hv = hypervolume(front.F, ideal, nadir)
     assert hv >= 0.95 * hv_pf, (hv, hv_pf)
     assert front.meta["evaluations"] == 100 * 200
+
+
+def test_moead_penalty_is_the_same_whatever_the_batch():
+    # RoverProblem hands G over constraint-major; the penalty sums each row contiguously, so
+    # a design's penalized objectives do not depend on what it is evaluated with
+    from pareto_rovers import DesignLayout, RoverProblem
+    from pareto_rovers.solvers.evolutionary import _Penalized
+
+    s = load_scenario(CONFIGS_DIR / "swarm16.toml")
+    lay = DesignLayout(s)
+    X = np.random.default_rng(5).uniform(lay.lower, lay.upper, (20, lay.n_var))
+    p = _Penalized(RoverProblem(s))
+    batch = p.evaluate(X)
+    alone = np.vstack([p.evaluate(x[None]) for x in X])
+    np.testing.assert_array_equal(batch, alone)
+    ev = evaluate_designs(s, X)
+    single = np.array([evaluate_designs(s, x).constraints.violation[0] for x in X])
+    np.testing.assert_array_equal(ev.constraints.violation, single)

@@ -247,13 +247,17 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
     pd.testing.assert_frame_equal(a, b, check_exact=True)
 
 
-def test_rows_in_counts_designs_bit_for_bit():
-    from pareto_rovers.solvers.hybrid import _rows_in
+def test_polished_in_front_counts_only_new_designs_kept_bit_for_bit():
+    from pareto_rovers.solvers.hybrid import _new_in_front
 
-    X = np.array([[0.1, 0.2], [0.3, 0.4]])
-    assert _rows_in([X[1], np.array([0.1, 0.2 + 1e-16]), np.array([9.0, 9.0])], X) == 1
-    assert _rows_in([], X) == 0
-    assert _rows_in([X[0]], X[:0]) == 0
+    known = np.array([[0.1, 0.2], [0.3, 0.4]])  # seeds and NSGA-II's designs
+    new_kept, new_dropped = np.array([0.5, 0.6]), np.array([0.7, 0.8])
+    front = np.vstack([known[1], new_kept])
+    polished = [known[1].copy(), new_kept, new_dropped, np.array([0.5, 0.6 + 1e-16]), new_kept]
+    # the unchanged start is not counted, the dropped one neither, a near copy is another design
+    assert _new_in_front(polished, known, front) == 1
+    assert _new_in_front([], known, front) == 0
+    assert _new_in_front([new_kept], known, front[:0]) == 0
 
 
 def test_hybrid_defaults_spend_the_budget_on_generations():

@@ -255,13 +255,22 @@ def test_rover_problem_equals_evaluate_designs(data, scenario):
     np.testing.assert_array_equal(out["F"][:, 1], ev.f2)
 
 
+CHUNK_SCENARIOS = [
+    *SCENARIOS,
+    load_scenario(CONFIGS / "sim2.toml").replace(symmetric_weights=True),
+    load_scenario(CONFIGS / "sim2_craters.toml"),
+]
+
+
 @pytest.mark.parametrize("chunk", [1, 500, 2**20])
-def test_rover_problem_in_chunks_gives_the_same_bits(monkeypatch, chunk):
+@pytest.mark.parametrize("k", range(len(CHUNK_SCENARIOS)))
+def test_rover_problem_in_chunks_gives_the_same_bits(monkeypatch, chunk, k):
     # RoverProblem fills G chunk by chunk (constraint-major, handed over transposed); any
     # chunk size, down to one design per chunk, gives the bits of one whole-batch evaluation
+    # (and of one design alone, test_batch_invariance)
     import pareto_rovers.problem as problem_module
 
-    s = SCENARIOS[0]
+    s = CHUNK_SCENARIOS[k]
     lay = DesignLayout(s)
     X = repair_weights(s, np.random.default_rng(3).uniform(lay.lower, lay.upper, (7, lay.n_var)))
     ev = evaluate_designs(s, X)
@@ -278,8 +287,10 @@ def test_constraints_out_must_have_the_constraint_major_shape():
     n_con = len(constraint_names(s))
     G = constraints(s, traj, x, out=np.empty((n_con, 1))).G
     np.testing.assert_array_equal(G, evaluate_designs(s, x).constraints.G)
-    with pytest.raises(ValueError, match="out must have shape"):
+    with pytest.raises(ValueError, match="out must be float64 of shape"):
         constraints(s, traj, x, out=np.empty((1, n_con)))
+    with pytest.raises(ValueError, match="out must be float64"):
+        constraints(s, traj, x, out=np.empty((n_con, 1), dtype=np.float32))
 
 
 @given(data=st.data(), scenario=scenarios)

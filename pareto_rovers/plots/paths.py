@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from matplotlib.patches import Rectangle
@@ -11,6 +11,9 @@ from ..objectives import cell_indices
 from ..problem import evaluate_designs
 from ..scenario import Scenario
 from .style import COLUMN_WIDTH, agent_color, legend, new_figure, styled
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = ["PathData", "draw_value_map", "path_data", "plot_paths"]
 
@@ -63,10 +66,17 @@ def path_data(scenario: Scenario, x: np.ndarray, caption: str = "") -> PathData:
     )
 
 
-def draw_value_map(d: PathData, ax) -> None:
-    """The value map (when the scenario has one) under everything else, with its colorbar.
+def draw_value_map(d: PathData, ax: Axes) -> None:
+    """Draw the value map (when the scenario has one) under everything else, with a colorbar.
 
     The path figure and the animation draw it the same way.
+
+    Parameters
+    ----------
+    d : PathData
+        Its ``value_map`` (``None``: nothing is drawn) and ``value_extent``.
+    ax : matplotlib.axes.Axes
+        The axes to draw on; the colorbar goes beside them.
     """
     if d.value_map is None:
         return

@@ -182,7 +182,9 @@ class _Penalized(Problem):
         r = self.inner.evaluate(x, return_as_dictionary=True)
         cv = np.zeros(len(x))
         if r.get("G") is not None:
-            cv += np.clip(r["G"], 0, None).sum(axis=1)
+            # summed along contiguous rows: the same bits whatever the batch (G may arrive
+            # constraint-major, as RoverProblem hands it over)
+            cv += np.ascontiguousarray(np.clip(r["G"], 0, None)).sum(axis=1)
         if r.get("H") is not None:
             cv += np.abs(r["H"]).sum(axis=1)
         F = np.asarray(r["F"], float)

@@ -64,7 +64,7 @@ def hybrid_front(
     stages: tuple[Front, Front] | None = None,
     **options: Any,
 ) -> Front:
-    """Seeded NSGA-II plus epsilon-constraint polish; see the module docstring.
+    """NSGA-II seeded with the SLSQP fronts (optionally polished); see the module docstring.
 
     Parameters
     ----------
@@ -85,7 +85,9 @@ def hybrid_front(
     -------
     Front
         Method ``"hybrid"``; ``meta`` holds the resolved options, the payoff table,
-        evaluations and seconds of every stage; ``trace`` is NSGA-II's.
+        evaluations and seconds of every stage, and under ``stages`` the points of each
+        stage, ``polished`` (polish solves run) and ``polished_in_front`` (polished designs,
+        new to the run, that made it into the front); ``trace`` is NSGA-II's.
 
     Raises
     ------
@@ -131,14 +133,28 @@ def hybrid_front(
         trace=evo.trace,
         trace_points=evo.trace_points,
     )
-    stages_meta = {**front.meta["stages"], "polished_in_front": _rows_in(polished, front.X)}
+    counted = _new_in_front(polished, np.vstack([all_seeds, evo.X]), front.X)
+    stages_meta = {**front.meta["stages"], "polished_in_front": counted}
     return dataclasses.replace(front, meta={**front.meta, "stages": stages_meta})
 
 
-def _rows_in(rows: list[np.ndarray], X: np.ndarray) -> int:
-    """How many of ``rows`` (designs) are rows of ``X``, bit for bit."""
-    have = {x.tobytes() for x in np.ascontiguousarray(X, dtype=float)}
-    return sum(np.ascontiguousarray(r, dtype=float).tobytes() in have for r in rows)
+def _row_key(x: np.ndarray) -> bytes:
+    """A design's bits, as a set key."""
+    return np.ascontiguousarray(x, dtype=float).tobytes()
+
+
+def _row_keys(X: np.ndarray) -> set[bytes]:
+    return {_row_key(x) for x in X}
+
+
+def _new_in_front(polished: list[np.ndarray], known: np.ndarray, front_X: np.ndarray) -> int:
+    """How many polished designs are in the front and were not there before the polish.
+
+    Bit for bit; a polish that ends on its own start (or on any design the run already had)
+    added nothing and is not counted.
+    """
+    before, kept = _row_keys(known), _row_keys(front_X)
+    return len(({_row_key(p) for p in polished} - before) & kept)
 
 
 def _slsqp_stages(

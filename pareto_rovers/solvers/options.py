@@ -182,7 +182,7 @@ class EvolutionaryOptions(MethodOptions):
 
 @dataclasses.dataclass(frozen=True)
 class HybridOptions(MethodOptions):
-    """``hybrid``: NSGA-II seeded with the SLSQP fronts, then polished.
+    """``hybrid``: NSGA-II seeded with the SLSQP fronts, optionally polished (off by default).
 
     Attributes
     ----------
