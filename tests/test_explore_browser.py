@@ -16,8 +16,9 @@ import pandas as pd
 import pytest
 from conftest import REPO_ROOT, tiny_sweep
 
-from pareto_rovers import simulate
+from pareto_rovers import DesignLayout, simulate
 from pareto_rovers.cli import main
+from pareto_rovers.objectives import cell_indices
 from pareto_rovers.sweep.results import load_sweep
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -151,6 +152,18 @@ def test_click_shows_the_design_as_simulate_computes_it(page, sweep_dir):
         np.testing.assert_array_equal(
             np.float32(path["ys"][a]), tr.positions[0, :, a, 1].astype(np.float32)
         )
+    # its headings, weights and visited cells too (each point's slice of the page's buffers)
+    heads = page.model_data("sim1:headings")
+    for a in range(s.n_agents):
+        np.testing.assert_array_equal(np.float32(heads["ys"][a]), tr.h[:, a, 0].astype(np.float32))
+    W = DesignLayout(s).weights(np.array([row[c] for c in names])[None])[0]
+    np.testing.assert_array_equal(np.float32(page.model_data("sim1:weights")["value"]),
+                                  W.astype(np.float32).reshape(-1))  # fmt: skip
+    cells = page.model_data("sim1:cells")
+    want = {tuple(c) for c in cell_indices(tr.positions[0].reshape(-1, 2), s.cell_size)}
+    got = {(round(x / s.cell_size - 0.5), round(y / s.cell_size - 0.5))
+           for x, y in zip(cells["x"], cells["y"], strict=True)}  # fmt: skip
+    assert got == want and len(cells["x"]) == len(want)
     assert "point " + str(point) in page.js(
         "() => Bokeh.documents[0].get_model_by_name('sim1:info').text"
     )

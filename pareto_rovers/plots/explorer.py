@@ -28,10 +28,17 @@ PICK_STYLE = {
 # the JavaScript that draws point i at step t (shared by every callback of a scenario)
 _JS_DRAW = """
 function draw(i, t) {
-  const d = store.data, m = nagents, T1 = nsteps + 1;
+  const d = store.data, f = flat.data, m = nagents, T1 = nsteps + 1;
   if (i === null || i === undefined || i < 0) return;
+  // elements a..b of a flat buffer, as a plain typed-array view (BokehJS's own array
+  // classes do not take the offset of subarray/slice)
+  const view = (A, a, b) => {
+    const C = A instanceof Int32Array ? Int32Array : Float32Array;  // the two kinds sent
+    return new C(A.buffer, A.byteOffset + a * C.BYTES_PER_ELEMENT, b - a);
+  };
+  const part = (k, n) => view(f[k][0], i * n, (i + 1) * n);  // point i's slice
   if (path) {
-    const px = d.px[i], py = d.py[i], ph = d.ph[i];
+    const px = part("px", m * T1), py = part("py", m * T1), ph = part("ph", m * T1);
     const xs = [], ys = [], tx = [], ty = [], rx = [], ry = [], hs = [], ts = [];
     for (let a = 0; a < m; a++) {
       xs.push(Array.from(px.slice(a * T1, (a + 1) * T1)));
@@ -45,17 +52,18 @@ function draw(i, t) {
     trails.data = {xs: tx, ys: ty, color: colors};
     rovers.data = {x: rx, y: ry, color: colors};
     heads.data = {xs: ts, ys: hs, color: colors};
-    const cx = d.cx[i], cy = d.cy[i], cs = cellsize;
+    const c0 = f.coff[0][i], c1 = f.coff[0][i + 1], cs = cellsize;
+    const cx = view(f.cx[0], c0, c1), cy = view(f.cy[0], c0, c1);
     cells.data = {x: Array.from(cx, v => (v + 0.5) * cs), y: Array.from(cy, v => (v + 0.5) * cs)};
     box.data = {left: [d.bx0[i]], right: [d.bx1[i]], bottom: [d.by0[i]], top: [d.by1[i]]};
-    const w = d.w[i], wx = [], wy = [], wv = [], wt = [];
+    const w = part("w", (m - 1) * m), wx = [], wy = [], wv = [], wt = [];
     for (let r = 0; r < m - 1; r++) for (let c = 0; c < m; c++) {
       wx.push(c); wy.push(r); wv.push(w[r * m + c]); wt.push(w[r * m + c].toFixed(3));
     }
     weights.data = {x: wx, y: wy, value: wv, text: wt};
     span.location = t;
   } else {
-    const v = d.design[i];
+    const v = part("design", ndesign);
     bars.data = {x: Array.from({length: v.length}, (_, k) => k), top: Array.from(v)};
   }
   info.text = "<b>point " + i + "</b>: " + d.method[i] + ", seed " + d.seed[i]
@@ -128,7 +136,14 @@ def explorer_page(views: list[ScenarioView], title: str) -> str:
 
 
 def _store(v: ScenarioView):
-    """One row per point: what the page shows of it (float32 arrays, agent-major)."""
+    """What the page shows of each point: ``(store, flat)`` column data sources.
+
+    ``store`` has one row per point (its scalars and design columns); ``flat`` one row
+    holding every point's arrays end to end, one float32 (cells: int32) buffer per kind,
+    point ``i``'s slice at ``i * size`` (cells: between ``coff[i]`` and ``coff[i + 1]``).
+    One buffer per kind instead of one per point keeps a page of thousands of points quick
+    to open (the browser decodes a handful of arrays, not tens of thousands).
+    """
     from bokeh.models import ColumnDataSource
 
     d = {c: v.points[c].to_numpy() for c in v.points.columns}
@@ -136,18 +151,29 @@ def _store(v: ScenarioView):
         d[name] = v.designs[:, k]
     if v.rover is not None:
         r = v.rover
-        n = len(v.points)
-        d["px"] = [r.positions[i, :, :, 0].reshape(-1) for i in range(n)]
-        d["py"] = [r.positions[i, :, :, 1].reshape(-1) for i in range(n)]
-        d["ph"] = [r.headings[i].reshape(-1) for i in range(n)]
-        d["w"] = [r.weights[i].reshape(-1) for i in range(n)]
-        d["cx"] = [c[:, 0].astype(np.int32) for c in r.cells]
-        d["cy"] = [c[:, 1].astype(np.int32) for c in r.cells]
         for k, key in enumerate(("bx0", "bx1", "by0", "by1")):
             d[key] = r.bbox[:, k]
+        cells = np.concatenate([np.zeros((0, 2)), *(c.reshape(-1, 2) for c in r.cells)])
+        f32 = {
+            "px": r.positions[..., 0],  # (n, m, T+1): agent-major per point
+            "py": r.positions[..., 1],
+            "ph": r.headings,
+            "w": r.weights,
+        }
+        i32 = {
+            "cx": cells[:, 0],
+            "cy": cells[:, 1],
+            "coff": np.cumsum([0] + [len(c) for c in r.cells]),
+        }
     else:
-        d["design"] = [v.designs[i].astype(np.float32) for i in range(len(v.points))]
-    return ColumnDataSource(d, name=f"{v.label}:store")
+        f32, i32 = {"design": v.designs}, {}
+    # the page reads these as Float32Array / Int32Array views (the draw function's view())
+    flat = {k: [np.ascontiguousarray(a, dtype=np.float32).reshape(-1)] for k, a in f32.items()}
+    flat.update({k: [np.ascontiguousarray(a, dtype=np.int32).reshape(-1)] for k, a in i32.items()})
+    return (
+        ColumnDataSource(d, name=f"{v.label}:store"),
+        ColumnDataSource(flat, name=f"{v.label}:flat"),
+    )
 
 
 def _scenario_layout(v: ScenarioView):
@@ -164,7 +190,7 @@ def _scenario_layout(v: ScenarioView):
     from bokeh.plotting import figure
 
     lb = v.label
-    store = _store(v)
+    store, flat = _store(v)
     front = figure(
         width=680,
         height=430,
@@ -230,8 +256,8 @@ def _scenario_layout(v: ScenarioView):
     shown = v.picks.get("by", v.picks.get("a1", v.picks.get("knee", (0, ""))))
     first = shown[0] if len(v.points) else -1
     current = ColumnDataSource({"i": []}, name=f"{lb}:current", tags=[first])
-    args = {"store": store, "info": info, "current": current, "sources": sources,
-            "table": table, "columns": columns}  # fmt: skip
+    args = {"store": store, "flat": flat, "info": info, "current": current,
+            "sources": sources, "table": table, "columns": columns}  # fmt: skip
     if v.rover is not None:
         panels, extra = _rover_panels(v, first)
         args.update(extra)
@@ -309,7 +335,8 @@ def _rover_panels(v: ScenarioView, first: int):
               text_baseline="middle", text_font_size="8pt")  # fmt: skip
     extra = {"path": path, "trails": trails, "rovers": rovers, "cells": cells, "box": box,
              "heads": heads, "weights": weights, "span": span, "slider": slider,
-             "colors": colors, "nagents": m, "nsteps": T, "cellsize": c, "bars": None}  # fmt: skip
+             "colors": colors, "nagents": m, "nsteps": T, "cellsize": c, "bars": None,
+             "ndesign": len(v.design_names)}  # fmt: skip
     return [paths, hfig, wfig], extra
 
 
@@ -322,5 +349,5 @@ def _generic_panels(v: ScenarioView):
                  tools="save", name=f"{v.label}:design")  # fmt: skip
     fig.vbar(x="x", top="top", width=0.8, source=bars)
     extra = {"bars": bars, "path": None, "slider": None, "nagents": 0, "nsteps": 0,
-             "cellsize": 0.0, "colors": []}  # fmt: skip
+             "cellsize": 0.0, "colors": [], "ndesign": len(v.design_names)}  # fmt: skip
     return [fig], extra
