@@ -38,6 +38,8 @@ class Stream(enum.IntEnum):
     POPULATION = 4
     #: Polish k of the hybrid.
     POLISH = 5
+    #: The hybrid's focused NSGA-II run on the largest-area end (one per run: index 0).
+    FOCUS = 6
 
 
 #: Per purpose: (first stage number, how many indices are numbered; None: all of them).
@@ -50,6 +52,7 @@ STAGES: dict[Stream, tuple[int, int | None]] = {
     Stream.EPSILON: (1001, 999),
     Stream.POPULATION: (2000, 1),
     Stream.POLISH: (3000, None),
+    Stream.FOCUS: (2001, 1),
 }
 #: Second entropy word of an index beyond its purpose's numbered range (no stage uses it).
 OVERFLOW = 2**32 - 1

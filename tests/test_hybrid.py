@@ -14,7 +14,7 @@ from reference_model import reference_evaluate
 from pareto_rovers import evaluate_designs, load_scenario
 from pareto_rovers.front import nondominated_mask
 from pareto_rovers.indicators import bounds_of, hypervolume
-from pareto_rovers.solvers import epsilon_constraint_front, weighted_sum_front
+from pareto_rovers.solvers import epsilon_constraint_front, evolve_front, weighted_sum_front
 from pareto_rovers.solvers.hybrid import hybrid_front
 from pareto_rovers.storage import load_front, read_parquet_with_meta
 from pareto_rovers.sweep.executors import SerialExecutor
@@ -24,7 +24,7 @@ from pareto_rovers.sweep.spec import load_plan
 
 WS = {"n_weights": 3, "starts": 1}
 EPS = {"n_points": 3, "starts": 1}
-EVO = {"pop_size": 16, "n_gen": 10}
+EVO = {"pop_size": 16, "n_gen": 10, "n_focus": 5}
 POLISH = 2
 SPEC = """\
 [sweep]
@@ -47,6 +47,7 @@ n_gen = 10
 [methods.hybrid]
 pop_size = 16
 n_gen = 10
+n_focus = 5
 n_polish = 2
 """
 
@@ -265,4 +266,33 @@ def test_hybrid_defaults_spend_the_budget_on_generations():
     from pareto_rovers.solvers.options import HybridOptions
 
     d = HybridOptions.from_mapping({})
-    assert (d.pop_size, d.n_gen, d.n_polish) == (200, 400, 0)
+    assert (d.pop_size, d.n_gen, d.n_focus, d.n_polish) == (200, 400, 200, 0)
+
+
+def test_the_focused_stage_searches_the_largest_areas(by_itself):
+    m = by_itself.meta["stages"]
+    floor = m["focus_f1_floor"]
+    # the floor is inside the front's f1 range, near its top (FOCUS_SHARE of the range)
+    assert floor is not None and by_itself.f1.min() <= floor <= by_itself.f1.max()
+    assert m["focus_points"] > 0
+
+
+def test_f1_floor_adds_one_scaled_constraint_and_stages_get_their_own_stream(sim1):
+    from pareto_rovers import RoverProblem
+    from pareto_rovers.solvers.evolutionary import _Floored, _pymoo_seed
+    from pareto_rovers.streams import Stream
+
+    p = RoverProblem(sim1)
+    X = np.random.default_rng(2).uniform(p.xl, p.xu, (5, p.n_var))
+    inner = p.evaluate(X, return_as_dictionary=True)
+    out = _Floored(p, -5000.0).evaluate(X, return_as_dictionary=True)
+    np.testing.assert_array_equal(out["G"][:, :-1], inner["G"])
+    np.testing.assert_array_equal(out["G"][:, -1], (inner["F"][:, 0] + 5000.0) / 5000.0)
+    np.testing.assert_array_equal(out["F"], inner["F"])
+    assert _pymoo_seed(3, Stream.POPULATION) == 3
+    assert _pymoo_seed(3, Stream.FOCUS) == _pymoo_seed(3, Stream.FOCUS) != 3
+    a = evolve_front(sim1, pop_size=8, n_gen=2, seed=0, stream=Stream.FOCUS, f1_floor=5000.0)
+    b = evolve_front(sim1, pop_size=8, n_gen=2, seed=0, stream=Stream.FOCUS, f1_floor=5000.0)
+    c = evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
+    np.testing.assert_array_equal(a.X, b.X)
+    assert a.meta["options"]["f1_floor"] == 5000.0 and not np.array_equal(a.X, c.X)

@@ -49,6 +49,8 @@ def evolve_front(
     seed: int = 0,
     initial: np.ndarray | None = None,
     method: str | None = None,
+    f1_floor: float | None = None,
+    stream: Stream = Stream.POPULATION,
     **options: Any,
 ) -> Front:
     """Run a pymoo algorithm and return the feasible non-dominated front it found.
@@ -68,6 +70,13 @@ def evolve_front(
         sampled (rovers: random weights and a random-walk leader path closed on the target).
     method : str, optional
         Method name stored in the front (defaults to ``algorithm``).
+    f1_floor : float, optional
+        Search only where f1 is at least this good (natural units): one more inequality
+        constraint for the algorithm's selection (the hybrid's focused run). The front is
+        still every feasible non-dominated design evaluated, whatever its f1.
+    stream : Stream
+        The random stream of the run (its sampled population and pymoo's generator); a
+        stage of another method (the hybrid's focus) gets its own.
     **options
         :class:`~pareto_rovers.solvers.options.EvolutionaryOptions`: ``pop_size`` (100),
         ``n_gen`` (200).
@@ -93,7 +102,9 @@ def evolve_front(
     t0 = time.perf_counter()
     model = search_model(target)
     problem, repair = _pymoo_problem(model, target)
-    X0 = _initial_population(model, opts.pop_size, seed, initial)
+    if f1_floor is not None:
+        problem = _Floored(problem, model.senses.signs[0] * float(f1_floor))
+    X0 = _initial_population(model, opts.pop_size, seed, initial, stream)
     penalized = algorithm == "moead" and problem.has_constraints()
     run_problem = _Penalized(problem) if penalized else problem
     crossover = _crossover(model)
@@ -103,7 +114,7 @@ def evolve_front(
         run_problem,
         algo,
         ("n_gen", opts.n_gen),
-        seed=int(seed),
+        seed=_pymoo_seed(seed, stream),
         callback=archive,
         verbose=False,
         copy_algorithm=False,
@@ -117,6 +128,8 @@ def evolve_front(
     }
     if initial is not None:
         meta["options"]["n_initial"] = int(len(np.atleast_2d(initial)))
+    if f1_floor is not None:
+        meta["options"]["f1_floor"] = float(f1_floor)
     if not len(archive.X):
         meta["message"] = f"no feasible point found in {n_eval} evaluations"
     trace, points = archive.tables(model)
@@ -143,9 +156,11 @@ def _crossover(model: SearchModel):
     return None
 
 
-def _initial_population(model: SearchModel, n: int, seed: int, initial) -> np.ndarray:
+def _initial_population(
+    model: SearchModel, n: int, seed: int, initial, stream: Stream = Stream.POPULATION
+) -> np.ndarray:
     seeds = np.zeros((0, model.n_var)) if initial is None else np.atleast_2d(initial)[:n]
-    rest = model.random_starts(n - len(seeds), child_rng(seed, Stream.POPULATION))
+    rest = model.random_starts(n - len(seeds), child_rng(seed, stream))
     return np.vstack([seeds, rest]) if len(rest) else np.asarray(seeds, float)
 
 
@@ -169,6 +184,32 @@ def _make_algorithm(name: str, pop_size: int, X0: np.ndarray, repair, crossover=
     if name == "nsga3":
         return NSGA3(ref_dirs=ref_dirs, pop_size=pop_size, eliminate_duplicates=True, **common)
     return MOEAD(ref_dirs=ref_dirs, n_neighbors=min(15, pop_size - 1), **common)
+
+
+def _pymoo_seed(seed: int, stream: Stream) -> int:
+    """pymoo's seed: the run's own for a method's run, one drawn from ``stream`` for a stage."""
+    if stream is Stream.POPULATION:
+        return int(seed)
+    return int(child_rng(seed, stream, 0, 1).integers(2**31))
+
+
+class _Floored(Problem):
+    """A problem with one more inequality: minimized ``F[:, 0] <= bound``, scaled by it."""
+
+    def __init__(self, inner: Problem, bound: float) -> None:
+        super().__init__(
+            n_var=inner.n_var, n_obj=inner.n_obj, n_ieq_constr=inner.n_ieq_constr + 1,
+            n_eq_constr=inner.n_eq_constr, xl=inner.xl, xu=inner.xu,
+        )  # fmt: skip
+        self.inner, self.bound = inner, bound
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        r = self.inner.evaluate(x, return_as_dictionary=True)
+        floor = ((r["F"][:, 0] - self.bound) / max(1.0, abs(self.bound)))[:, None]
+        out["F"] = r["F"]
+        out["G"] = floor if r.get("G") is None else np.hstack([r["G"], floor])
+        if r.get("H") is not None:
+            out["H"] = r["H"]
 
 
 class _Penalized(Problem):

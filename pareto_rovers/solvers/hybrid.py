@@ -6,13 +6,17 @@
    stages made with other options are refused.
 2. NSGA-II whose initial population starts with the designs of both fronts (when they are
    more than the population holds, a spread of them along f1, non-dominated ones first).
-3. Optionally (``n_polish``, off by default), up to ``n_polish`` points of NSGA-II's front,
+3. A focused NSGA-II run (``n_focus`` generations, population ``pop_size // 2``) on the
+   largest-area end, where the fronts lose most: seeded with NSGA-II's designs in the top
+   :data:`FOCUS_SHARE` of its front's f1 range and kept there by one more constraint (f1 at
+   least the lower edge of that share).
+4. Optionally (``n_polish``, off by default), up to ``n_polish`` points of NSGA-II's front,
    evenly spread along f1, each polished by an epsilon-constraint SLSQP solve started from it
    with its own f1 as the bound. On the paper's scenarios these solves mostly end below
    their bound (the cell count changes under them) and no polished point reached the front
    (``meta["stages"]["polished_in_front"]`` counts them), so the default spends that time
    on NSGA-II generations instead.
-4. The front: the feasible non-dominated set of everything above. It contains the pure
+5. The front: the feasible non-dominated set of everything above. It contains the pure
    SLSQP fronts' points, so its hypervolume is never below theirs.
 """
 
@@ -36,6 +40,9 @@ from .search import SearchModel, search_model
 from .weighted_sum import weighted_sum_front
 
 __all__ = ["hybrid_front"]
+
+#: The focused run searches the top share of NSGA-II's f1 range (the largest areas).
+FOCUS_SHARE = 0.15
 
 #: A polish is a local improvement: fewer iterations and rounds than a full solve.
 POLISH_OPTIONS = {"maxiter": 100}
@@ -110,21 +117,26 @@ def hybrid_front(
         n_gen=opts.n_gen,
         initial=_spread_seeds(all_seeds, F, opts.pop_size),
     )
+    focus = _focus(model, evo, opts, seed)
     polished, polish_evals = _polish(model, evo, st.bounds, opts.n_polish, seed)
     meta = {
         "options": opts.to_dict(),
         "payoff": st.weighted_sum.meta["payoff"],
-        "evaluations": int(st.evaluations + evo.meta["evaluations"] + polish_evals),
+        "evaluations": int(
+            st.evaluations + evo.meta["evaluations"] + focus.evaluations + polish_evals
+        ),
         "seconds": time.perf_counter() - t0,
         "stages": {
             "weighted_sum_points": len(st.weighted_sum),
             "epsilon_points": len(st.epsilon),
             "nsga2_points": len(evo),
+            "focus_points": len(focus.X),
+            "focus_f1_floor": focus.floor,
             "polished": len(polished),
             "slsqp_evaluations": int(st.evaluations),
         },
     }
-    candidates = np.vstack([all_seeds, evo.X, *([np.array(polished)] if polished else [])])
+    candidates = np.vstack([all_seeds, evo.X, focus.X, *([np.array(polished)] if polished else [])])
     front = model.front(
         candidates,
         method="hybrid",
@@ -218,6 +230,40 @@ def _spread_seeds(X: np.ndarray, F: np.ndarray, n: int) -> np.ndarray:
         take = min(room, len(group))
         picked.append(group[np.linspace(0, len(group) - 1, take).round().astype(int)])
     return X[np.concatenate(picked)]
+
+
+class _Focus(NamedTuple):
+    """The focused run's front designs, its f1 floor (natural units) and evaluations."""
+
+    X: np.ndarray
+    floor: float | None
+    evaluations: int
+
+
+def _focus(model: SearchModel, evo: Front, opts: HybridOptions, seed: int) -> _Focus:
+    """NSGA-II again on the top :data:`FOCUS_SHARE` of ``evo``'s f1 range, seeded from it."""
+    none = _Focus(np.zeros((0, model.n_var)), None, 0)
+    if not (opts.n_focus and len(evo) > 1):
+        return none
+    F1 = evo.F[:, 0]  # minimized: the largest areas are the smallest values
+    lo, hi = float(F1.min()), float(F1.max())
+    if hi <= lo:
+        return none
+    edge = lo + FOCUS_SHARE * (hi - lo)
+    floor = model.senses.signs[0] * edge  # natural units
+    top = evo.X[F1 <= edge]
+    run = evolve_front(
+        model,
+        algorithm="nsga2",
+        seed=seed,
+        method="hybrid",
+        pop_size=max(4, opts.pop_size // 2),
+        n_gen=opts.n_focus,
+        initial=top,
+        f1_floor=floor,
+        stream=Stream.FOCUS,
+    )
+    return _Focus(np.asarray(run.X), float(floor), int(run.meta["evaluations"]))
 
 
 def _polish(

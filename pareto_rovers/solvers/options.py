@@ -188,6 +188,9 @@ class HybridOptions(MethodOptions):
     ----------
     pop_size, n_gen : int
         NSGA-II settings (as :class:`EvolutionaryOptions`).
+    n_focus : int
+        Generations of the focused NSGA-II run on the largest-area end (population
+        ``pop_size // 2``), ``>= 0`` (0: none).
     n_polish : int
         NSGA-II points polished by epsilon SLSQP, ``>= 0``. Off by default: on Simulations
         I-II the polished points never improved the front (docs/methods.md), and the same
@@ -201,6 +204,7 @@ class HybridOptions(MethodOptions):
 
     pop_size: int = _option(200, _int_at_least(4))
     n_gen: int = _option(400, _int_at_least(1))
+    n_focus: int = _option(200, _int_at_least(0))
     n_polish: int = _option(0, _int_at_least(0))
     weighted_sum: WeightedSumOptions = dataclasses.field(default_factory=WeightedSumOptions)
     epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)
