@@ -27,6 +27,7 @@ from pareto_rovers.solvers import hybrid_front  # noqa: E402
 HYBRID = {
     "pop_size": 40,
     "n_gen": 60,
+    "n_focus": 0,  # the README's table was measured without the focused stage
     "n_polish": 4,
     "weighted_sum": {"n_weights": 5, "starts": 1},
     "epsilon": {"n_points": 5, "starts": 1},

@@ -43,6 +43,7 @@ SCENARIOS = {"sim1": ROOT / "configs" / "sim1.toml", "sim2": ROOT / "configs" / 
 LONG_HYBRID = {
     "pop_size": 200,
     "n_gen": 500,
+    "n_focus": 0,  # the stored fronts were built before the focused stage existed
     "n_polish": 60,
     "weighted_sum": {"n_weights": 31, "starts": 4},
     "epsilon": {"n_points": 31, "starts": 4},

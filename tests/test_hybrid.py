@@ -261,8 +261,9 @@ def test_polished_in_front_counts_only_new_designs_kept_bit_for_bit():
     assert _new_in_front([new_kept], known, front[:0]) == 0
 
 
-def test_hybrid_defaults_spend_the_budget_on_generations():
-    # measured in docs/methods.md: 20 polishes never reached the front; 200 x 400 pays
+def test_hybrid_defaults_are_the_measured_ones():
+    # measured in docs/methods.md: 20 polishes never reached the front; 200 x 400 and a
+    # 200-generation focused run on the largest areas pay
     from pareto_rovers.solvers.options import HybridOptions
 
     d = HybridOptions.from_mapping({})
