@@ -35,6 +35,7 @@ from ..repair import close_leader_path, repair_weights
 from ..scenario import Scenario
 from ..senses import MIN_SENSES, ROVER_SENSES, Senses
 from ..swarm import simulate, tangents
+from .cell_spread import CellAnchor, cell_anchor, cell_spread, cell_spread_gradient
 
 __all__ = [
     "SearchValues",
@@ -215,8 +216,10 @@ class RoverSearchModel(SearchModel):
 
     Derivatives: f1 = area * N_cells with N_cells piecewise constant; finite differences
     across a cell boundary are spurious. Each SLSQP round therefore optimizes the smooth
-    ``area * N`` with ``N`` the cell count where the round starts (:meth:`anchor`); rounds
-    repeat from the answer while the count changes, and the exact f1 decides between them.
+    ``area * (N0 + S(x) - S(x0))``: ``N0`` the cell count where the round starts, ``S`` the
+    positions' :mod:`cell spread <pareto_rovers.solvers.cell_spread>` (:meth:`anchor`), so
+    the round sees cells lost to bunching positions; rounds repeat from the answer while the
+    count changes, and the exact f1 decides between them.
     Constraints: row sums (unless they hold by construction) and the target as equalities,
     spacing (and symmetric diagonals) as inequalities, kept ``SPACING_MARGIN`` inside their
     bounds. :meth:`polish` repairs the weights and snaps the leader's last two headings onto
@@ -251,12 +254,15 @@ class RoverSearchModel(SearchModel):
             self.working_margin = WORKING_MARGIN * scenario.step_length
             self.exact_derivatives = True
 
-    def anchor(self, x: np.ndarray) -> float:
-        """The visited cells' value at ``x`` (their count without a value map).
+    def anchor(self, x: np.ndarray) -> CellAnchor:
+        """The round's anchor at ``x``: its cells' value and the pairs the spread watches.
 
-        Held fixed in f1 for one SLSQP round.
+        The value is the visited cells' count without a value map; the pairs are those whose
+        :func:`~pareto_rovers.solvers.cell_spread.cell_spread` the round follows.
         """
-        return float(evaluate_designs(self.scenario, x, margin=False).objectives.cell_value[0])
+        tr = simulate(self.scenario, self.layout.as_batch(x))
+        value = objectives(self.scenario, tr, margin=False).cell_value[0]
+        return cell_anchor(self.scenario, tr, float(value))
 
     def working_set(self, slack: np.ndarray) -> np.ndarray:
         """Per follower and spacing kind: the tightest time step, and the near-binding minima.
@@ -278,7 +284,7 @@ class RoverSearchModel(SearchModel):
         # the few other rows (symmetric diagonals) are always shown
         return np.concatenate([np.flatnonzero(local | tightest), np.arange(n, len(slack))])
 
-    def values(self, X: np.ndarray, anchor: int | None = None) -> SearchValues:  # noqa: D102
+    def values(self, X: np.ndarray, anchor: CellAnchor | None = None) -> SearchValues:  # noqa: D102
         s = self.scenario
         X = self.layout.as_batch(X)
         tr = simulate(s, X)
@@ -289,9 +295,9 @@ class RoverSearchModel(SearchModel):
             F = self.senses.minimized_columns(ob.f1, f2)
             F_smooth = self.senses.minimized_columns(area * ob.cell_value[0], f2)
             F_smooth[0] = F[0]
-        else:  # one round of the cell-count continuation: f1 = area * anchor, smooth; the
-            # cell count is not needed
-            F = F_smooth = self.senses.minimized_columns(area * anchor, f2)
+        else:  # one round of the cell-count continuation: f1 = area * (N0 + S - S0), smooth;
+            # the exact cell count is not needed
+            F = F_smooth = self.senses.minimized_columns(area * self._cells(tr, anchor), f2)
         target = tr.end(s.leader) - s.target_array
         # rows that sum to one by construction are no constraint (and a zero row of the
         # equality Jacobian would make SLSQP's subproblem singular)
@@ -311,9 +317,10 @@ class RoverSearchModel(SearchModel):
         """
         s = self.scenario
         tg = tangents(s, np.asarray(x, float), state)
-        dF = self.senses.minimized(
-            np.stack([anchor * area_gradient(tg), consensus_error_gradient(tg)], axis=1)
-        ).T
+        cells = self._cells(tg.trajectory, anchor)[0]
+        area = bounding_area(tg.trajectory)[0]
+        df1 = cells * area_gradient(tg) + area * cell_spread_gradient(s, tg, anchor)
+        dF = self.senses.minimized(np.stack([df1, consensus_error_gradient(tg)], axis=1)).T
         L = s.leader
         d_target = np.stack([tg.dx[-1, L], tg.dy[-1, L]])
         if self.layout.rows_by_construction:
@@ -323,6 +330,10 @@ class RoverSearchModel(SearchModel):
         n_ineq = spacing_rows(s) + (2 * s.n_followers if s.symmetric_weights else 0)
         cols = np.arange(n_ineq) if active is None else np.asarray(active, dtype=np.int64)
         return SearchDerivatives(F=dF, eq=deq, ineq=-constraint_jacobian(s, tg, 2 + cols))
+
+    def _cells(self, tr, anchor: CellAnchor) -> np.ndarray:
+        """``(n,)`` the round's smooth cell value ``N0 + S(x) - S(x0)``."""
+        return anchor.value + (cell_spread(self.scenario, tr, anchor) - anchor.spread)
 
     def polish(self, x: np.ndarray) -> np.ndarray:  # noqa: D102
         x = np.clip(x, self.lower, self.upper)
