@@ -134,3 +134,12 @@ def test_an_epsilon_solve_keeps_its_cells(sim2):
     res = solve_epsilon(m, 0.99 * f1[k], payoff=Ranges, x0=X[k], starts=1)
     assert res.feasible and res.extra_ok
     assert res.f2 < f2[k]
+
+
+def test_spread_of_a_design_has_the_same_bits_alone_and_in_a_batch(sim2):
+    m = RoverSearchModel(sim2)
+    X = m.random_starts(40, np.random.default_rng(5))
+    anchor = m.anchor(X[0])
+    together = cell_spread(sim2, simulate(sim2, X), anchor)
+    alone = [cell_spread(sim2, simulate(sim2, x[None]), anchor)[0] for x in X]
+    np.testing.assert_array_equal(together, alone)

@@ -34,7 +34,7 @@ from ..swarm import Tangents, Trajectory
 
 __all__ = ["RADIUS", "CellAnchor", "cell_anchor", "cell_spread", "cell_spread_gradient"]
 
-#: Pairs nearer than this many cells (in both coordinates) where a round starts are watched.
+#: Pairs at most this many cells apart (in both coordinates) where a round starts are watched.
 #: The kernel reaches one cell; the margin lets positions move a cell before a pair is missed.
 RADIUS = 2.0
 
@@ -120,7 +120,8 @@ def _shares(scenario: Scenario, trajectory: Trajectory, anchor: CellAnchor):
 def cell_spread(scenario: Scenario, trajectory: Trajectory, anchor: CellAnchor) -> np.ndarray:
     """``(n,)`` the cell spread ``S`` of every design of a batch, on the anchor's pairs."""
     crowd, _ = _shares(scenario, trajectory, anchor)
-    return (anchor.weights[:, None] / crowd).sum(axis=0)
+    # sum each design along a contiguous row: the same bits whatever the batch
+    return np.ascontiguousarray((anchor.weights[:, None] / crowd).T).sum(axis=1)
 
 
 def cell_spread_gradient(scenario: Scenario, tg: Tangents, anchor: CellAnchor) -> np.ndarray:

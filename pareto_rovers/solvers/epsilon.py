@@ -79,8 +79,8 @@ def solve_epsilon(
     bound = model.senses.signs[0] * eps  # minimized units: F1 <= bound
     span = np.abs(np.asarray(payoff.nadir, float) - np.asarray(payoff.ideal, float))
     span = np.where(span > 0, span, 1.0)
-    # With a cell-count anchor the search meets its bound on area * N0; the exact count of the
-    # answer may be a cell or two lower, so the search aims EPS_SLACK (relative) higher.
+    # With a cell-count anchor the search meets its bound on area * (N0 + S - S0); the exact
+    # count of the answer may be a cell or two lower, so the search aims EPS_SLACK higher.
     xs = make_starts(model, starts, seed, *stream, x0=x0)
     slack = EPS_SLACK * abs(bound) if model.anchor(xs[0]) is not None else 0.0
 

@@ -308,7 +308,7 @@ class RoverSearchModel(SearchModel):
         )
 
     def derivatives(
-        self, x: np.ndarray, anchor: float, active: np.ndarray | None, state: Any = None
+        self, x: np.ndarray, anchor: CellAnchor, active: np.ndarray | None, state: Any = None
     ) -> SearchDerivatives:
         """Exact derivatives at one design (the scaled form).
 
