@@ -19,7 +19,14 @@ from .options import MethodOptions
 from .payoff import PayoffTable, payoff_table
 from .search import SearchModel, search_model
 
-__all__ = ["Candidate", "FrontStart", "previous_answer", "start_front", "warm_started_front"]
+__all__ = [
+    "Candidate",
+    "FrontStart",
+    "Revisit",
+    "previous_answer",
+    "start_front",
+    "warm_started_front",
+]
 
 #: One subproblem: ``(k, parameter, warm start or None) -> result`` with ``x``, ``nfev``,
 #: ``feasible``.
@@ -42,6 +49,19 @@ ChooseStart = Callable[[float, "list[Candidate]", "np.ndarray | None"], "np.ndar
 def previous_answer(parameter: float, candidates: list[Candidate], prev):
     """The default warm start: the previous subproblem's feasible answer."""
     return prev
+
+
+class Revisit(NamedTuple):
+    """A second pass over the subproblems, last to first (the weighted sum's).
+
+    A subproblem whose answer is beaten on its own scalar by a feasible design met later is
+    solved again from that design; both answers stay in the front.
+    """
+
+    scalar: Callable[[float], Callable[[np.ndarray], np.ndarray]]
+    """``parameter -> (minimized F (n, 2) -> (n,))``: the subproblem's own objective."""
+    solve: Solve
+    """Solves one subproblem again from the given design (one start)."""
 
 
 class FrontStart(NamedTuple):
@@ -85,6 +105,7 @@ def warm_started_front(
     options: dict[str, Any],
     started: float,
     choose_start: ChooseStart = previous_answer,
+    revisit: Revisit | None = None,
 ) -> Front:
     """Solve one subproblem per parameter, each warm-started, and keep the front.
 
@@ -114,11 +135,15 @@ def warm_started_front(
         Picks each subproblem's warm start from everything met so far (every start's
         answer and the payoff optima, each with its exact objectives and feasibility);
         default: the previous feasible answer.
+    revisit : Revisit, optional
+        A second pass, last subproblem to first: each answer beaten on its own scalar by a
+        feasible design met afterwards is solved again from that design.
 
     Returns
     -------
     Front
-        ``meta``: options, payoff table, parameters, evaluations, seconds, message.
+        ``meta``: options, payoff table, parameters, evaluations, seconds, and with
+        ``revisit`` the subproblems solved again (``revisited``).
     """
     nfev = payoff.nfev
     X, prev = [payoff.x_f1, payoff.x_f2], first_start
@@ -127,14 +152,37 @@ def warm_started_front(
     (i1, i2), (n1, n2) = payoff.ideal, payoff.nadir
     F_payoff = model.senses.minimized_columns([i1, n1], [n2, i2])
     candidates = [Candidate(x, F_payoff[k], payoff.feasible[k]) for k, x in enumerate(X)]
+    answers = []  # each subproblem's answer
     for k, value in enumerate(parameters):
         res = solve(k, float(value), choose_start(float(value), candidates, prev))
         nfev += res.nfev
         X.append(res.x)
+        F_res = model.senses.minimized_columns([res.f1], [res.f2])[0]
+        answers.append(Candidate(res.x, F_res, bool(res.feasible)))
         for r in res.get("runs", [res]):
             F = model.senses.minimized_columns([r.f1], [r.f2])[0]
             candidates.append(Candidate(r.x, F, bool(r.feasible)))
         prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
+    again: list[int] = []
+    if revisit is not None:
+        for k in reversed(range(len(parameters))):
+            value = float(parameters[k])
+            f = revisit.scalar(value)
+            own = answers[k]
+            feasible = [c for c in candidates if c.feasible]
+            if not feasible:
+                continue
+            scores = f(np.array([c.F for c in feasible]))
+            best = int(np.argmin(scores))
+            if own.feasible and scores[best] >= f(own.F[None])[0]:
+                continue
+            res = revisit.solve(k, value, feasible[best].x)
+            nfev += res.nfev
+            X.append(res.x)
+            again.append(k)
+            for r in res.get("runs", [res]):
+                F = model.senses.minimized_columns([r.f1], [r.f2])[0]
+                candidates.append(Candidate(r.x, F, bool(r.feasible)))
     meta = {
         "options": options,
         "payoff": payoff.to_dict(),
@@ -142,4 +190,6 @@ def warm_started_front(
         "evaluations": int(nfev),
         "seconds": time.perf_counter() - started,
     }
+    if revisit is not None:
+        meta["revisited"] = [float(parameters[k]) for k in again]
     return model.front(np.array(X), method=method, seed=seed, meta=meta)

@@ -19,7 +19,7 @@ from .scalarize import make_scalar
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
-from .warm_start import start_front, warm_started_front
+from .warm_start import Revisit, start_front, warm_started_front
 
 __all__ = ["solve_weighted_sum", "weighted_sum_front"]
 
@@ -110,8 +110,13 @@ def weighted_sum_front(
     """A front from weighted sums with ``a1`` over ``linspace(0, 1, n_weights)``.
 
     Each weight is solved with ``starts`` starts: the previous weight's answer (warm start;
-    the dithered initial guess for the first), then seeded random ones. The payoff optima
-    (``a1 = 1`` and ``a1 = 0`` solved alone) are candidates too. Weighted sums reach only the
+    the dithered initial guess for the first), then seeded random ones. Then a second pass
+    from the last weight to the first: a weight whose answer is beaten on its own weighted
+    sum by a design met afterwards (a start's answer at another weight, a payoff optimum) is
+    solved again from that design with one start; both answers stay (when the chain of warm
+    starts stays at one end of the front and then jumps to the other, the weights before the
+    jump get a start from beyond it). The payoff optima (``a1 = 1`` and ``a1 = 0`` solved alone)
+    are candidates too. Weighted sums reach only the
     convex hull of a front; see :func:`~pareto_rovers.solvers.epsilon.epsilon_constraint_front`.
 
     Parameters
@@ -130,7 +135,7 @@ def weighted_sum_front(
     -------
     Front
         Feasible non-dominated points; ``meta`` records the options, the payoff table, the
-        ``a1`` of every solve, evaluations and seconds.
+        ``a1`` of every solve, the ``revisited`` ones, evaluations and seconds.
 
     Raises
     ------
@@ -152,6 +157,22 @@ def weighted_sum_front(
             stream=(Stream.WEIGHTED_SUM, k),
         )
 
+    def solve_again(k: int, a1: float, x0: np.ndarray | None) -> OptimizeResult:
+        return solve_weighted_sum(
+            model,
+            a1,
+            ideal=payoff.ideal,
+            nadir=payoff.nadir,
+            x0=x0,
+            starts=1,
+            seed=seed,
+            scalarization=opts.scalarization,
+            stream=(Stream.WEIGHTED_SUM, k),
+        )
+
+    def scalar(a1: float):
+        return make_scalar(opts.scalarization, a1, payoff.ideal, payoff.nadir, model.senses)
+
     return warm_started_front(
         model,
         method="weighted-sum",
@@ -163,4 +184,5 @@ def weighted_sum_front(
         first_start=None,
         options=opts.to_dict(),
         started=t0,
+        revisit=Revisit(scalar, solve_again),
     )

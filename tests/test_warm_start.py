@@ -1,0 +1,74 @@
+"""The warm-started front skeleton's second pass (the weighted sum's revisit)."""
+
+from __future__ import annotations
+
+import numpy as np
+from conftest import CONFIGS_DIR
+from pymoo.core.problem import Problem
+from scipy.optimize import OptimizeResult
+
+from pareto_rovers import load_scenario
+from pareto_rovers.senses import MIN_SENSES
+from pareto_rovers.solvers import weighted_sum_front
+from pareto_rovers.solvers.payoff import PayoffTable
+from pareto_rovers.solvers.search import PymooSearchModel
+from pareto_rovers.solvers.warm_start import Revisit, warm_started_front
+
+
+class Curve(Problem):
+    """F = (x, (1 - x)**2) on [0, 1]."""
+
+    def __init__(self):
+        super().__init__(n_var=1, n_obj=2, xl=0.0, xu=1.0)
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        out["F"] = np.column_stack([x[:, 0], (1 - x[:, 0]) ** 2])
+
+
+def answer(v):
+    return OptimizeResult(x=np.array([v]), f1=v, f2=(1 - v) ** 2, feasible=True, nfev=1)
+
+
+def test_revisit_solves_again_from_a_later_design_that_beats_an_answer():
+    model = PymooSearchModel(Curve())
+    payoff = PayoffTable((0.0, 0.0), (1.0, 1.0), np.zeros(1), np.ones(1), (False, False), 0, 0.0,
+                         MIN_SENSES)  # fmt: skip
+    forward = {0: 0.0, 1: 0.5, 2: 0.9}  # a = 0 (f2 alone) answers x = 0, a = 1 (f1) x = 0.9
+    calls = []
+
+    def solve_again(k, a, x0):
+        calls.append((k, a, float(x0[0])))
+        return answer(float(x0[0]) * 0.5 + 0.05)
+
+    def scalar(a):
+        return lambda F: a * F[:, 0] + (1 - a) * F[:, 1]
+
+    front = warm_started_front(
+        model,
+        method="weighted-sum",
+        seed=0,
+        payoff=payoff,
+        parameters=[0.0, 0.5, 1.0],
+        parameter_name="a1",
+        solve=lambda k, a, x0: answer(forward[k]),
+        first_start=None,
+        options={},
+        started=0.0,
+        revisit=Revisit(scalar, solve_again),
+    )
+    # last to first: at a = 1, x = 0 (met at a = 0) beats 0.9; at a = 0.5 its own 0.5 (0.375)
+    # beats 0 (0.5), 0.9 (0.455) and the revisit's 0.05 (0.476); at a = 0 (f2 alone) 0.9
+    # (0.01) beats 0 (1) and 0.05 (0.9025)
+    assert calls == [(2, 1.0, 0.0), (0, 0.0, 0.9)]
+    assert front.meta["revisited"] == [1.0, 0.0]
+    # every answer stays (the forward ones, the revisits' 0.05 and 0.5, the payoff designs 0
+    # and 1), duplicates once: all lie on the front
+    assert sorted(np.round(front.X[:, 0], 6).tolist()) == [0.0, 0.05, 0.5, 0.9, 1.0]
+
+
+def test_weighted_sum_front_revisits_and_keeps_its_forward_answers():
+    s = load_scenario(CONFIGS_DIR / "sim1.toml")
+    front = weighted_sum_front(s, seed=0, n_weights=5, starts=2)
+    assert set(front.meta["revisited"]) <= set(front.meta["a1"])
+    again = weighted_sum_front(s, seed=0, n_weights=5, starts=2)
+    np.testing.assert_array_equal(front.X, again.X)
