@@ -144,31 +144,21 @@ def weighted_sum_front(
     """
     t0, opts, model, payoff = start_front(target, WeightedSumOptions, options, seed, payoff)
 
-    def solve(k: int, a1: float, x0: np.ndarray | None) -> OptimizeResult:
-        return solve_weighted_sum(
-            model,
-            a1,
-            ideal=payoff.ideal,
-            nadir=payoff.nadir,
-            x0=x0,
-            starts=opts.starts,
-            seed=seed,
-            scalarization=opts.scalarization,
-            stream=(Stream.WEIGHTED_SUM, k),
-        )
+    def solver(starts: int):
+        def solve(k: int, a1: float, x0: np.ndarray | None) -> OptimizeResult:
+            return solve_weighted_sum(
+                model,
+                a1,
+                ideal=payoff.ideal,
+                nadir=payoff.nadir,
+                x0=x0,
+                starts=starts,
+                seed=seed,
+                scalarization=opts.scalarization,
+                stream=(Stream.WEIGHTED_SUM, k),
+            )
 
-    def solve_again(k: int, a1: float, x0: np.ndarray | None) -> OptimizeResult:
-        return solve_weighted_sum(
-            model,
-            a1,
-            ideal=payoff.ideal,
-            nadir=payoff.nadir,
-            x0=x0,
-            starts=1,
-            seed=seed,
-            scalarization=opts.scalarization,
-            stream=(Stream.WEIGHTED_SUM, k),
-        )
+        return solve
 
     def scalar(a1: float):
         return make_scalar(opts.scalarization, a1, payoff.ideal, payoff.nadir, model.senses)
@@ -180,9 +170,9 @@ def weighted_sum_front(
         payoff=payoff,
         parameters=np.linspace(0.0, 1.0, opts.n_weights),
         parameter_name="a1",
-        solve=solve,
+        solve=solver(opts.starts),
         first_start=None,
         options=opts.to_dict(),
         started=t0,
-        revisit=Revisit(scalar, solve_again),
+        revisit=Revisit(scalar, solver(1)),  # the second pass: one start, the better design
     )
