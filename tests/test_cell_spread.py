@@ -143,3 +143,12 @@ def test_spread_of_a_design_has_the_same_bits_alone_and_in_a_batch(sim2):
     together = cell_spread(sim2, simulate(sim2, X), anchor)
     alone = [cell_spread(sim2, simulate(sim2, x[None]), anchor)[0] for x in X]
     np.testing.assert_array_equal(together, alone)
+
+
+def test_values_without_an_anchor_smooth_like_a_round_starting_at_row_0(sim2):
+    m = RoverSearchModel(sim2)
+    X = m.random_starts(6, np.random.default_rng(9))
+    free, held = m.values(X), m.values(X, m.anchor(X[0]))
+    np.testing.assert_array_equal(free.F_smooth[1:], held.F[1:])
+    np.testing.assert_array_equal(free.F_smooth[0], free.F[0])
+    assert free.F_smooth[0, 0] == pytest.approx(held.F[0, 0], rel=1e-15)

@@ -290,14 +290,15 @@ class RoverSearchModel(SearchModel):
         tr = simulate(s, X)
         c = constraints(s, tr, X)
         area, f2 = bounding_area(tr), consensus_error(tr)
-        if anchor is None:  # exact values, derivatives with the base design's cell count
+        if anchor is None:  # exact values; smooth ones as a round starting at row 0 sees them
             ob = objectives(s, tr, margin=False)
             F = self.senses.minimized_columns(ob.f1, f2)
-            F_smooth = self.senses.minimized_columns(area * ob.cell_value[0], f2)
+            base = cell_anchor(s, simulate(s, X[:1]), float(ob.cell_value[0]))
+            F_smooth = self.senses.minimized_columns(area * self._smooth_cells(tr, base), f2)
             F_smooth[0] = F[0]
         else:  # one round of the cell-count continuation: f1 = area * (N0 + S - S0), smooth;
             # the exact cell count is not needed
-            F = F_smooth = self.senses.minimized_columns(area * self._cells(tr, anchor), f2)
+            F = F_smooth = self.senses.minimized_columns(area * self._smooth_cells(tr, anchor), f2)
         target = tr.end(s.leader) - s.target_array
         # rows that sum to one by construction are no constraint (and a zero row of the
         # equality Jacobian would make SLSQP's subproblem singular)
@@ -317,7 +318,7 @@ class RoverSearchModel(SearchModel):
         """
         s = self.scenario
         tg = tangents(s, np.asarray(x, float), state)
-        cells = self._cells(tg.trajectory, anchor)[0]
+        cells = self._smooth_cells(tg.trajectory, anchor)[0]
         area = bounding_area(tg.trajectory)[0]
         df1 = cells * area_gradient(tg) + area * cell_spread_gradient(s, tg, anchor)
         dF = self.senses.minimized(np.stack([df1, consensus_error_gradient(tg)], axis=1)).T
@@ -331,7 +332,7 @@ class RoverSearchModel(SearchModel):
         cols = np.arange(n_ineq) if active is None else np.asarray(active, dtype=np.int64)
         return SearchDerivatives(F=dF, eq=deq, ineq=-constraint_jacobian(s, tg, 2 + cols))
 
-    def _cells(self, tr, anchor: CellAnchor) -> np.ndarray:
+    def _smooth_cells(self, tr, anchor: CellAnchor) -> np.ndarray:
         """``(n,)`` the round's smooth cell value ``N0 + S(x) - S(x0)``."""
         return anchor.value + (cell_spread(self.scenario, tr, anchor) - anchor.spread)
 
