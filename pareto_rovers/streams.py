@@ -40,6 +40,8 @@ class Stream(enum.IntEnum):
     POLISH = 5
     #: The hybrid's focused NSGA-II run on the largest-area end (one per run: index 0).
     FOCUS = 6
+    #: The hybrid's push beyond the largest area found (one per run: index 0).
+    PUSH = 7
 
 
 #: Per purpose: (first stage number, how many indices are numbered; None: all of them).
@@ -53,6 +55,7 @@ STAGES: dict[Stream, tuple[int, int | None]] = {
     Stream.POPULATION: (2000, 1),
     Stream.POLISH: (3000, None),
     Stream.FOCUS: (2001, 1),
+    Stream.PUSH: (2002, 1),
 }
 #: Second entropy word of an index beyond its purpose's numbered range (no stage uses it).
 OVERFLOW = 2**32 - 1

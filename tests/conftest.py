@@ -46,6 +46,7 @@ seeds = [0, 1]
 [methods.weighted-sum]
 n_weights = 3
 starts = 1
+payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 12

@@ -32,6 +32,7 @@ seeds = [0]
 [methods.weighted-sum]
 n_weights = 2
 starts = 1
+payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 12

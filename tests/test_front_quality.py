@@ -110,7 +110,7 @@ def test_epsilon_walks_down_from_the_area_optimum():
     s = parse_scenario(
         {"name": "small", "steps": 8, "target": [2.0, 6.0], "min_spacing": 0.1, "max_spacing": 3.0}
     )
-    front = epsilon_constraint_front(s, seed=0, n_points=4, starts=1)
+    front = epsilon_constraint_front(s, seed=0, n_points=4, starts=1, payoff_starts=1)
     eps = front.meta["eps"]
     p = front.meta["payoff"]
     assert eps[0] == pytest.approx(p["ideal"][0]) and eps[-1] == pytest.approx(p["nadir"][0])

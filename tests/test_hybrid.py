@@ -22,9 +22,9 @@ from pareto_rovers.sweep.results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep
 from pareto_rovers.sweep.spec import load_plan
 
-WS = {"n_weights": 3, "starts": 1}
-EPS = {"n_points": 3, "starts": 1}
-EVO = {"pop_size": 16, "n_gen": 10, "n_focus": 5}
+WS = {"n_weights": 3, "starts": 1, "payoff_starts": 1}
+EPS = {"n_points": 3, "starts": 1, "payoff_starts": 1}
+EVO = {"pop_size": 16, "n_gen": 10, "n_focus": 5, "n_push": 5}
 POLISH = 2
 SPEC = """\
 [sweep]
@@ -35,10 +35,12 @@ seeds = [0]
 [methods.weighted-sum]
 n_weights = 3
 starts = 1
+payoff_starts = 1
 
 [methods.epsilon-constraint]
 n_points = 3
 starts = 1
+payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 16
@@ -48,6 +50,7 @@ n_gen = 10
 pop_size = 16
 n_gen = 10
 n_focus = 5
+n_push = 5
 n_polish = 2
 """
 
@@ -120,13 +123,15 @@ def test_stages_give_the_same_bits_as_computing_them(by_itself, staged, kind):
 
 
 def test_stage_reuse_holds_when_the_stage_options_differ():
-    """ws and eps with different ``starts``: stages from the pure methods must still match.
+    """ws and eps with different ``payoff_starts``: stages from the pure methods still match.
 
-    The pure epsilon-constraint front computes its payoff table with its own ``starts``; a
+    The pure epsilon-constraint front computes its payoff table with its own
+    ``payoff_starts``; a
     hybrid that computes its stages itself must reproduce that front, not another.
     """
     problem = get_problem("zdt3")
-    ws_opts, eps_opts = {"n_weights": 3, "starts": 1}, {"n_points": 3, "starts": 2}
+    ws_opts = {"n_weights": 3, "starts": 1, "payoff_starts": 1}
+    eps_opts = {"n_points": 3, "starts": 2, "payoff_starts": 2}
     ws = weighted_sum_front(problem, seed=0, **ws_opts)
     eps = epsilon_constraint_front(problem, seed=0, **eps_opts)
     opts = {"seed": 0, "pop_size": 16, "n_gen": 5, "n_polish": 2, "weighted_sum": ws_opts,
@@ -235,8 +240,8 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
     spec.write_text(
         '[sweep]\nscenarios = ["pymoo:zdt3"]\n'
         'methods = ["weighted-sum", "epsilon-constraint", "hybrid"]\nseeds = [0]\n'
-        "[methods.weighted-sum]\nn_weights = 3\nstarts = 1\n"
-        "[methods.epsilon-constraint]\nn_points = 3\nstarts = 2\n"
+        "[methods.weighted-sum]\nn_weights = 3\nstarts = 1\npayoff_starts = 1\n"
+        "[methods.epsilon-constraint]\nn_points = 3\nstarts = 2\npayoff_starts = 2\n"
         "[methods.hybrid]\npop_size = 16\nn_gen = 5\nn_polish = 2\n",
         encoding="utf-8",
     )
@@ -262,12 +267,12 @@ def test_polished_in_front_counts_only_new_designs_kept_bit_for_bit():
 
 
 def test_hybrid_defaults_are_the_measured_ones():
-    # measured in docs/methods.md: 20 polishes never reached the front; 200 x 400 and a
-    # 200-generation focused run on the largest areas pay
+    # measured in docs/methods.md: 20 polishes never reached the front; 200 x 400, a
+    # 200-generation focused run on the largest areas and a 150-generation push beyond them pay
     from pareto_rovers.solvers.options import HybridOptions
 
     d = HybridOptions.from_mapping({})
-    assert (d.pop_size, d.n_gen, d.n_focus, d.n_polish) == (200, 400, 200, 0)
+    assert (d.pop_size, d.n_gen, d.n_focus, d.n_push, d.n_polish) == (200, 400, 200, 150, 0)
 
 
 def test_the_focused_stage_searches_the_largest_areas(by_itself):
@@ -276,6 +281,31 @@ def test_the_focused_stage_searches_the_largest_areas(by_itself):
     # the floor is inside the front's f1 range, near its top (FOCUS_SHARE of the range)
     assert floor is not None and by_itself.f1.min() <= floor <= by_itself.f1.max()
     assert m["focus_points"] > 0
+
+
+def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
+    from pareto_rovers.solvers.hybrid import _focus
+    from pareto_rovers.solvers.search import search_model
+    from pareto_rovers.streams import Stream
+
+    model = search_model(sim1)
+    evo = evolve_front(model, pop_size=16, n_gen=5, seed=0)
+    push = _focus(model, evo.X, evo.F, 0.0, 5, 8, 0, Stream.PUSH)
+    # share 0: the floor is the largest area in the given front, every design it keeps is
+    # an evaluated feasible design, and it starts from the design(s) holding that area
+    assert push.floor == evo.f1.max() and push.evaluations > 0
+    assert len(push.X) and np.all(np.isfinite(push.F))
+    none = _focus(model, evo.X, evo.F, 0.0, 0, 8, 0, Stream.PUSH)
+    assert none.floor is None and len(none.X) == 0 and none.evaluations == 0
+
+
+def test_the_hybrid_records_its_push(by_itself):
+    m = by_itself.meta["stages"]
+    # the push's floor is the largest area of the main and the focused runs: at or above
+    # the focused run's floor, within the front's f1 range
+    assert m["push_f1_floor"] >= m["focus_f1_floor"]
+    assert by_itself.f1.min() <= m["push_f1_floor"] <= by_itself.f1.max()
+    assert m["push_points"] >= 0
 
 
 def test_f1_floor_adds_one_scaled_constraint_and_stages_get_their_own_stream(sim1):

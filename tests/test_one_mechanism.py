@@ -140,6 +140,7 @@ def test_stream_numbering_is_pinned():
     assert stream_entropy(7, Stream.POPULATION) == (7, 2000)
     assert stream_entropy(7, Stream.POLISH, 4, 1) == (7, 3004, 1)
     assert stream_entropy(7, Stream.FOCUS, 0, 1) == (7, 2001, 1)
+    assert stream_entropy(7, Stream.PUSH, 0, 1) == (7, 2002, 1)
     assert stream_entropy(7, Stream.WEIGHTED_SUM, 990, 1) == (7, OVERFLOW, 2, 990, 1)
     assert stream_entropy(7, Stream.EPSILON, 999, 0) == (7, OVERFLOW, 3, 999, 0)
     a = child_rng(7, Stream.WEIGHTED_SUM, 5, 1).random(4)
@@ -193,7 +194,13 @@ def test_hybrid_stage_defaults_are_the_pure_methods_defaults():
     h = HybridOptions()
     assert h.weighted_sum == WeightedSumOptions() and h.epsilon == EpsilonOptions()
     assert HybridOptions.from_mapping({"weighted_sum": {}}).weighted_sum == WeightedSumOptions()
-    assert HybridOptions.names(nested=False) == ("pop_size", "n_gen", "n_focus", "n_polish")
+    assert HybridOptions.names(nested=False) == (
+        "pop_size",
+        "n_gen",
+        "n_focus",
+        "n_push",
+        "n_polish",
+    )
 
 
 @pytest.mark.parametrize(

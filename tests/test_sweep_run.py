@@ -43,10 +43,12 @@ seeds = [0, 1]
 [methods.weighted-sum]
 n_weights = 3
 starts = 1
+payoff_starts = 1
 
 [methods.epsilon-constraint]
 n_points = 3
 starts = 1
+payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 16

@@ -68,7 +68,56 @@ def test_revisit_solves_again_from_a_later_design_that_beats_an_answer():
 
 def test_weighted_sum_front_revisits_and_keeps_its_forward_answers():
     s = load_scenario(CONFIGS_DIR / "sim1.toml")
-    front = weighted_sum_front(s, seed=0, n_weights=5, starts=2)
+    front = weighted_sum_front(s, seed=0, n_weights=5, starts=2, payoff_starts=2)
     assert set(front.meta["revisited"]) <= set(front.meta["a1"])
-    again = weighted_sum_front(s, seed=0, n_weights=5, starts=2)
+    again = weighted_sum_front(s, seed=0, n_weights=5, starts=2, payoff_starts=2)
     np.testing.assert_array_equal(front.X, again.X)
+
+
+def test_every_starts_answer_is_a_front_candidate():
+    # one subproblem, two starts: the best start's answer (x = 0.2) and another start's
+    # answer (x = 0.7) that loses on the subproblem's scalar but is non-dominated: both are
+    # in the front, and the other start's answer is a warm-start candidate too
+    model = PymooSearchModel(Curve())
+    payoff = PayoffTable((0.0, 0.0), (1.0, 1.0), np.zeros(1), np.ones(1), (False, False), 0, 0.0,
+                         MIN_SENSES)  # fmt: skip
+    seen = []
+
+    def solve(k, a, x0):
+        best, other = answer(0.2), answer(0.7)
+        return OptimizeResult(best, runs=[best, other], nfev=2)
+
+    def choose(value, candidates, prev):
+        seen.append(sorted(round(float(c.x[0]), 6) for c in candidates))
+        return prev
+
+    front = warm_started_front(
+        model,
+        method="epsilon-constraint",
+        seed=0,
+        payoff=payoff,
+        parameters=[0.5, 0.4],
+        parameter_name="eps",
+        solve=solve,
+        first_start=None,
+        options={},
+        started=0.0,
+        choose_start=choose,
+    )
+    assert sorted(np.round(front.X[:, 0], 6).tolist()) == [0.0, 0.2, 0.7, 1.0]
+    assert seen == [[0.0, 1.0], [0.0, 0.2, 0.7, 1.0]]
+    assert front.meta["evaluations"] == 4
+
+
+def test_payoff_starts_sets_the_payoff_tables_starts():
+    from pareto_rovers.solvers import epsilon_constraint_front, payoff_table
+
+    s = load_scenario(CONFIGS_DIR / "sim1.toml")
+    table = payoff_table(s, starts=2, seed=0).to_dict()
+    table.pop("seconds")
+    for front in (
+        weighted_sum_front(s, seed=0, n_weights=2, starts=1, payoff_starts=2),
+        epsilon_constraint_front(s, seed=0, n_points=2, starts=1, payoff_starts=2),
+    ):
+        assert {k: v for k, v in front.meta["payoff"].items() if k != "seconds"} == table
+        assert front.meta["options"]["payoff_starts"] == 2

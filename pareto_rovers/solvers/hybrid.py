@@ -10,13 +10,17 @@
    largest-area end, where the fronts lose most: seeded with NSGA-II's designs in the top
    :data:`FOCUS_SHARE` of its front's f1 range and kept there by one more constraint (f1 at
    least the lower edge of that share).
-4. Optionally (``n_polish``, off by default), up to ``n_polish`` points of NSGA-II's front,
+4. A push (``n_push`` generations, population ``pop_size // 2``) beyond the largest area
+   found so far: seeded with the designs that hold it, its f1 floor that area itself, so
+   that selection climbs the area first (pymoo ranks infeasible designs by how far they
+   miss) and then trades consensus among the larger areas it reaches.
+5. Optionally (``n_polish``, off by default), up to ``n_polish`` points of NSGA-II's front,
    evenly spread along f1, each polished by an epsilon-constraint SLSQP solve started from it
    with its own f1 as the bound. On the paper's scenarios these solves mostly end below
    their bound (the cell count changes under them) and no polished point reached the front
    (``meta["stages"]["polished_in_front"]`` counts them), so the default spends that time
    on NSGA-II generations instead.
-5. The front: the feasible non-dominated set of everything above. It contains the pure
+6. The front: the feasible non-dominated set of everything above. It contains the pure
    SLSQP fronts' points, so its hypervolume is never below theirs.
 """
 
@@ -84,9 +88,10 @@ def hybrid_front(
         computed with the stage options (a sweep passes its stored ones); skips step 1.
     **options
         :class:`~pareto_rovers.solvers.options.HybridOptions`: ``pop_size`` (200), ``n_gen``
-        (400), ``n_polish`` (0), ``weighted_sum`` and ``epsilon`` (the stages' options, as
-        mappings; pass the pure methods' options to reuse their exact points). The payoff
-        table uses the weighted sum's ``starts``.
+        (400), ``n_focus`` (200), ``n_push`` (150), ``n_polish`` (0), ``weighted_sum`` and
+        ``epsilon`` (the stages' options, as mappings; pass the pure methods' options to
+        reuse their exact points). The payoff table uses the weighted sum's
+        ``payoff_starts``.
 
     Returns
     -------
@@ -117,13 +122,20 @@ def hybrid_front(
         n_gen=opts.n_gen,
         initial=_spread_seeds(all_seeds, F, opts.pop_size),
     )
-    focus = _focus(model, evo, opts, seed)
+    half = max(4, opts.pop_size // 2)
+    focus = _focus(model, evo.X, evo.F, FOCUS_SHARE, opts.n_focus, half, seed, Stream.FOCUS)
+    so_far = np.vstack([evo.X, focus.X]), np.vstack([evo.F, focus.F])
+    push = _focus(model, *so_far, 0.0, opts.n_push, half, seed, Stream.PUSH)
     polished, polish_evals = _polish(model, evo, st.bounds, opts.n_polish, seed)
     meta = {
         "options": opts.to_dict(),
         "payoff": st.weighted_sum.meta["payoff"],
         "evaluations": int(
-            st.evaluations + evo.meta["evaluations"] + focus.evaluations + polish_evals
+            st.evaluations
+            + evo.meta["evaluations"]
+            + focus.evaluations
+            + push.evaluations
+            + polish_evals
         ),
         "seconds": time.perf_counter() - t0,
         "stages": {
@@ -132,11 +144,14 @@ def hybrid_front(
             "nsga2_points": len(evo),
             "focus_points": len(focus.X),
             "focus_f1_floor": focus.floor,
+            "push_points": len(push.X),
+            "push_f1_floor": push.floor,
             "polished": len(polished),
             "slsqp_evaluations": int(st.evaluations),
         },
     }
-    candidates = np.vstack([all_seeds, evo.X, focus.X, *([np.array(polished)] if polished else [])])
+    found = [all_seeds, evo.X, focus.X, push.X, *([np.array(polished)] if polished else [])]
+    candidates = np.vstack(found)
     front = model.front(
         candidates,
         method="hybrid",
@@ -174,11 +189,11 @@ def _slsqp_stages(
 ) -> _Stages:
     """Both SLSQP fronts, computed as the pure methods do, or the stored ones checked."""
     ws_opts, eps_opts = opts.weighted_sum, opts.epsilon
-    # each pure method computes its payoff table with its own starts; when those agree the
-    # table is the same and is paid for once
-    same_payoff = ws_opts.starts == eps_opts.starts
+    # each pure method computes its payoff table with its own payoff_starts; when those agree
+    # the table is the same and is paid for once
+    same_payoff = ws_opts.payoff_starts == eps_opts.payoff_starts
     if stages is None:
-        payoff = payoff_table(model, starts=ws_opts.starts, seed=seed)
+        payoff = payoff_table(model, starts=ws_opts.payoff_starts, seed=seed)
         ws = weighted_sum_front(model, seed=seed, payoff=payoff, **ws_opts.to_dict())
         eps_payoff = payoff if same_payoff else None
         eps = epsilon_constraint_front(model, seed=seed, payoff=eps_payoff, **eps_opts.to_dict())
@@ -233,37 +248,51 @@ def _spread_seeds(X: np.ndarray, F: np.ndarray, n: int) -> np.ndarray:
 
 
 class _Focus(NamedTuple):
-    """The focused run's front designs, its f1 floor (natural units) and evaluations."""
+    """A focused run's front (designs, minimized objectives), its f1 floor, evaluations."""
 
     X: np.ndarray
+    F: np.ndarray
     floor: float | None
     evaluations: int
 
 
-def _focus(model: SearchModel, evo: Front, opts: HybridOptions, seed: int) -> _Focus:
-    """NSGA-II again on the top :data:`FOCUS_SHARE` of ``evo``'s f1 range, seeded from it."""
-    none = _Focus(np.zeros((0, model.n_var)), None, 0)
-    if not (opts.n_focus and len(evo) > 1):
+def _focus(
+    model: SearchModel,
+    X: np.ndarray,
+    F: np.ndarray,
+    share: float,
+    n_gen: int,
+    pop_size: int,
+    seed: int,
+    stream: Stream,
+) -> _Focus:
+    """NSGA-II again on the top ``share`` of the f1 range of ``(X, F)``, seeded from it.
+
+    Its selection is held at f1 at least that share's lower edge (``share = 0``: at least
+    the largest area in ``F``, the push); its initial population starts with the designs of
+    ``X`` at or above the edge.
+    """
+    none = _Focus(np.zeros((0, model.n_var)), np.zeros((0, 2)), None, 0)
+    if not (n_gen and len(X) > 1):
         return none
-    F1 = evo.F[:, 0]  # minimized: the largest areas are the smallest values
+    F1 = F[:, 0]  # minimized: the largest areas are the smallest values
     lo, hi = float(F1.min()), float(F1.max())
     if hi <= lo:
         return none
-    edge = lo + FOCUS_SHARE * (hi - lo)
+    edge = lo + share * (hi - lo)
     floor = model.senses.signs[0] * edge  # natural units
-    top = evo.X[F1 <= edge]
     run = evolve_front(
         model,
         algorithm="nsga2",
         seed=seed,
         method="hybrid",
-        pop_size=max(4, opts.pop_size // 2),
-        n_gen=opts.n_focus,
-        initial=top,
+        pop_size=pop_size,
+        n_gen=n_gen,
+        initial=X[F1 <= edge],
         f1_floor=floor,
-        stream=Stream.FOCUS,
+        stream=stream,
     )
-    return _Focus(np.asarray(run.X), float(floor), int(run.meta["evaluations"]))
+    return _Focus(np.asarray(run.X), np.asarray(run.F), float(floor), int(run.meta["evaluations"]))
 
 
 def _polish(

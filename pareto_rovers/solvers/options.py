@@ -18,6 +18,7 @@ from .scalarize import SCALARIZATIONS
 
 __all__ = [
     "ALGORITHMS",
+    "PAYOFF_STARTS",
     "OptionError",
     "MethodOptions",
     "WeightedSumOptions",
@@ -31,6 +32,11 @@ __all__ = [
     "METHOD_OPTIONS",
     "METHODS",
 ]
+
+#: SLSQP starts per payoff objective of the front methods: the payoff table fixes a front's
+#: two ends (and the epsilon bounds' range), and 3 starts left Simulation I's largest area
+#: anywhere between 10,983 and 14,220 over seeds 0-4 (8 starts: 13,584-14,220; docs/methods.md).
+PAYOFF_STARTS = 8
 
 #: The pymoo algorithms ``evolve_front`` runs.
 ALGORITHMS = ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
@@ -138,14 +144,17 @@ class WeightedSumOptions(MethodOptions):
     n_weights : int
         Number of weights, ``>= 2``.
     starts : int
-        SLSQP starts per weight (and per payoff objective), ``>= 1``.
+        SLSQP starts per weight, ``>= 1``.
     scalarization : {"normalized", "paper"}
         See :mod:`pareto_rovers.solvers.scalarize`.
+    payoff_starts : int
+        SLSQP starts per payoff objective (the front's two ends), ``>= 1``.
     """
 
     n_weights: int = _option(21, _int_at_least(2))
     starts: int = _option(4, _int_at_least(1))
     scalarization: str = _option("normalized", _one_of(SCALARIZATIONS))
+    payoff_starts: int = _option(PAYOFF_STARTS, _int_at_least(1))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -157,11 +166,14 @@ class EpsilonOptions(MethodOptions):
     n_points : int
         Number of bounds, ``>= 2``.
     starts : int
-        SLSQP starts per bound (and per payoff objective), ``>= 1``.
+        SLSQP starts per bound, ``>= 1``.
+    payoff_starts : int
+        SLSQP starts per payoff objective (the range of the bounds), ``>= 1``.
     """
 
     n_points: int = _option(21, _int_at_least(2))
     starts: int = _option(4, _int_at_least(1))
+    payoff_starts: int = _option(PAYOFF_STARTS, _int_at_least(1))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -191,6 +203,9 @@ class HybridOptions(MethodOptions):
     n_focus : int
         Generations of the focused NSGA-II run on the largest-area end (population
         ``pop_size // 2``), ``>= 0`` (0: none).
+    n_push : int
+        Generations of the push beyond the largest area found (population
+        ``pop_size // 2``), ``>= 0`` (0: none).
     n_polish : int
         NSGA-II points polished by epsilon SLSQP, ``>= 0``. Off by default: on Simulations
         I-II the polished points never improved the front (docs/methods.md), and the same
@@ -205,6 +220,7 @@ class HybridOptions(MethodOptions):
     pop_size: int = _option(200, _int_at_least(4))
     n_gen: int = _option(400, _int_at_least(1))
     n_focus: int = _option(200, _int_at_least(0))
+    n_push: int = _option(150, _int_at_least(0))
     n_polish: int = _option(0, _int_at_least(0))
     weighted_sum: WeightedSumOptions = dataclasses.field(default_factory=WeightedSumOptions)
     epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)

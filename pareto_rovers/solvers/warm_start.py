@@ -82,13 +82,14 @@ def start_front(
 ) -> FrontStart:
     """Start the clock, resolve the options, build the model, compute the payoff table.
 
-    The payoff table uses the method's ``starts`` and the run's seed, unless one is given.
+    The payoff table uses the method's ``payoff_starts`` and the run's seed, unless one is
+    given.
     """
     started = time.perf_counter()
     opts = options_class.from_mapping(options)
     model = search_model(target)
     if payoff is None:
-        payoff = payoff_table(model, starts=opts.starts, seed=seed)
+        payoff = payoff_table(model, starts=opts.payoff_starts, seed=seed)
     return FrontStart(started, opts, model, payoff)
 
 
@@ -156,12 +157,9 @@ def warm_started_front(
     for k, value in enumerate(parameters):
         res = solve(k, float(value), choose_start(float(value), candidates, prev))
         nfev += res.nfev
-        X.append(res.x)
         F_res = model.senses.minimized_columns([res.f1], [res.f2])[0]
         answers.append(Candidate(res.x, F_res, bool(res.feasible)))
-        for r in res.get("runs", [res]):
-            F = model.senses.minimized_columns([r.f1], [r.f2])[0]
-            candidates.append(Candidate(r.x, F, bool(r.feasible)))
+        _meet(model, res, X, candidates)
         prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
     again: list[int] = []
     if revisit is not None:
@@ -178,11 +176,8 @@ def warm_started_front(
                 continue
             res = revisit.solve(k, value, feasible[best].x)
             nfev += res.nfev
-            X.append(res.x)
             again.append(k)
-            for r in res.get("runs", [res]):
-                F = model.senses.minimized_columns([r.f1], [r.f2])[0]
-                candidates.append(Candidate(r.x, F, bool(r.feasible)))
+            _meet(model, res, X, candidates)
     meta = {
         "options": options,
         "payoff": payoff.to_dict(),
@@ -193,3 +188,11 @@ def warm_started_front(
     if revisit is not None:
         meta["revisited"] = [float(parameters[k]) for k in again]
     return model.front(np.array(X), method=method, seed=seed, meta=meta)
+
+
+def _meet(model: SearchModel, res: OptimizeResult, X: list, candidates: list[Candidate]) -> None:
+    """Every start's answer of one solve becomes a front candidate and a warm-start candidate."""
+    for r in res.get("runs", [res]):
+        X.append(r.x)
+        F = model.senses.minimized_columns([r.f1], [r.f2])[0]
+        candidates.append(Candidate(r.x, F, bool(r.feasible)))
