@@ -27,10 +27,13 @@ from pareto_rovers.solvers import hybrid_front  # noqa: E402
 HYBRID = {
     "pop_size": 40,
     "n_gen": 60,
-    "n_focus": 0,  # the README's table was measured without the focused stage
+    # the README's table was measured without the focused stage and the push, with one
+    # start per payoff objective
+    "n_focus": 0,
+    "n_push": 0,
     "n_polish": 4,
-    "weighted_sum": {"n_weights": 5, "starts": 1},
-    "epsilon": {"n_points": 5, "starts": 1},
+    "weighted_sum": {"n_weights": 5, "starts": 1, "payoff_starts": 1},
+    "epsilon": {"n_points": 5, "starts": 1, "payoff_starts": 1},
 }
 
 

@@ -43,10 +43,13 @@ SCENARIOS = {"sim1": ROOT / "configs" / "sim1.toml", "sim2": ROOT / "configs" / 
 LONG_HYBRID = {
     "pop_size": 200,
     "n_gen": 500,
-    "n_focus": 0,  # the stored fronts were built before the focused stage existed
+    # the long runs of the stored fronts were made before the focused stage, the push and
+    # the payoff table's own starts existed (4 starts per payoff objective)
+    "n_focus": 0,
+    "n_push": 0,
     "n_polish": 60,
-    "weighted_sum": {"n_weights": 31, "starts": 4},
-    "epsilon": {"n_points": 31, "starts": 4},
+    "weighted_sum": {"n_weights": 31, "starts": 4, "payoff_starts": 4},
+    "epsilon": {"n_points": 31, "starts": 4, "payoff_starts": 4},
 }
 LONG_SMSEMOA = {"pop_size": 200, "n_gen": 2000}
 RUNS = ("hybrid", "smsemoa")

@@ -219,7 +219,11 @@ def _settings_section(data: SweepData) -> str:
     methods: dict[str, dict] = {}
     for meta in data.tasks.values():
         t = meta["task"]
-        methods.setdefault(t["method"], {**t["options"], **t.get("stage_options", {})})
+        # what ran: the options the method resolved (defaults filled in), as its front
+        # records them; a failed task has none, and shows its options as written
+        written = {**t["options"], **t.get("stage_options", {})}
+        resolved = meta.get("options")
+        methods.setdefault(t["method"], resolved if isinstance(resolved, dict) else written)
     rows = [
         {"method": m, "options": ", ".join(f"{k} = {v}" for k, v in o.items()) or "defaults"}
         for m, o in methods.items()

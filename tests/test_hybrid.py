@@ -122,16 +122,17 @@ def test_stages_give_the_same_bits_as_computing_them(by_itself, staged, kind):
     assert untimed(h.meta["payoff"]) == untimed(by_itself.meta["payoff"])
 
 
-def test_stage_reuse_holds_when_the_stage_options_differ():
-    """ws and eps with different ``payoff_starts``: stages from the pure methods still match.
+@pytest.mark.parametrize("eps_payoff_starts", [1, 2], ids=["shared table", "own table"])
+def test_stage_reuse_holds_when_the_stage_options_differ(eps_payoff_starts):
+    """ws and eps with different ``starts`` (and ``payoff_starts``): the stages still match.
 
-    The pure epsilon-constraint front computes its payoff table with its own
-    ``payoff_starts``; a
-    hybrid that computes its stages itself must reproduce that front, not another.
+    Each pure method computes its payoff table with its own ``payoff_starts``; a hybrid
+    that computes its stages itself shares one table when those agree (whatever the
+    ``starts``) and must reproduce each pure front either way, not another.
     """
     problem = get_problem("zdt3")
     ws_opts = {"n_weights": 3, "starts": 1, "payoff_starts": 1}
-    eps_opts = {"n_points": 3, "starts": 2, "payoff_starts": 2}
+    eps_opts = {"n_points": 3, "starts": 2, "payoff_starts": eps_payoff_starts}
     ws = weighted_sum_front(problem, seed=0, **ws_opts)
     eps = epsilon_constraint_front(problem, seed=0, **eps_opts)
     opts = {"seed": 0, "pop_size": 16, "n_gen": 5, "n_polish": 2, "weighted_sum": ws_opts,
@@ -140,6 +141,10 @@ def test_stage_reuse_holds_when_the_stage_options_differ():
     b = hybrid_front(problem, stages=(ws, eps), **opts)
     assert a.meta["stages"]["epsilon_points"] == len(eps)
     pd.testing.assert_frame_equal(a.data, b.data, check_exact=True)
+    # the shared table is paid for once
+    shared = ws.meta["payoff"]["nfev"] if eps_payoff_starts == 1 else 0
+    paid = a.meta["stages"]["slsqp_evaluations"]
+    assert paid == ws.meta["evaluations"] + eps.meta["evaluations"] - shared
 
 
 def test_hybrid_front_is_exactly_feasible(sim1, by_itself):
@@ -295,6 +300,8 @@ def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
     # an evaluated feasible design, and it starts from the design(s) holding that area
     assert push.floor == evo.f1.max() and push.evaluations > 0
     assert len(push.X) and np.all(np.isfinite(push.F))
+    # its population starts with the largest-area design, so its front keeps that area
+    assert model.senses.signs[0] * push.F[:, 0].min() >= push.floor
     none = _focus(model, evo.X, evo.F, 0.0, 0, 8, 0, Stream.PUSH)
     assert none.floor is None and len(none.X) == 0 and none.evaluations == 0
 
@@ -305,7 +312,8 @@ def test_the_hybrid_records_its_push(by_itself):
     # the focused run's floor, within the front's f1 range
     assert m["push_f1_floor"] >= m["focus_f1_floor"]
     assert by_itself.f1.min() <= m["push_f1_floor"] <= by_itself.f1.max()
-    assert m["push_points"] >= 0
+    # it starts from the design holding that area, a feasible design at its own floor
+    assert m["push_points"] >= 1
 
 
 def test_f1_floor_adds_one_scaled_constraint_and_stages_get_their_own_stream(sim1):

@@ -258,6 +258,23 @@ def test_resume_of_a_finished_sweep_changes_nothing(spec, reference_run, tmp_pat
     assert_same_sweep_files(reference_run, out)
 
 
+def test_resume_recomputes_a_task_written_by_another_version(spec, reference_run, tmp_path):
+    from pareto_rovers.storage import write_parquet
+
+    out = tmp_path / "old"
+    shutil.copytree(reference_run, out)
+    path = task_files(out)[0]
+    df, meta = read_parquet_with_meta(path)
+    # the same task, stored by an older pareto_rovers: its numbers may be another code's
+    old = {**meta, "versions": {**meta["versions"], "pareto_rovers": "0.1.0"}}
+    write_parquet(path, df, old)
+    proc = run_cli(spec, out, "--resume")
+    assert proc.returncode == 0, proc.stderr
+    assert f"(1 run now, {N_TASKS - 1} already finished, 0 failed)" in proc.stdout
+    assert read_parquet_with_meta(path)[1]["versions"] == meta["versions"]
+    assert_same_sweep_files(reference_run, out)
+
+
 def test_non_empty_out_is_refused_without_resume(spec, reference_run, capsys):
     before = snapshot(reference_run)
     code = main(["sweep", str(spec), "--out", str(reference_run), "--quiet"])

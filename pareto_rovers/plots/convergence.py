@@ -83,7 +83,7 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
         for (_, e), g in rows.groupby(["generation", "evaluations"], sort=True):
             evals.append(int(e) + int(offset))
             hv.append(hypervolume(data.minimized(scenario, g), ideal, nadir))
-        if total_e > evals[-1] and len(stored[t]):  # the run went on (hybrid: focus, polish)
+        if total_e > evals[-1] and len(stored[t]):  # the run went on (hybrid: focus, push, polish)
             evals.append(int(total_e))
             hv.append(hypervolume(stored[t], ideal, nadir))
         evals = np.array(evals)

@@ -129,10 +129,10 @@ def epsilon_constraint_front(
     seed : int
         Seed of every random start.
     payoff : PayoffTable, optional
-        A payoff table to reuse (else computed with the same ``starts`` and ``seed``).
+        A payoff table to reuse (else computed with ``payoff_starts`` starts and ``seed``).
     **options
         :class:`~pareto_rovers.solvers.options.EpsilonOptions`: ``n_points`` (21),
-        ``starts`` (4).
+        ``starts`` (4), ``payoff_starts`` (8).
 
     Returns
     -------

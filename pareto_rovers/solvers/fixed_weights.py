@@ -1,10 +1,10 @@
 """Fixed weights: how much of the front the optimized weights add.
 
 The ``fixed-weights`` method holds the followers' weights at a matrix chosen by a rule and
-optimizes only the leader's path, with the hybrid (its SLSQP stages, seeded NSGA-II and
-polish) on the scenario with ``fixed_weights``. Its points are stored as designs of the
-original scenario (the fixed weights written out), so ``compare`` sets them against the
-methods that optimize the weights too.
+optimizes only the leader's path, with the hybrid (its SLSQP stages, seeded NSGA-II, the
+focused run, the push and the optional polish) on the scenario with ``fixed_weights``. Its
+points are stored as designs of the original scenario (the fixed weights written out), so
+``compare`` sets them against the methods that optimize the weights too.
 
 Rules (:func:`fixed_weight_matrix`):
 

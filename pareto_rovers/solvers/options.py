@@ -256,7 +256,7 @@ class FixedWeightsOptions(HybridOptions):
 
     Attributes
     ----------
-    pop_size, n_gen, n_polish, weighted_sum, epsilon
+    pop_size, n_gen, n_focus, n_push, n_polish, weighted_sum, epsilon
         As :class:`HybridOptions`.
     weights : str or list of list of float
         ``"metropolis"``, ``"uniform"``, ``"paper"`` or an ``(m-1) x m`` matrix.

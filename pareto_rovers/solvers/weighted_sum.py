@@ -126,10 +126,10 @@ def weighted_sum_front(
     seed : int
         Seed of every random start.
     payoff : PayoffTable, optional
-        A payoff table to reuse (else computed with the same ``starts`` and ``seed``).
+        A payoff table to reuse (else computed with ``payoff_starts`` starts and ``seed``).
     **options
         :class:`~pareto_rovers.solvers.options.WeightedSumOptions`: ``n_weights`` (21),
-        ``starts`` (4), ``scalarization`` (``"normalized"``).
+        ``starts`` (4), ``scalarization`` (``"normalized"``), ``payoff_starts`` (8).
 
     Returns
     -------

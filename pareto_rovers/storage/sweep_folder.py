@@ -214,9 +214,12 @@ class SweepFolder:
     ) -> TaskRecord | None:
         """The stored record of ``task``, or ``None`` if it is not finished here.
 
-        A missing or damaged task file, or one that holds another task (other options, say),
-        does not count as finished: ``--resume`` recomputes it. ``same(stored, task)`` says
-        whether the stored task is this one (default: equal dicts).
+        A missing or damaged task file, one that holds another task (other options, say), or
+        one written with other versions of the toolkit or of the packages that decide the
+        numbers (:func:`~pareto_rovers.storage.tables.versions`) does not count as finished:
+        ``--resume`` recomputes it, so a resumed sweep never mixes fronts of two versions of
+        the code. ``same(stored, task)`` says whether the stored task is this one (default:
+        equal dicts).
         """
         path, trace_path = self.task_file(task["task_id"]), self.trace_file(task["task_id"])
         if not path.exists():
@@ -228,6 +231,8 @@ class SweepFolder:
             front = load_front(path, traces=traces)
             m = front.meta
             if not isinstance(m.get("task"), dict) or not (same or _equal)(m["task"], task):
+                return None
+            if m.get("versions") != versions():
                 return None
             return TaskRecord(
                 task=dict(task),
