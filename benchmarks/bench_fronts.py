@@ -9,8 +9,11 @@ methods, five seeds: the main job's options) into a temporary folder, timed, unl
 both on the best-known front's normalization (its ideal and nadir, reference point 1.1), with
 the best-known front from ``benchmarks/best_known.py``. The weighted sum is also scored
 against what a weighted sum can reach at best: the best-known front's convex hull (its
-supported points). A front that scores above 1 has points the best-known front lacks: merge
-it (``python benchmarks/best_known.py --no-runs --merge DIR``) and score again.
+supported points). A second table says where each method loses: its reach (the largest f1
+it found) and its ceiling at that reach, the score of the best-known points up to that f1
+alone: a method far below its ceiling loses inside its range, one near it loses at the end.
+A front that scores above 1 has points the best-known front lacks: merge it
+(``python benchmarks/best_known.py --no-runs --merge DIR``) and score again.
 
     python benchmarks/bench_fronts.py [--sweep DIR] [--config configs/seeds.toml]
 """
@@ -68,9 +71,13 @@ def score(sweep: Path) -> dict:
             for t in data.task_ids(label, method):
                 front = data.front(t)
                 F = data.minimized(label, front.data)
-                r = rows.setdefault(method, {"hv": [], "hull": [], "n": [], "s": [], "e": []})
+                keys = ("hv", "hull", "n", "s", "e", "reach", "ceiling")
+                r = rows.setdefault(method, {k: [] for k in keys})
                 hv = hypervolume(F, ideal, nadir)
                 r["hv"].append(hv / hv_bk)
+                f1 = front.data["f1"].to_numpy()
+                r["reach"].append(float(f1[F[:, 0].argmin()]) if len(F) else float("nan"))
+                r["ceiling"].append(ceiling(BK, F, ideal, nadir) / hv_bk)
                 r["hull"].append(hv / hv_hull)
                 r["n"].append(len(front))
                 run = data.runs[data.runs["task_id"] == t].iloc[0]
@@ -78,6 +85,13 @@ def score(sweep: Path) -> dict:
                 r["e"].append(float(run["evaluations"]))
         out[label] = {"rows": rows, "best_known_points": len(bk), "hull_of_best": hv_hull / hv_bk}
     return out
+
+
+def ceiling(BK: np.ndarray, F: np.ndarray, ideal, nadir) -> float:
+    """Hypervolume of the best-known points (minimized ``BK``) up to ``F``'s best f1."""
+    if not len(F):
+        return 0.0
+    return hypervolume(BK[BK[:, 0] >= F[:, 0].min()], ideal, nadir)
 
 
 def spread(v: list[float]) -> str:
@@ -128,6 +142,19 @@ def main() -> None:
         secs = np.mean([x for r in allr for x in r["s"]])
         ev = np.mean([x for r in allr for x in r["e"]])
         print(f"| {m} | {' | '.join(cells)} | {n:.0f} | {secs:.1f} | {ev:,.0f} |")
+    print()
+    head = " | ".join(f"{lb} reach (largest f1) | {lb} ceiling at it" for lb in labels)
+    print(f"| method | {head} |")
+    print("| --- |" + " ---: | ---: |" * len(labels))
+    for m in methods:
+        cells = []
+        for lb in labels:
+            r = scores[lb]["rows"].get(m)
+            if r is None:
+                cells += ["", ""]
+            else:
+                cells += [f"{np.mean(r['reach']):,.0f}", spread(r["ceiling"])]
+        print(f"| {m} | {' | '.join(cells)} |")
     for label in labels:
         ws = scores[label]["rows"].get("weighted-sum")
         if ws:

@@ -224,12 +224,17 @@ def _settings_section(data: SweepData) -> str:
         written = {**t["options"], **t.get("stage_options", {})}
         resolved = meta.get("options")
         methods.setdefault(t["method"], resolved if isinstance(resolved, dict) else written)
-    rows = [
-        {"method": m, "options": ", ".join(f"{k} = {v}" for k, v in o.items()) or "defaults"}
-        for m, o in methods.items()
-    ]
+    rows = [{"method": m, "options": _options_text(o) or "defaults"} for m, o in methods.items()]
     out += ["<h3>Methods</h3>", _table(pd.DataFrame(rows))]
     return "\n".join(out)
+
+
+def _options_text(options: dict) -> str:
+    """``k = v, ...``; a stage's own options (the hybrid's) in parentheses."""
+    return ", ".join(
+        f"{k} = ({_options_text(v)})" if isinstance(v, dict) else f"{k} = {v}"
+        for k, v in options.items()
+    )
 
 
 def _table(df: pd.DataFrame, floats: str = "{:.4g}") -> str:

@@ -122,12 +122,17 @@ def test_best_known_tools_score_a_front(tmp_path, monkeypatch):
     """bench_fronts' convex hull: supported points of a front with a dent."""
     sys.path.insert(0, str(ROOT / "benchmarks"))
     try:
-        from bench_fronts import supported
+        from bench_fronts import ceiling, supported
     finally:
         sys.path.remove(str(ROOT / "benchmarks"))
     F = np.array([[0.0, 1.0], [0.4, 0.7], [0.5, 0.4], [1.0, 0.0]])  # (0.4, 0.7) is in a dent
     H = supported(F)
     assert [tuple(p) for p in H] == [(0.0, 1.0), (0.5, 0.4), (1.0, 0.0)]
+    # the ceiling at a front's reach: the best-known points from its best f1 on, here
+    # (0.5, 0.4) and (1, 0) on the unit box, reference 1.1: 0.6 * 0.7 + 0.1 * 0.4
+    front = np.array([[0.5, 0.6], [0.9, 0.2]])
+    assert ceiling(H, front, (0.0, 0.0), (1.0, 1.0)) == pytest.approx(0.46)
+    assert ceiling(H, front[:0], (0.0, 0.0), (1.0, 1.0)) == 0.0
 
 
 def test_path_blend_keeps_paths_whole():

@@ -271,6 +271,39 @@ def test_polished_in_front_counts_only_new_designs_kept_bit_for_bit():
     assert _new_in_front([new_kept], known, front[:0]) == 0
 
 
+def test_a_polish_ending_on_a_focus_or_push_design_is_not_new(monkeypatch):
+    """The designs the focused run and the push found count as known, like NSGA-II's."""
+    from pareto_rovers.solvers import hybrid as H
+
+    seen = {}
+    focus, evolve = H._focus, H.evolve_front
+
+    def remember_focus(model, X, F, share, *args, **kwargs):
+        r = focus(model, X, F, share, *args, **kwargs)
+        seen["focus" if share else "push"] = r.X
+        return r
+
+    def remember_evo(*args, **kwargs):
+        seen["evo"] = evolve(*args, **kwargs)
+        return seen["evo"]
+
+    def polish_onto_them(model, evo, bounds, n_polish, seed):
+        # every design only the focused run or the push found, "polished" into itself
+        old = H._row_keys(seen["evo"].X)
+        mine = [x.copy() for x in np.vstack([seen["focus"], seen["push"]])]
+        seen["polished"] = [x for x in mine if H._row_key(x) not in old]
+        return seen["polished"], 0
+
+    monkeypatch.setattr(H, "_focus", remember_focus)
+    monkeypatch.setattr(H, "evolve_front", remember_evo)
+    monkeypatch.setattr(H, "_polish", polish_onto_them)
+    problem = get_problem("zdt3", n_var=6)
+    front = H.hybrid_front(problem, seed=0, weighted_sum=WS, epsilon=EPS, **EVO)
+    in_front = H._row_keys(front.X) & {H._row_key(x) for x in seen["polished"]}
+    assert in_front  # some of them are in the front ...
+    assert front.meta["stages"]["polished_in_front"] == 0  # ... and none is new
+
+
 def test_hybrid_defaults_are_the_measured_ones():
     # measured in docs/methods.md: 20 polishes never reached the front; 200 x 400, a
     # 200-generation focused run on the largest areas and a 150-generation push beyond them pay

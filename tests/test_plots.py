@@ -200,3 +200,12 @@ def test_report_references_only_files_that_exist(sweep_dir):
     # sum's scalarization, the resolved options do
     settings = page[page.index("<h2>Settings</h2>") :]
     assert "n_weights = 3" in settings and "scalarization = normalized" in settings
+
+
+def test_report_settings_show_a_stage_s_options_in_parentheses():
+    from pareto_rovers.report import _options_text
+
+    hybrid = {"pop_size": 200, "weighted_sum": {"n_weights": 11, "starts": 3}, "epsilon": {}}
+    assert _options_text(hybrid) == (
+        "pop_size = 200, weighted_sum = (n_weights = 11, starts = 3), epsilon = ()"
+    )

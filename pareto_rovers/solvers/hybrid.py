@@ -150,8 +150,8 @@ def hybrid_front(
             "slsqp_evaluations": int(st.evaluations),
         },
     }
-    found = [all_seeds, evo.X, focus.X, push.X, *([np.array(polished)] if polished else [])]
-    candidates = np.vstack(found)
+    known = np.vstack([all_seeds, evo.X, focus.X, push.X])
+    candidates = np.vstack([known, *([np.array(polished)] if polished else [])])
     front = model.front(
         candidates,
         method="hybrid",
@@ -160,7 +160,7 @@ def hybrid_front(
         trace=evo.trace,
         trace_points=evo.trace_points,
     )
-    counted = _new_in_front(polished, np.vstack([all_seeds, evo.X]), front.X)
+    counted = _new_in_front(polished, known, front.X)
     stages_meta = {**front.meta["stages"], "polished_in_front": counted}
     return dataclasses.replace(front, meta={**front.meta, "stages": stages_meta})
 
