@@ -21,7 +21,7 @@ from .repair import (
 from .scenario import Scenario, load_scenario, parse_scenario
 from .swarm import Trajectory, simulate
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 __all__ = [
     "Constraints",

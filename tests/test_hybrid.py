@@ -182,7 +182,7 @@ def test_meta_of_the_hybrid(by_itself, pure):
         **EVO,
         "n_polish": POLISH,
         "weighted_sum": {**WS, "scalarization": "normalized"},
-        "epsilon": EPS,
+        "epsilon": {**EPS, "reach_starts": 4},
     }
     assert untimed(m["payoff"]) == untimed(pure["weighted-sum"].meta["payoff"])
     assert m["stages"]["weighted_sum_points"] == len(pure["weighted-sum"])

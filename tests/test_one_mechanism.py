@@ -212,6 +212,7 @@ def test_hybrid_stage_defaults_are_the_pure_methods_defaults():
         (EpsilonOptions, {"starts": True}, "starts must be an integer, got bool True"),
         (HybridOptions, {"weighted_sum": {"starts": 0}}, "weighted_sum.starts must be >= 1"),
         (HybridOptions, {"n_polish": -1}, "n_polish must be >= 0, got -1"),
+        (EpsilonOptions, {"reach_starts": -1}, "reach_starts must be >= 0, got -1"),
     ],
 )
 def test_bad_options_raise_the_same_error_everywhere(cls, options, message):

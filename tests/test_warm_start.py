@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from conftest import CONFIGS_DIR
 from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
@@ -12,7 +13,7 @@ from pareto_rovers.senses import MIN_SENSES
 from pareto_rovers.solvers import weighted_sum_front
 from pareto_rovers.solvers.payoff import PayoffTable
 from pareto_rovers.solvers.search import PymooSearchModel
-from pareto_rovers.solvers.warm_start import Revisit, warm_started_front
+from pareto_rovers.solvers.warm_start import Candidate, Revisit, reach_starts, warm_started_front
 
 
 class Curve(Problem):
@@ -121,3 +122,41 @@ def test_payoff_starts_sets_the_payoff_tables_starts():
     ):
         assert {k: v for k, v in front.meta["payoff"].items() if k != "seconds"} == table
         assert front.meta["options"]["payoff_starts"] == 2
+
+
+def test_reach_starts_are_the_front_s_designs_in_the_upper_half_of_its_f1_range():
+    """Feasible, non-dominated, once each, the better half of F1, evenly, worst F1 first."""
+
+    def c(f1, f2, feasible=True):
+        return Candidate(np.array([f1, f2]), np.array([f1, f2]), feasible)
+
+    front = [c(0.0, 1.0), c(0.2, 0.6), c(0.4, 0.4), c(0.6, 0.2), c(0.7, 0.1), c(0.8, 0.05),
+             c(1.0, 0.0)]  # fmt: skip
+    extra = [c(0.45, 0.5), c(-1.0, -1.0, feasible=False), c(0.6, 0.2)]  # dominated, infeasible,
+    # a repeat
+    got = [tuple(x) for x in reach_starts(front + extra, 3)]
+    # minimized F1: the better half is F1 <= 0.5: (0.4, 0.4) (0.2, 0.6) (0.0, 1.0), worst first
+    assert got == [(0.4, 0.4), (0.2, 0.6), (0.0, 1.0)]
+    assert [tuple(x) for x in reach_starts(front, 2)] == [(0.4, 0.4), (0.0, 1.0)]
+    assert len(reach_starts(front, 10)) == 3
+    assert reach_starts(front, 0) == [] and reach_starts([c(0.0, 0.0, False)], 3) == []
+
+
+def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest():
+    """The f1-alone solves come after the bounds: the bounds' answers are the same bits,
+    the front gains the larger areas, and meta records the reach before and after."""
+    from pareto_rovers.solvers import epsilon_constraint_front
+
+    s = load_scenario(CONFIGS_DIR / "sim1.toml")
+    opts = {"n_points": 3, "starts": 1, "payoff_starts": 1}
+    without = epsilon_constraint_front(s, seed=0, reach_starts=0, **opts)
+    reach = epsilon_constraint_front(s, seed=0, reach_starts=3, **opts)
+    assert "reach" not in without.meta and without.meta["options"]["reach_starts"] == 0
+    r = reach.meta["reach"]
+    assert r["before"] == pytest.approx(without.f1.max())
+    assert r["after"] > r["before"]  # 11,674 against 10,799
+    assert reach.f1.max() == pytest.approx(r["after"])
+    assert reach.meta["evaluations"] > without.meta["evaluations"]
+    # every point of the front without the solves is still there or dominated
+    for f1, f2 in zip(without.f1, without.f2, strict=True):
+        assert np.any((reach.f1 >= f1) & (reach.f2 <= f2)), (f1, f2)

@@ -120,7 +120,10 @@ def epsilon_constraint_front(
     so far that already meets its bound (the feasible one with the best f2 among every
     start's answer and the payoff optima), so SLSQP starts inside its feasible set and only
     has to trade f1 surplus for f2; then ``starts - 1`` seeded random starts. The payoff
-    optima are candidates too.
+    optima are candidates too. Last, f1 alone is optimized again from up to
+    ``reach_starts`` of the front's designs in the upper half of its f1 range (one start
+    each, :func:`~pareto_rovers.solvers.warm_start.reach_starts`): the payoff table's
+    random starts often stop at a smaller area than a start the walk found.
 
     Parameters
     ----------
@@ -132,13 +135,14 @@ def epsilon_constraint_front(
         A payoff table to reuse (else computed with ``payoff_starts`` starts and ``seed``).
     **options
         :class:`~pareto_rovers.solvers.options.EpsilonOptions`: ``n_points`` (21),
-        ``starts`` (4), ``payoff_starts`` (8).
+        ``starts`` (4), ``payoff_starts`` (8), ``reach_starts`` (4).
 
     Returns
     -------
     Front
         Feasible non-dominated points; ``meta`` records options, the payoff table, every
-        ``eps``, evaluations and seconds.
+        ``eps``, evaluations, seconds and ``reach`` (the largest f1 before and after the
+        f1-alone solves).
 
     Raises
     ------
@@ -170,6 +174,7 @@ def epsilon_constraint_front(
         options=opts.to_dict(),
         started=t0,
         choose_start=meeting_the_bound(model.senses.signs[0]),
+        n_reach=opts.reach_starts,
     )
 
 

@@ -19,6 +19,7 @@ from .scalarize import SCALARIZATIONS
 __all__ = [
     "ALGORITHMS",
     "PAYOFF_STARTS",
+    "REACH_STARTS",
     "OptionError",
     "MethodOptions",
     "WeightedSumOptions",
@@ -37,6 +38,11 @@ __all__ = [
 #: two ends (and the epsilon bounds' range), and 3 starts left Simulation I's largest area
 #: anywhere between 10,983 and 14,220 over seeds 0-4 (8 starts: 13,584-14,220; docs/methods.md).
 PAYOFF_STARTS = 8
+
+#: f1-alone solves from the epsilon-constraint front's own designs after its bounds: on
+#: Simulation II the front's largest area went from 40,140 to 41,350 on average over seeds
+#: 0-4 for about 1 s (docs/methods.md).
+REACH_STARTS = 4
 
 #: The pymoo algorithms ``evolve_front`` runs.
 ALGORITHMS = ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
@@ -169,11 +175,15 @@ class EpsilonOptions(MethodOptions):
         SLSQP starts per bound, ``>= 1``.
     payoff_starts : int
         SLSQP starts per payoff objective (the range of the bounds), ``>= 1``.
+    reach_starts : int
+        After the bounds: SLSQP solves of f1 alone, one from each of up to this many of the
+        front's designs in the upper half of its f1 range, ``>= 0`` (0: none).
     """
 
     n_points: int = _option(21, _int_at_least(2))
     starts: int = _option(4, _int_at_least(1))
     payoff_starts: int = _option(PAYOFF_STARTS, _int_at_least(1))
+    reach_starts: int = _option(REACH_STARTS, _int_at_least(0))
 
 
 @dataclasses.dataclass(frozen=True)

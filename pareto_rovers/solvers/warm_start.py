@@ -3,6 +3,8 @@
 The weighted sum walks ``a1`` over ``[0, 1]``, the epsilon-constraint method walks its bound
 over the payoff table's f1 range; each solve starts from the previous feasible answer. The
 payoff optima are candidates too, and the front is the feasible non-dominated set of all.
+Optionally f1 alone is solved again at the end, from the front's own designs
+(:func:`reach_starts`).
 """
 
 from __future__ import annotations
@@ -14,16 +16,18 @@ from typing import Any, NamedTuple
 import numpy as np
 from scipy.optimize import OptimizeResult
 
-from ..front import Front
+from ..front import Front, nondominated_mask
 from .options import MethodOptions
 from .payoff import PayoffTable, payoff_table
 from .search import SearchModel, search_model
+from .slsqp import slsqp_run
 
 __all__ = [
     "Candidate",
     "FrontStart",
     "Revisit",
     "previous_answer",
+    "reach_starts",
     "start_front",
     "warm_started_front",
 ]
@@ -107,6 +111,7 @@ def warm_started_front(
     started: float,
     choose_start: ChooseStart = previous_answer,
     revisit: Revisit | None = None,
+    n_reach: int = 0,
 ) -> Front:
     """Solve one subproblem per parameter, each warm-started, and keep the front.
 
@@ -139,12 +144,16 @@ def warm_started_front(
     revisit : Revisit, optional
         A second pass, last subproblem to first: each answer beaten on its own scalar by a
         feasible design met afterwards is solved again from that design.
+    n_reach : int, optional
+        Last, f1 alone is optimized again (SLSQP, one start each) from up to ``n_reach`` of
+        the front's designs (:func:`reach_starts`); the answers are candidates too.
 
     Returns
     -------
     Front
-        ``meta``: options, payoff table, parameters, evaluations, seconds, and with
-        ``revisit`` the subproblems solved again (``revisited``).
+        ``meta``: options, payoff table, parameters, evaluations, seconds, with
+        ``revisit`` the subproblems solved again (``revisited``), and with ``n_reach`` the
+        largest f1 before and after those solves (``reach``).
     """
     nfev = payoff.nfev
     X, prev = [payoff.x_f1, payoff.x_f2], first_start
@@ -178,6 +187,15 @@ def warm_started_front(
             nfev += res.nfev
             again.append(k)
             _meet(model, res, X, candidates)
+    reach = None
+    if n_reach:
+        before = _best_f1(model, candidates)
+        scale = max(1.0, abs(float(payoff.ideal[0])))
+        for x in reach_starts(candidates, n_reach):
+            res = slsqp_run(model, x, lambda F: F[:, 0] / scale)
+            nfev += res.nfev
+            _meet(model, res, X, candidates)
+        reach = {"before": before, "after": _best_f1(model, candidates)}
     meta = {
         "options": options,
         "payoff": payoff.to_dict(),
@@ -187,7 +205,40 @@ def warm_started_front(
     }
     if revisit is not None:
         meta["revisited"] = [float(parameters[k]) for k in again]
+    if reach is not None:
+        meta["reach"] = reach
     return model.front(np.array(X), method=method, seed=seed, meta=meta)
+
+
+def reach_starts(candidates: list[Candidate], n: int) -> list[np.ndarray]:
+    """Starts for optimizing f1 again: the front's designs in the upper half of its f1 range.
+
+    Of the feasible non-dominated candidates whose minimized F1 lies in the better half of
+    the front's F1 range, up to ``n`` evenly spread along F1 (worst first, the design with
+    the best F1 last). A design the front's solves found starts the area optimum's search
+    better than a random one: on Simulation II the payoff table's 8 random starts reached
+    areas of 37,246-40,938 where 4 solves from the front's designs reached up to 42,360
+    (docs/methods.md).
+    """
+    ok = [c for c in candidates if c.feasible]
+    if not ok or n < 1:
+        return []
+    F = np.array([c.F for c in ok])
+    keep = np.flatnonzero(nondominated_mask(F))
+    # one design per objective vector (a start's answer may repeat a candidate's)
+    _, first = np.unique(F[keep], axis=0, return_index=True)
+    keep = keep[np.sort(first)]
+    keep = keep[np.argsort(-F[keep, 0], kind="stable")]  # worst F1 first
+    f1 = F[keep, 0]
+    upper = keep[f1 <= 0.5 * (f1.min() + f1.max())]
+    pick = np.unique(np.linspace(0, len(upper) - 1, min(n, len(upper))).round().astype(int))
+    return [ok[i].x for i in upper[pick]]
+
+
+def _best_f1(model: SearchModel, candidates: list[Candidate]) -> float | None:
+    """The best f1 (natural units) of the feasible candidates, None without one."""
+    F = [c.F[0] for c in candidates if c.feasible]
+    return None if not F else float(model.senses.signs[0] * min(F))
 
 
 def _meet(model: SearchModel, res: OptimizeResult, X: list, candidates: list[Candidate]) -> None:
