@@ -11,7 +11,8 @@ the best-known front from ``benchmarks/best_known.py``. The weighted sum is also
 against what a weighted sum can reach at best: the best-known front's convex hull (its
 supported points). A second table says where each method loses: its reach (the largest f1
 it found) and its ceiling at that reach, the score of the best-known points up to that f1
-alone: a method far below its ceiling loses inside its range, one near it loses at the end.
+alone, with their f1 held at the reach: a method far below its ceiling loses inside its
+range, one near it loses at the end.
 A front that scores above 1 has points the best-known front lacks: merge it
 (``python benchmarks/best_known.py --no-runs --merge DIR``) and score again.
 
@@ -88,10 +89,12 @@ def score(sweep: Path) -> dict:
 
 
 def ceiling(BK: np.ndarray, F: np.ndarray, ideal, nadir) -> float:
-    """Hypervolume of the best-known points (minimized ``BK``) up to ``F``'s best f1."""
+    """The most a front whose best f1 is ``F``'s can score: the best-known points (minimized
+    ``BK``) with f1 held at that reach, their hypervolume."""
     if not len(F):
         return 0.0
-    return hypervolume(BK[BK[:, 0] >= F[:, 0].min()], ideal, nadir)
+    held = np.column_stack([np.maximum(BK[:, 0], F[:, 0].min()), BK[:, 1]])
+    return hypervolume(held, ideal, nadir)
 
 
 def spread(v: list[float]) -> str:
@@ -153,7 +156,8 @@ def main() -> None:
             if r is None:
                 cells += ["", ""]
             else:
-                cells += [f"{np.mean(r['reach']):,.0f}", spread(r["ceiling"])]
+                reach = [v for v in r["reach"] if np.isfinite(v)]  # an empty front has none
+                cells += [f"{np.mean(reach):,.0f}" if reach else "n/a", spread(r["ceiling"])]
         print(f"| {m} | {' | '.join(cells)} |")
     for label in labels:
         ws = scores[label]["rows"].get("weighted-sum")

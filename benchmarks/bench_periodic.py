@@ -27,13 +27,13 @@ from pareto_rovers.solvers import hybrid_front  # noqa: E402
 HYBRID = {
     "pop_size": 40,
     "n_gen": 60,
-    # the README's table was measured without the focused stage and the push, with one
-    # start per payoff objective
+    # the README's table was measured without the focused stage, the push and the epsilon
+    # front's f1-alone solves, with one start per payoff objective
     "n_focus": 0,
     "n_push": 0,
     "n_polish": 4,
     "weighted_sum": {"n_weights": 5, "starts": 1, "payoff_starts": 1},
-    "epsilon": {"n_points": 5, "starts": 1, "payoff_starts": 1},
+    "epsilon": {"n_points": 5, "starts": 1, "payoff_starts": 1, "reach_starts": 0},
 }
 
 

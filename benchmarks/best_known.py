@@ -43,13 +43,14 @@ SCENARIOS = {"sim1": ROOT / "configs" / "sim1.toml", "sim2": ROOT / "configs" / 
 LONG_HYBRID = {
     "pop_size": 200,
     "n_gen": 500,
-    # the long runs of the stored fronts were made before the focused stage, the push and
-    # the payoff table's own starts existed (4 starts per payoff objective)
+    # the long runs of the stored fronts were made before the focused stage, the push, the
+    # payoff table's own starts (4 starts per payoff objective) and the epsilon front's
+    # f1-alone solves existed
     "n_focus": 0,
     "n_push": 0,
     "n_polish": 60,
     "weighted_sum": {"n_weights": 31, "starts": 4, "payoff_starts": 4},
-    "epsilon": {"n_points": 31, "starts": 4, "payoff_starts": 4},
+    "epsilon": {"n_points": 31, "starts": 4, "payoff_starts": 4, "reach_starts": 0},
 }
 LONG_SMSEMOA = {"pop_size": 200, "n_gen": 2000}
 RUNS = ("hybrid", "smsemoa")

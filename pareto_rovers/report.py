@@ -232,7 +232,7 @@ def _settings_section(data: SweepData) -> str:
 def _options_text(options: dict) -> str:
     """``k = v, ...``; a stage's own options (the hybrid's) in parentheses."""
     return ", ".join(
-        f"{k} = ({_options_text(v)})" if isinstance(v, dict) else f"{k} = {v}"
+        f"{k} = ({_options_text(v) or 'defaults'})" if isinstance(v, dict) else f"{k} = {v}"
         for k, v in options.items()
     )
 

@@ -128,10 +128,13 @@ def test_best_known_tools_score_a_front(tmp_path, monkeypatch):
     F = np.array([[0.0, 1.0], [0.4, 0.7], [0.5, 0.4], [1.0, 0.0]])  # (0.4, 0.7) is in a dent
     H = supported(F)
     assert [tuple(p) for p in H] == [(0.0, 1.0), (0.5, 0.4), (1.0, 0.0)]
-    # the ceiling at a front's reach: the best-known points from its best f1 on, here
-    # (0.5, 0.4) and (1, 0) on the unit box, reference 1.1: 0.6 * 0.7 + 0.1 * 0.4
+    # the ceiling at a front's reach: the best-known points with f1 held at its best f1;
+    # reach 0.5: (0.5, 0.4) and (1, 0) count on the unit box, reference 1.1: 0.6 * 0.7 +
+    # 0.1 * 0.4; reach 0.3: (0, 1) held at (0.3, 1) adds its strip, 0.8 * 0.1 + 0.6 * 0.6 +
+    # 0.1 * 0.4
     front = np.array([[0.5, 0.6], [0.9, 0.2]])
     assert ceiling(H, front, (0.0, 0.0), (1.0, 1.0)) == pytest.approx(0.46)
+    assert ceiling(H, front - [0.2, 0.0], (0.0, 0.0), (1.0, 1.0)) == pytest.approx(0.48)
     assert ceiling(H, front[:0], (0.0, 0.0), (1.0, 1.0)) == 0.0
 
 

@@ -261,7 +261,7 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
 def test_polished_in_front_counts_only_new_designs_kept_bit_for_bit():
     from pareto_rovers.solvers.hybrid import _new_in_front
 
-    known = np.array([[0.1, 0.2], [0.3, 0.4]])  # seeds and NSGA-II's designs
+    known = np.array([[0.1, 0.2], [0.3, 0.4]])  # seeds, NSGA-II's, the focus and push designs
     new_kept, new_dropped = np.array([0.5, 0.6]), np.array([0.7, 0.8])
     front = np.vstack([known[1], new_kept])
     polished = [known[1].copy(), new_kept, new_dropped, np.array([0.5, 0.6 + 1e-16]), new_kept]

@@ -207,5 +207,5 @@ def test_report_settings_show_a_stage_s_options_in_parentheses():
 
     hybrid = {"pop_size": 200, "weighted_sum": {"n_weights": 11, "starts": 3}, "epsilon": {}}
     assert _options_text(hybrid) == (
-        "pop_size = 200, weighted_sum = (n_weights = 11, starts = 3), epsilon = ()"
+        "pop_size = 200, weighted_sum = (n_weights = 11, starts = 3), epsilon = (defaults)"
     )

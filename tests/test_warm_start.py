@@ -124,27 +124,32 @@ def test_payoff_starts_sets_the_payoff_tables_starts():
         assert front.meta["options"]["payoff_starts"] == 2
 
 
-def test_reach_starts_are_the_front_s_designs_in_the_upper_half_of_its_f1_range():
-    """Feasible, non-dominated, once each, the better half of F1, evenly, worst F1 first."""
+def test_reach_starts_are_the_front_s_designs_in_the_better_half_of_its_f1_range():
+    """Feasible, non-dominated, once each, the better half of F1, evenly by rank, worst F1
+    first, the best F1 always among them."""
 
-    def c(f1, f2, feasible=True):
-        return Candidate(np.array([f1, f2]), np.array([f1, f2]), feasible)
+    def c(f1, f2, feasible=True, tag=0.0):
+        return Candidate(np.array([f1, f2, tag]), np.array([f1, f2]), feasible)
 
     front = [c(0.0, 1.0), c(0.2, 0.6), c(0.4, 0.4), c(0.6, 0.2), c(0.7, 0.1), c(0.8, 0.05),
              c(1.0, 0.0)]  # fmt: skip
-    extra = [c(0.45, 0.5), c(-1.0, -1.0, feasible=False), c(0.6, 0.2)]  # dominated, infeasible,
-    # a repeat
+    # dominated, infeasible, and a repeat of (0.2, 0.6) met later with another design
+    extra = [c(0.45, 0.5), c(-1.0, -1.0, feasible=False), c(0.2, 0.6, tag=1.0)]
     got = [tuple(x) for x in reach_starts(front + extra, 3)]
-    # minimized F1: the better half is F1 <= 0.5: (0.4, 0.4) (0.2, 0.6) (0.0, 1.0), worst first
-    assert got == [(0.4, 0.4), (0.2, 0.6), (0.0, 1.0)]
-    assert [tuple(x) for x in reach_starts(front, 2)] == [(0.4, 0.4), (0.0, 1.0)]
+    # minimized F1: the better half is F1 <= 0.5: (0.4, 0.4) (0.2, 0.6) (0.0, 1.0), worst first,
+    # and the repeat is not a start of its own (the first design met stands for it)
+    assert got == [(0.4, 0.4, 0.0), (0.2, 0.6, 0.0), (0.0, 1.0, 0.0)]
+    assert [tuple(x) for x in reach_starts(front, 2)] == [(0.4, 0.4, 0.0), (0.0, 1.0, 0.0)]
+    assert [tuple(x) for x in reach_starts(front, 1)] == [(0.0, 1.0, 0.0)]  # the best F1
     assert len(reach_starts(front, 10)) == 3
+    assert [tuple(x) for x in reach_starts([c(0.3, 0.3)], 4)] == [(0.3, 0.3, 0.0)]
     assert reach_starts(front, 0) == [] and reach_starts([c(0.0, 0.0, False)], 3) == []
 
 
 def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest():
-    """The f1-alone solves come after the bounds: the bounds' answers are the same bits,
-    the front gains the larger areas, and meta records the reach before and after."""
+    """The f1-alone solves come after the bounds: the bounds are the same, every point of the
+    front without them is kept bit for bit or beaten by a new one, and meta records the best
+    f1 before and after."""
     from pareto_rovers.solvers import epsilon_constraint_front
 
     s = load_scenario(CONFIGS_DIR / "sim1.toml")
@@ -152,11 +157,30 @@ def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest():
     without = epsilon_constraint_front(s, seed=0, reach_starts=0, **opts)
     reach = epsilon_constraint_front(s, seed=0, reach_starts=3, **opts)
     assert "reach" not in without.meta and without.meta["options"]["reach_starts"] == 0
+    assert reach.meta["eps"] == without.meta["eps"]
     r = reach.meta["reach"]
     assert r["before"] == pytest.approx(without.f1.max())
     assert r["after"] > r["before"]  # 11,674 against 10,799
     assert reach.f1.max() == pytest.approx(r["after"])
     assert reach.meta["evaluations"] > without.meta["evaluations"]
-    # every point of the front without the solves is still there or dominated
-    for f1, f2 in zip(without.f1, without.f2, strict=True):
-        assert np.any((reach.f1 >= f1) & (reach.f2 <= f2)), (f1, f2)
+    kept = {x.tobytes() for x in reach.X}
+    old = {x.tobytes() for x in without.X}
+    new = [i for i, x in enumerate(reach.X) if x.tobytes() not in old]
+    assert new
+    for x, f1, f2 in zip(without.X, without.f1, without.f2, strict=True):
+        beaten = (reach.f1[new] >= f1) & (reach.f2[new] <= f2)
+        assert x.tobytes() in kept or beaten.any(), (f1, f2)
+
+
+def test_reach_reports_f1_in_its_own_sense_on_a_minimized_problem():
+    """ZDT3 minimizes f1: the reach's best f1 is the smallest, never worse after the solves."""
+    from pymoo.problems import get_problem
+
+    from pareto_rovers.solvers import epsilon_constraint_front
+
+    opts = {"n_points": 4, "starts": 1, "payoff_starts": 1}
+    without = epsilon_constraint_front(get_problem("zdt3", n_var=6), seed=0, reach_starts=0, **opts)
+    front = epsilon_constraint_front(get_problem("zdt3", n_var=6), seed=0, reach_starts=2, **opts)
+    r = front.meta["reach"]
+    assert r["before"] == pytest.approx(without.f1.min())
+    assert r["after"] <= r["before"] and front.f1.min() == pytest.approx(r["after"])

@@ -121,7 +121,7 @@ def epsilon_constraint_front(
     start's answer and the payoff optima), so SLSQP starts inside its feasible set and only
     has to trade f1 surplus for f2; then ``starts - 1`` seeded random starts. The payoff
     optima are candidates too. Last, f1 alone is optimized again from up to
-    ``reach_starts`` of the front's designs in the upper half of its f1 range (one start
+    ``reach_starts`` of the front's designs in the better half of its f1 range (one start
     each, :func:`~pareto_rovers.solvers.warm_start.reach_starts`): the payoff table's
     random starts often stop at a smaller area than a start the walk found.
 
@@ -141,8 +141,8 @@ def epsilon_constraint_front(
     -------
     Front
         Feasible non-dominated points; ``meta`` records options, the payoff table, every
-        ``eps``, evaluations, seconds and ``reach`` (the largest f1 before and after the
-        f1-alone solves).
+        ``eps``, evaluations, seconds and, with ``reach_starts > 0``, ``reach`` (the best
+        f1 before and after the f1-alone solves).
 
     Raises
     ------

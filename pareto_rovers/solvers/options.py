@@ -40,8 +40,8 @@ __all__ = [
 PAYOFF_STARTS = 8
 
 #: f1-alone solves from the epsilon-constraint front's own designs after its bounds: on
-#: Simulation II the front's largest area went from 40,140 to 41,350 on average over seeds
-#: 0-4 for about 1 s (docs/methods.md).
+#: Simulation II they extend the front's largest area, for about 1 s per front
+#: (docs/methods.md, "The area optimum again").
 REACH_STARTS = 4
 
 #: The pymoo algorithms ``evolve_front`` runs.
@@ -177,7 +177,9 @@ class EpsilonOptions(MethodOptions):
         SLSQP starts per payoff objective (the range of the bounds), ``>= 1``.
     reach_starts : int
         After the bounds: SLSQP solves of f1 alone, one from each of up to this many of the
-        front's designs in the upper half of its f1 range, ``>= 0`` (0: none).
+        front's designs in the better half of its f1 range, ``>= 0`` (0: none). Each costs
+        a whole SLSQP solve: at 16 rovers and more, seconds each (``configs/swarms.toml``
+        sets 0).
     """
 
     n_points: int = _option(21, _int_at_least(2))

@@ -145,15 +145,16 @@ def warm_started_front(
         A second pass, last subproblem to first: each answer beaten on its own scalar by a
         feasible design met afterwards is solved again from that design.
     n_reach : int, optional
-        Last, f1 alone is optimized again (SLSQP, one start each) from up to ``n_reach`` of
-        the front's designs (:func:`reach_starts`); the answers are candidates too.
+        Last, f1 alone is optimized again (SLSQP, one start each, the payoff table's full
+        budget) from up to ``n_reach`` of the front's designs (:func:`reach_starts`); the
+        answers are candidates too. Deterministic: no random stream.
 
     Returns
     -------
     Front
         ``meta``: options, payoff table, parameters, evaluations, seconds, with
-        ``revisit`` the subproblems solved again (``revisited``), and with ``n_reach`` the
-        largest f1 before and after those solves (``reach``).
+        ``revisit`` the subproblems solved again (``revisited``), and with ``n_reach > 0``
+        the best f1 (natural units) before and after those solves (``reach``).
     """
     nfev = payoff.nfev
     X, prev = [payoff.x_f1, payoff.x_f2], first_start
@@ -211,26 +212,36 @@ def warm_started_front(
 
 
 def reach_starts(candidates: list[Candidate], n: int) -> list[np.ndarray]:
-    """Starts for optimizing f1 again: the front's designs in the upper half of its f1 range.
+    """Starts for optimizing f1 again: the front's designs in the better half of its f1 range.
 
-    Of the feasible non-dominated candidates whose minimized F1 lies in the better half of
-    the front's F1 range, up to ``n`` evenly spread along F1 (worst first, the design with
-    the best F1 last). A design the front's solves found starts the area optimum's search
-    better than a random one: on Simulation II the payoff table's 8 random starts reached
-    areas of 37,246-40,938 where 4 solves from the front's designs reached up to 42,360
-    (docs/methods.md).
+    Of the feasible non-dominated candidates (minimized objectives) whose F1 lies in the
+    better half of the front's F1 range, up to ``n`` spread evenly by rank along F1, worst
+    first; the design with the best F1 is always among them (``n = 1``: only it). A design
+    the front's own solves found can start the f1 optimum's search better than the payoff
+    table's random starts (measured in docs/methods.md, "The area optimum again").
+
+    Parameters
+    ----------
+    candidates : list of Candidate
+        Everything met so far (each with its exact minimized objectives and feasibility).
+    n : int
+        At most this many starts (``< 1``: none).
+
+    Returns
+    -------
+    list of numpy.ndarray
+        The designs, worst F1 first.
     """
     ok = [c for c in candidates if c.feasible]
     if not ok or n < 1:
         return []
     F = np.array([c.F for c in ok])
-    keep = np.flatnonzero(nondominated_mask(F))
-    # one design per objective vector (a start's answer may repeat a candidate's)
-    _, first = np.unique(F[keep], axis=0, return_index=True)
-    keep = keep[np.sort(first)]
+    keep = np.flatnonzero(nondominated_mask(F))  # exact duplicates: the first only
     keep = keep[np.argsort(-F[keep, 0], kind="stable")]  # worst F1 first
     f1 = F[keep, 0]
     upper = keep[f1 <= 0.5 * (f1.min() + f1.max())]
+    if n == 1:
+        return [ok[upper[-1]].x]
     pick = np.unique(np.linspace(0, len(upper) - 1, min(n, len(upper))).round().astype(int))
     return [ok[i].x for i in upper[pick]]
 
