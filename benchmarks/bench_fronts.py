@@ -36,8 +36,8 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from best_known import load_best_known  # noqa: E402
 
+from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.front import nondominated_mask  # noqa: E402
-from pareto_rovers.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.sweep.results import load_sweep  # noqa: E402
 
 

@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from pareto_rovers import DesignLayout, parse_scenario  # noqa: E402
-from pareto_rovers.indicators import bounds_of, hypervolume  # noqa: E402
+from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.solvers import hybrid_front  # noqa: E402
 
 HYBRID = {

@@ -39,7 +39,7 @@ from pareto_rovers.solvers.scalarize import make_scalar  # noqa: E402
 from pareto_rovers.solvers.search import RoverSearchModel  # noqa: E402
 from pareto_rovers.solvers.slsqp import slsqp_run  # noqa: E402
 from pareto_rovers.solvers.starts import make_starts  # noqa: E402
-from pareto_rovers.streams import Stream  # noqa: E402
+from pareto_rovers.solvers.streams import Stream  # noqa: E402
 
 CONFIGS = ROOT / "configs"
 

@@ -29,7 +29,7 @@ from pareto_rovers.solvers.scalarize import make_scalar
 from pareto_rovers.solvers.search import RoverSearchModel
 from pareto_rovers.solvers.slsqp import slsqp_run
 from pareto_rovers.solvers.starts import make_starts
-from pareto_rovers.streams import Stream
+from pareto_rovers.solvers.streams import Stream
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,21 +5,21 @@ the leader, steers a designed path. Explored area (maximized) trades against hea
 disagreement (minimized). See ``docs/model.md`` for every convention.
 """
 
-from .constraints import Constraints, constraint_names, constraints
-from .design import DesignLayout
 from .errors import InputError
 from .front import Front
-from .objectives import Objectives, objectives
-from .problem import Evaluation, RoverProblem, evaluate_designs
-from .repair import (
+from .model.constraints import Constraints, constraint_names, constraints
+from .model.design import DesignLayout
+from .model.objectives import Objectives, objectives
+from .model.problem import Evaluation, RoverProblem, evaluate_designs
+from .model.repair import (
     RoverRepair,
     WeightRepair,
     close_leader_path,
     project_capped_simplex,
     repair_weights,
 )
-from .scenario import Scenario, load_scenario, parse_scenario
-from .swarm import Trajectory, simulate
+from .model.scenario import Scenario, load_scenario, parse_scenario
+from .model.swarm import Trajectory, simulate
 
 __version__ = "0.3.0"
 

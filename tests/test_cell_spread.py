@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pareto_rovers import DesignLayout, evaluate_designs, load_scenario, parse_scenario
+from pareto_rovers.model.swarm import Trajectory, simulate, tangents
 from pareto_rovers.solvers.cell_spread import (
     RADIUS,
     cell_anchor,
@@ -17,7 +18,6 @@ from pareto_rovers.solvers.cell_spread import (
 )
 from pareto_rovers.solvers.epsilon import solve_epsilon
 from pareto_rovers.solvers.search import RoverSearchModel
-from pareto_rovers.swarm import Trajectory, simulate, tangents
 
 BASE = {"name": "f", "steps": 2, "target": [0.0, 3.0], "min_spacing": 0.2, "max_spacing": 5.0}
 

@@ -82,7 +82,7 @@ def test_solve_writes_json_and_parquet(tmp_path):
     assert np.asarray(rec["weights"]).shape == (3, 4)
     # the same plan an export writes, beside solution.json
     plan = json.loads((out / "plan.json").read_text())
-    assert plan["format"] == "pareto_rovers.plan/1" and plan["f1"] == rec["f1"]
+    assert plan["format"] == "pareto_rovers.export.plan/1" and plan["f1"] == rec["f1"]
     np.testing.assert_array_equal(plan["design"], x)
     assert plan["rover_files"] == [f"rover_{a}.csv" for a in range(4)]
     assert all((out / f).exists() for f in plan["rover_files"])

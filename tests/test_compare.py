@@ -17,8 +17,8 @@ import pytest
 from conftest import CONFIGS_DIR
 
 from pareto_rovers import DesignLayout, load_scenario
+from pareto_rovers.analysis.compare import compare_sweep
 from pareto_rovers.cli import main
-from pareto_rovers.compare import compare_sweep
 from pareto_rovers.front import MIN_SENSES, ROVER_SENSES, Front
 from pareto_rovers.sweep.results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep

@@ -15,8 +15,8 @@ import pandas as pd
 import pytest
 from conftest import REPO_ROOT
 
+from pareto_rovers.analysis.compare import compare_sweep, summary_markdown
 from pareto_rovers.cli import main
-from pareto_rovers.compare import compare_sweep, summary_markdown
 from pareto_rovers.front import Front
 from pareto_rovers.plots.fronts import front_overlay_data
 from pareto_rovers.senses import MIN_SENSES

@@ -13,8 +13,8 @@ from pymoo.problems import get_problem
 from reference_model import reference_evaluate, reference_recheck
 
 from pareto_rovers import evaluate_designs, load_scenario
+from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.front import KEY_COLUMNS, nondominated_mask
-from pareto_rovers.indicators import bounds_of, hypervolume
 from pareto_rovers.solvers.evolutionary import ALGORITHMS, evolve_front
 
 RUNNABLE = ("nsga2", "nsga3", "moead", "smsemoa")

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pareto_rovers import load_scenario, parse_scenario, simulate
-from pareto_rovers.repair import RoverRepair, bend_leader_path, close_leader_path
+from pareto_rovers.model.repair import RoverRepair, bend_leader_path, close_leader_path
 from pareto_rovers.solvers import RoverSearchModel, epsilon_constraint_front
 from pareto_rovers.solvers.epsilon import meeting_the_bound
 from pareto_rovers.solvers.evolutionary import _pymoo_problem
@@ -140,8 +140,8 @@ def test_best_known_tools_score_a_front(tmp_path, monkeypatch):
 
 def test_path_blend_keeps_paths_whole():
     """Each child's path is a * p1 + (1 - a) * p2 (one a per mating), clipped to the bounds."""
-    from pareto_rovers.operators import BLEND_RANGE, PathBlend
-    from pareto_rovers.problem import RoverProblem
+    from pareto_rovers.model.problem import RoverProblem
+    from pareto_rovers.solvers.operators import BLEND_RANGE, PathBlend
 
     problem = RoverProblem(SIM1)
     rng = np.random.default_rng(5)
@@ -161,8 +161,8 @@ def test_path_blend_keeps_paths_whole():
 
 
 def test_rover_runs_use_path_blend():
-    from pareto_rovers.operators import PathBlend
     from pareto_rovers.solvers.evolutionary import _crossover
+    from pareto_rovers.solvers.operators import PathBlend
 
     assert isinstance(_crossover(RoverSearchModel(SIM1)), PathBlend)
 

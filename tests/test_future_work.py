@@ -16,22 +16,22 @@ from hypothesis import strategies as st
 from reference_model import reference_evaluate
 
 from pareto_rovers import DesignLayout, evaluate_designs, load_scenario, parse_scenario
-from pareto_rovers.constraints import constraint_jacobian, constraint_names, row_sum_jacobian
-from pareto_rovers.objectives import (
+from pareto_rovers.model.constraints import constraint_jacobian, constraint_names, row_sum_jacobian
+from pareto_rovers.model.objectives import (
     area_gradient,
     bounding_area,
     consensus_error,
     consensus_error_gradient,
 )
-from pareto_rovers.repair import close_leader_path, repair_weights
+from pareto_rovers.model.repair import close_leader_path, repair_weights
+from pareto_rovers.model.swarm import simulate, tangents
+from pareto_rovers.model.value_map import read_value_map
 from pareto_rovers.solvers.fixed_weights import fixed_weight_matrix, fixed_weights_front
 from pareto_rovers.solvers.scalarize import make_scalar
 from pareto_rovers.solvers.search import RoverSearchModel
 from pareto_rovers.solvers.slsqp import slsqp_run
 from pareto_rovers.solvers.starts import make_starts
-from pareto_rovers.streams import Stream
-from pareto_rovers.swarm import simulate, tangents
-from pareto_rovers.value_map import read_value_map
+from pareto_rovers.solvers.streams import Stream
 
 BASE = {"name": "f", "steps": 20, "target": [-3.0, 11.0], "min_spacing": 0.2, "max_spacing": 5.0}
 

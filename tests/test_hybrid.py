@@ -12,8 +12,8 @@ from pymoo.problems import get_problem
 from reference_model import reference_evaluate
 
 from pareto_rovers import evaluate_designs, load_scenario
+from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.front import nondominated_mask
-from pareto_rovers.indicators import bounds_of, hypervolume
 from pareto_rovers.solvers import epsilon_constraint_front, evolve_front, weighted_sum_front
 from pareto_rovers.solvers.hybrid import hybrid_front
 from pareto_rovers.storage import load_front, read_parquet_with_meta
@@ -324,7 +324,7 @@ def test_the_focused_stage_searches_the_largest_areas(by_itself):
 def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
     from pareto_rovers.solvers.hybrid import _focus
     from pareto_rovers.solvers.search import search_model
-    from pareto_rovers.streams import Stream
+    from pareto_rovers.solvers.streams import Stream
 
     model = search_model(sim1)
     evo = evolve_front(model, pop_size=16, n_gen=5, seed=0)
@@ -352,7 +352,7 @@ def test_the_hybrid_records_its_push(by_itself):
 def test_f1_floor_adds_one_scaled_constraint_and_stages_get_their_own_stream(sim1):
     from pareto_rovers import RoverProblem
     from pareto_rovers.solvers.evolutionary import _Floored, _pymoo_seed
-    from pareto_rovers.streams import Stream
+    from pareto_rovers.solvers.streams import Stream
 
     p = RoverProblem(sim1)
     X = np.random.default_rng(2).uniform(p.xl, p.xu, (5, p.n_var))

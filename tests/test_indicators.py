@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from pareto_rovers.indicators import (
+from pareto_rovers.analysis.indicators import (
     REFERENCE,
     bounds_of,
     coverage,

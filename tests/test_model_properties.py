@@ -22,7 +22,7 @@ from pareto_rovers import (
     repair_weights,
     simulate,
 )
-from pareto_rovers.constraints import constraint_names, constraints
+from pareto_rovers.model.constraints import constraint_names, constraints
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 
@@ -268,7 +268,7 @@ def test_rover_problem_in_chunks_gives_the_same_bits(monkeypatch, chunk, k):
     # RoverProblem fills G chunk by chunk (constraint-major, handed over transposed); any
     # chunk size, down to one design per chunk, gives the bits of one whole-batch evaluation
     # (and of one design alone, test_batch_invariance)
-    import pareto_rovers.problem as problem_module
+    import pareto_rovers.model.problem as problem_module
 
     s = CHUNK_SCENARIOS[k]
     lay = DesignLayout(s)

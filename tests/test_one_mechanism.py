@@ -32,7 +32,7 @@ from pareto_rovers.solvers import (
 from pareto_rovers.solvers.hybrid import _spread_seeds
 from pareto_rovers.solvers.search import PymooSearchModel, RoverSearchModel
 from pareto_rovers.solvers.starts import make_starts
-from pareto_rovers.streams import OVERFLOW, STAGES, Stream, child_rng, stream_entropy
+from pareto_rovers.solvers.streams import OVERFLOW, STAGES, Stream, child_rng, stream_entropy
 from pareto_rovers.sweep.runner import _stage_tasks, fingerprint
 from pareto_rovers.sweep.spec import SweepPlan, TaskSpec
 

@@ -13,9 +13,9 @@ import pytest
 from conftest import REPO_ROOT, tiny_sweep
 
 from pareto_rovers import simulate
+from pareto_rovers.analysis.selection import Rule, choose_point
 from pareto_rovers.cli import main
-from pareto_rovers.plan import build_plan, yaw_from_heading
-from pareto_rovers.selection import Rule, choose_point
+from pareto_rovers.export.plan import build_plan, yaw_from_heading
 from pareto_rovers.sweep.results import load_sweep
 
 
@@ -159,7 +159,7 @@ def test_export_round_trip(sweep_dir, data, tmp_path):
 
 
 def test_explorer_marks_the_by_choice_and_every_pick(data):
-    from pareto_rovers.explorer_data import explorer_data
+    from pareto_rovers.plots.explorer_data import explorer_data
 
     [v] = explorer_data(data, ["sim1"], ref=(9000.0, 12.0), rule=Rule.parse("knee"))
     assert set(v.picks) == {"by", "knee", "a1", "ref"}
@@ -201,8 +201,8 @@ def test_yaw_never_reaches_minus_pi():
 
 
 def test_explorer_page_of_a_scenario_without_points(data):
-    from pareto_rovers.explorer_data import explorer_data
     from pareto_rovers.plots.explorer import explorer_page
+    from pareto_rovers.plots.explorer_data import explorer_data
 
     empty = dataclasses.replace(data, fronts=data.fronts.iloc[0:0])
     views = explorer_data(empty, ["sim1", "zdt1"])

@@ -11,6 +11,7 @@ from matplotlib.image import imread
 from PIL import Image
 
 from pareto_rovers import DesignLayout, evaluate_designs
+from pareto_rovers.analysis.selection import choose_point, pooled_front
 from pareto_rovers.cli import main
 from pareto_rovers.plots.animation import animation_data
 from pareto_rovers.plots.convergence import convergence_data
@@ -18,7 +19,6 @@ from pareto_rovers.plots.fronts import front_overlay_data
 from pareto_rovers.plots.headings import heading_data
 from pareto_rovers.plots.paths import path_data
 from pareto_rovers.plots.weights import weights_data
-from pareto_rovers.selection import choose_point, pooled_front
 from pareto_rovers.solvers.scalarize import normalized
 from pareto_rovers.sweep.results import load_sweep
 
@@ -203,7 +203,7 @@ def test_report_references_only_files_that_exist(sweep_dir):
 
 
 def test_report_settings_show_a_stage_s_options_in_parentheses():
-    from pareto_rovers.report import _options_text
+    from pareto_rovers.plots.report import _options_text
 
     hybrid = {"pop_size": 200, "weighted_sum": {"n_weights": 11, "starts": 3}, "epsilon": {}}
     assert _options_text(hybrid) == (

@@ -6,10 +6,10 @@ import numpy as np
 from conftest import CONFIGS_DIR
 
 from pareto_rovers import evaluate_designs, load_scenario
+from pareto_rovers.analysis.indicators import bounds_of, hypervolume
+from pareto_rovers.analysis.selection import choose_point
 from pareto_rovers.cli import main
-from pareto_rovers.indicators import bounds_of, hypervolume
-from pareto_rovers.repair import close_leader_path
-from pareto_rovers.selection import choose_point
+from pareto_rovers.model.repair import close_leader_path
 from pareto_rovers.solvers import (
     epsilon_constraint_front,
     evolve_front,

@@ -18,7 +18,7 @@ from pareto_rovers.solvers import (
 from pareto_rovers.solvers.search import PymooSearchModel, RoverSearchModel
 from pareto_rovers.solvers.slsqp import BatchedProblem, slsqp_run
 from pareto_rovers.solvers.starts import make_starts
-from pareto_rovers.streams import Stream
+from pareto_rovers.solvers.streams import Stream
 
 
 @pytest.fixture(scope="module")

@@ -71,8 +71,8 @@ def _comma_list(text: str, item) -> list:
 
 
 def seed(text: str) -> int:
-    """A seed: an integer in ``[0, 2**32)`` (see :mod:`pareto_rovers.streams`)."""
-    from ..streams import MAX_SEED
+    """A seed: an integer in ``[0, 2**32)`` (see :mod:`pareto_rovers.solvers.streams`)."""
+    from ..solvers.streams import MAX_SEED
 
     v = nonnegative_int(text)
     if v >= MAX_SEED:
@@ -106,7 +106,7 @@ def name_list(options: Sequence[str]):
 
 def rule(text: str):
     """A selection rule (``knee``, ``a1=A``, ``ref=F1,F2``, ``point=N``)."""
-    from ..selection import Rule
+    from ..analysis.selection import Rule
 
     try:
         return Rule.parse(text)

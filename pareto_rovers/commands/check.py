@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from ..constraints import constraint_names
-from ..design import DesignLayout
-from ..scenario import Scenario, load_scenario
+from ..model.constraints import constraint_names
+from ..model.design import DesignLayout
+from ..model.scenario import Scenario, load_scenario
 
 NAME = "check"
 HELP = "validate scenario files and print what they resolve to"

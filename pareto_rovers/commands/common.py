@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from ..analysis.selection import Chosen, NoSuchPoint, Rule, choose_points
 from ..errors import InputError
-from ..selection import Chosen, NoSuchPoint, Rule, choose_points
 from ..sweep.results import SweepData
 
 __all__ = ["resolve_scenarios", "chosen_points", "choice_rule"]

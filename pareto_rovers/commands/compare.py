@@ -22,8 +22,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Read, compute, write compare.csv, coverage.csv, compare.md and the front figures."""
-    from ..compare import compare_sweep, summary_markdown
-    from ..figures import render_figures
+    from ..analysis.compare import compare_sweep, summary_markdown
+    from ..plots.figures import render_figures
     from ..storage import atomic_write_text, csv_text, prepare_output_dir
     from ..sweep.results import load_sweep
     from .common import chosen_points

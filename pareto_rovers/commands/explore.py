@@ -23,7 +23,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _ref(text: str) -> tuple[float, float]:
-    from ..selection import Rule
+    from ..analysis.selection import Rule
 
     try:
         return Rule.parse(f"ref={text}").ref
@@ -33,10 +33,10 @@ def _ref(text: str) -> tuple[float, float]:
 
 def run(args: argparse.Namespace) -> int:
     """Simulate every stored point, build the page, write it atomically."""
+    from ..analysis.selection import NoSuchPoint
     from ..errors import InputError
-    from ..explorer_data import explorer_data
     from ..plots.explorer import explorer_page
-    from ..selection import NoSuchPoint
+    from ..plots.explorer_data import explorer_data
     from ..storage import atomic_write_text, check_writable_dir
     from ..sweep.results import load_sweep
     from .common import choice_rule, resolve_scenarios

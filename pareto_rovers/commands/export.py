@@ -21,9 +21,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Choose, simulate, write the plan atomically."""
+    from ..analysis.selection import Rule
     from ..errors import InputError
-    from ..plan import build_plan
-    from ..selection import Rule
+    from ..export.plan import build_plan
     from ..storage import check_writable_dir, prepare_output_dir, save_plan
     from ..sweep.results import load_sweep
     from .common import choice_rule, chosen_points, resolve_scenarios

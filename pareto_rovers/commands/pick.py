@@ -20,7 +20,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Choose, print."""
-    from ..selection import Rule
+    from ..analysis.selection import Rule
     from ..sweep.results import load_sweep
     from .common import chosen_points, resolve_scenarios
 
@@ -35,7 +35,7 @@ def describe_choice(data, scenario: str, chosen) -> str:
     """The chosen point as text: objectives, provenance, rule, weights and headings."""
     import numpy as np
 
-    from ..design import DesignLayout
+    from ..model.design import DesignLayout
     from .solve import weight_table
 
     lines = [

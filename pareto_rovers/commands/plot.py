@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ..figures import FORMATS
+from ..plots.figures import FORMATS
 from .args import add_choice_arguments, name_list
 
 NAME = "plot"
@@ -28,7 +28,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, render, list the files."""
-    from ..figures import render_figures
+    from ..plots.figures import render_figures
     from ..storage import prepare_output_dir
     from ..sweep.results import load_sweep
     from .common import chosen_points, resolve_scenarios

@@ -19,9 +19,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Render the PNG figures into DIR/figures, then write the page."""
-    from ..compare import compare_sweep
-    from ..figures import render_figures
-    from ..report import build_report
+    from ..analysis.compare import compare_sweep
+    from ..plots.figures import render_figures
+    from ..plots.report import build_report
     from ..storage import atomic_write_text, prepare_output_dir, versions
     from ..sweep.results import load_sweep
     from .common import chosen_points

@@ -9,9 +9,9 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from ..paper import PAPER_RUNS
-from ..plan import build_plan
-from ..scenario import Scenario, load_scenario
+from ..export.plan import build_plan
+from ..model.paper import PAPER_RUNS
+from ..model.scenario import Scenario, load_scenario
 from ..solvers.options import SOLVE_DEFAULTS
 from ..solvers.scalarize import SCALARIZATIONS, make_scalar
 from ..storage import check_writable_dir, prepare_output_dir, save_plan, save_solution
@@ -84,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
 
 def solution_records(scenario: Scenario, res, args) -> tuple[pd.DataFrame, dict]:
     """The one-row table and the JSON record of a solve."""
-    from ..design import DesignLayout
+    from ..model.design import DesignLayout
 
     names = DesignLayout(scenario).names
     head = {

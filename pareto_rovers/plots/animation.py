@@ -13,7 +13,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.patches import Rectangle
 from PIL import Image
 
-from ..objectives import cell_indices
+from ..model.objectives import cell_indices
 from .paths import PathData, draw_value_map
 from .style import DPI, agent_color, new_figure, styled
 

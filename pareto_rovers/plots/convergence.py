@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..indicators import bounds_of, hypervolume
+from ..analysis.indicators import bounds_of, hypervolume
 from ..sweep.results import SweepData
 from .style import COLUMN_WIDTH, legend, method_style, new_figure, styled
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..explorer_data import ScenarioView
+from .explorer_data import ScenarioView
 from .style import agent_color, bokeh_marker, method_style
 
 __all__ = ["explorer_page", "PICK_STYLE"]
@@ -115,7 +115,7 @@ def explorer_page(views: list[ScenarioView], title: str) -> str:
     Parameters
     ----------
     views : list of ScenarioView
-        From :func:`~pareto_rovers.explorer_data.explorer_data`.
+        From :func:`~pareto_rovers.plots.explorer_data.explorer_data`.
     title : str
         The page title.
     """

@@ -7,9 +7,9 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
+from ..analysis.indicators import bounds_of
+from ..analysis.selection import Chosen
 from ..front import nondominated_mask
-from ..indicators import bounds_of
-from ..selection import Chosen
 from ..sweep.results import SweepData
 from .style import COLUMN_WIDTH, legend, method_style, new_figure, styled
 

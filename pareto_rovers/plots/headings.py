@@ -6,8 +6,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..scenario import Scenario
-from ..swarm import simulate
+from ..model.scenario import Scenario
+from ..model.swarm import simulate
 from .style import COLUMN_WIDTH, agent_color, legend, new_figure, styled
 
 __all__ = ["HeadingData", "heading_data", "plot_headings"]

@@ -7,9 +7,9 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 from matplotlib.patches import Rectangle
 
-from ..objectives import cell_indices
-from ..problem import evaluate_designs
-from ..scenario import Scenario
+from ..model.objectives import cell_indices
+from ..model.problem import evaluate_designs
+from ..model.scenario import Scenario
 from .style import COLUMN_WIDTH, agent_color, legend, new_figure, styled
 
 if TYPE_CHECKING:

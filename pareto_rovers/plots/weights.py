@@ -6,8 +6,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..design import DesignLayout
-from ..scenario import Scenario
+from ..model.design import DesignLayout
+from ..model.scenario import Scenario
 from .style import COLUMN_WIDTH, new_figure, styled
 
 __all__ = ["WeightsData", "weights_data", "plot_weights"]

@@ -29,8 +29,8 @@ import numpy as np
 import scipy.sparse
 from scipy.spatial import cKDTree
 
-from ..scenario import Scenario
-from ..swarm import Tangents, Trajectory
+from ..model.scenario import Scenario
+from ..model.swarm import Tangents, Trajectory
 
 __all__ = ["RADIUS", "CellAnchor", "cell_anchor", "cell_spread", "cell_spread_gradient"]
 

@@ -12,13 +12,13 @@ from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
 
 from ..front import Front
-from ..scenario import Scenario
-from ..streams import Stream
+from ..model.scenario import Scenario
 from .options import EpsilonOptions
 from .payoff import PayoffTable
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
+from .streams import Stream
 from .warm_start import Candidate, start_front, warm_started_front
 
 __all__ = ["solve_epsilon", "epsilon_constraint_front", "meeting_the_bound"]

@@ -3,8 +3,9 @@
 On rovers the weight rows and the target hold by construction (:class:`RoverRepair`, which
 turns and bends a whole leader path towards the target before closing it, so that crossover
 and mutation keep smooth paths smooth), so every point the archive keeps is exactly feasible
-once its spacing constraints hold. Rovers also get :class:`~pareto_rovers.operators.PathBlend`
-crossover (SBX on the weights, whole leader paths blended), which keeps smooth paths smooth.
+once its spacing constraints hold. Rovers also get
+:class:`~pareto_rovers.solvers.operators.PathBlend` crossover (SBX on the weights, whole
+leader paths blended), which keeps smooth paths smooth.
 The front of a run is the feasible non-dominated set of *every* design the run evaluated (an
 external archive), not only of its last population.
 """
@@ -26,15 +27,15 @@ from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 from pymoo.util.ref_dirs import get_reference_directions
 
+from ..analysis.indicators import bounds_of, hypervolume
 from ..front import Front, nondominated_mask
-from ..indicators import bounds_of, hypervolume
-from ..operators import PathBlend
-from ..problem import RoverProblem
-from ..repair import RoverRepair
-from ..scenario import Scenario
-from ..streams import Stream, child_rng
+from ..model.problem import RoverProblem
+from ..model.repair import RoverRepair
+from ..model.scenario import Scenario
+from .operators import PathBlend
 from .options import ALGORITHMS, EvolutionaryOptions
 from .search import RoverSearchModel, SearchModel, search_model
+from .streams import Stream, child_rng
 
 __all__ = ["ALGORITHMS", "evolve_front"]
 
@@ -58,7 +59,7 @@ def evolve_front(
     Parameters
     ----------
     target : Scenario, pymoo Problem or SearchModel
-        The problem (rovers get :class:`~pareto_rovers.repair.RoverRepair`).
+        The problem (rovers get :class:`~pareto_rovers.model.repair.RoverRepair`).
     algorithm : {"nsga2", "nsga3", "moead", "smsemoa", "agemoea2"}
         pymoo algorithm. MOEA/D has no constraint handling in pymoo; on constrained problems
         it runs on a penalized copy (``F + MOEAD_PENALTY * CV * (1 + |F|)``) and the archive

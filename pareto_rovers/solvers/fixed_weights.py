@@ -26,11 +26,11 @@ from typing import Any
 
 import numpy as np
 
-from ..design import DesignLayout
 from ..errors import InputError
 from ..front import Front
-from ..paper import PAPER_WEIGHTS
-from ..scenario import Scenario
+from ..model.design import DesignLayout
+from ..model.paper import PAPER_WEIGHTS
+from ..model.scenario import Scenario
 from .hybrid import hybrid_front
 from .options import FixedWeightsOptions, HybridOptions
 from .search import RoverSearchModel

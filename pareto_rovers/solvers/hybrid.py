@@ -34,13 +34,13 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from ..front import Front, nondominated_mask
-from ..scenario import Scenario
-from ..streams import Stream
+from ..model.scenario import Scenario
 from .epsilon import epsilon_constraint_front, solve_epsilon
 from .evolutionary import evolve_front
 from .options import HybridOptions
 from .payoff import payoff_table
 from .search import SearchModel, search_model
+from .streams import Stream
 from .weighted_sum import weighted_sum_front
 
 __all__ = ["hybrid_front"]

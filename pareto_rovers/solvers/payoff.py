@@ -9,13 +9,13 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from ..scenario import Scenario
+from ..model.scenario import Scenario
 from ..senses import Senses
-from ..streams import Stream
 from .options import SOLVE_DEFAULTS
 from .search import SearchModel, search_model
 from .slsqp import multistart, slsqp_run
 from .starts import make_starts
+from .streams import Stream
 
 __all__ = ["PayoffTable", "payoff_table"]
 

@@ -15,26 +15,26 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from ..constraints import (
+from ..front import Front
+from ..model.constraints import (
     constraint_jacobian,
     constraints,
     row_sum_jacobian,
     spacing_rows,
 )
-from ..design import DesignLayout
-from ..front import Front
-from ..objectives import (
+from ..model.design import DesignLayout
+from ..model.objectives import (
     area_gradient,
     bounding_area,
     consensus_error,
     consensus_error_gradient,
     objectives,
 )
-from ..problem import RoverProblem, evaluate_designs
-from ..repair import close_leader_path, repair_weights
-from ..scenario import Scenario
+from ..model.problem import RoverProblem, evaluate_designs
+from ..model.repair import close_leader_path, repair_weights
+from ..model.scenario import Scenario
+from ..model.swarm import simulate, tangents
 from ..senses import MIN_SENSES, ROVER_SENSES, Senses
-from ..swarm import simulate, tangents
 from .cell_spread import CellAnchor, cell_anchor, cell_spread, cell_spread_gradient
 
 __all__ = [
@@ -164,7 +164,7 @@ class SearchModel:
         """Natural-unit ``f1``, ``f2`` and the feasibility mask of a batch.
 
         The mask is the problem's own feasibility rule (for rovers
-        :attr:`~pareto_rovers.constraints.Constraints.feasible`); fronts keep only these.
+        :attr:`~pareto_rovers.model.constraints.Constraints.feasible`); fronts keep only these.
         """
         raise NotImplementedError
 
@@ -434,7 +434,7 @@ class PymooSearchModel(SearchModel):
 def search_model(target: Scenario | Problem | SearchModel, name: str | None = None) -> SearchModel:
     """The search model of a scenario, a pymoo problem, or a model passed through.
 
-    A :class:`~pareto_rovers.problem.RoverProblem` is recognised and treated as its scenario.
+    A :class:`~pareto_rovers.model.problem.RoverProblem` is recognised and treated as its scenario.
     """
     if isinstance(target, SearchModel):
         return target

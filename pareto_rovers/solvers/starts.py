@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..streams import Stream, child_rng
 from .search import SearchModel
+from .streams import Stream, child_rng
 
 __all__ = ["make_starts"]
 
@@ -31,7 +31,7 @@ def make_starts(
     purpose, index : Stream, int
         The subproblem (a payoff objective, point k of a front, ...): its own streams,
         ``(purpose, index, 0)`` for the dither and ``(purpose, index, 1)`` for the random
-        starts (see :mod:`pareto_rovers.streams`).
+        starts (see :mod:`pareto_rovers.solvers.streams`).
     x0 : numpy.ndarray, optional
         Replaces the first start.
     """

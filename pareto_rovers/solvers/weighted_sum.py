@@ -11,14 +11,14 @@ from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
 
 from ..front import Front
-from ..scenario import Scenario
-from ..streams import Stream
+from ..model.scenario import Scenario
 from .options import SOLVE_DEFAULTS, WeightedSumOptions
 from .payoff import PayoffTable, payoff_table
 from .scalarize import make_scalar
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
+from .streams import Stream
 from .warm_start import Revisit, start_front, warm_started_front
 
 __all__ = ["solve_weighted_sum", "weighted_sum_front"]

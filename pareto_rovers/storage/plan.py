@@ -25,7 +25,7 @@ def save_plan(folder: str | Path, plan) -> list[Path]:
     ----------
     folder : str or pathlib.Path
         An existing, writable folder.
-    plan : pareto_rovers.plan.Plan
+    plan : pareto_rovers.export.plan.Plan
         The plan.
 
     Returns

@@ -10,10 +10,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..design import DesignLayout
 from ..errors import InputError
 from ..front import KEY_COLUMNS, Front
-from ..scenario import Scenario, parse_scenario
+from ..model.design import DesignLayout
+from ..model.scenario import Scenario, parse_scenario
 from ..senses import Senses
 from ..storage import SweepFolder
 

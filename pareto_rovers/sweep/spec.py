@@ -28,12 +28,12 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..scenario import SCENARIO_KEYS, Scenario, load_scenario, parse_scenario, read_toml
+from ..model.scenario import SCENARIO_KEYS, Scenario, load_scenario, parse_scenario, read_toml
 from ..senses import Senses
 from ..solvers.options import METHOD_OPTIONS, METHODS, MethodOptions, OptionError
 from ..solvers.search import PymooSearchModel, RoverSearchModel
+from ..solvers.streams import MAX_SEED
 from ..storage import to_jsonable
-from ..streams import MAX_SEED
 
 __all__ = [
     "METHODS",

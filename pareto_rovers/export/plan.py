@@ -18,14 +18,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .objectives import objectives
-from .scenario import Scenario
-from .swarm import simulate
+from ..model.objectives import objectives
+from ..model.scenario import Scenario
+from ..model.swarm import simulate
 
 __all__ = ["PLAN_FORMAT", "Plan", "build_plan", "yaw_from_heading", "ROVER_COLUMNS"]
 
 #: Format tag of plan.json.
-PLAN_FORMAT = "pareto_rovers.plan/1"
+PLAN_FORMAT = "pareto_rovers.export.plan/1"
 #: Columns of a rover's waypoint CSV.
 ROVER_COLUMNS = ("t", "x", "y", "z", "yaw")
 UNITS = {

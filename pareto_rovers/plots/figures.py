@@ -5,16 +5,16 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from .plots.convergence import convergence_data, plot_convergence
-from .plots.fronts import front_overlay_data, plot_front_overlay
-from .plots.headings import heading_data, plot_headings
-from .plots.paths import path_data, plot_paths
-from .plots.style import DPI
-from .plots.weights import plot_weights, weights_data
-from .selection import Chosen
-from .solvers.options import ALGORITHMS
-from .storage import save_figure
-from .sweep.results import SweepData
+from ..analysis.selection import Chosen
+from ..solvers.options import ALGORITHMS
+from ..storage import save_figure
+from ..sweep.results import SweepData
+from .convergence import convergence_data, plot_convergence
+from .fronts import front_overlay_data, plot_front_overlay
+from .headings import heading_data, plot_headings
+from .paths import path_data, plot_paths
+from .style import DPI
+from .weights import plot_weights, weights_data
 
 __all__ = ["FIGURE_KINDS", "FORMATS", "render_figures"]
 
@@ -40,7 +40,7 @@ def render_figures(
         Folder of the figures, named ``<kind>_<scenario>.<format>``.
     chosen : mapping
         Per scenario to draw, its chosen solution
-        (:func:`~pareto_rovers.selection.choose_points`), or ``None``.
+        (:func:`~pareto_rovers.analysis.selection.choose_points`), or ``None``.
     formats : sequence of str
         Any of :data:`FORMATS`.
     kinds : sequence of str

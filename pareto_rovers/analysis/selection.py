@@ -27,10 +27,10 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from .front import KEY_COLUMNS, nondominated_mask
+from ..front import KEY_COLUMNS, nondominated_mask
+from ..solvers.scalarize import normalized
+from ..sweep.results import SweepData
 from .indicators import bounds_of, normalize
-from .solvers.scalarize import normalized
-from .sweep.results import SweepData
 
 __all__ = [
     "Chosen",

@@ -7,11 +7,11 @@ import dataclasses
 import numpy as np
 from pymoo.core.problem import Problem
 
+from ..senses import ROVER_SENSES
 from .constraints import Constraints, constraint_names, constraints
 from .design import DesignLayout
 from .objectives import Objectives, objectives
 from .scenario import Scenario
-from .senses import ROVER_SENSES
 from .swarm import Trajectory, simulate
 
 __all__ = ["Evaluation", "evaluate_designs", "RoverProblem", "EVAL_CHUNK"]
@@ -91,7 +91,7 @@ class RoverProblem(Problem):
     ``F = [-f1, f2]`` (pymoo minimizes; f1 is the explored area), ``G <= 0`` the target and
     spacing constraints (columns named by :attr:`constraint_names`), ``H = 0`` the follower
     weight rows summing to one. Bounds: weights in ``[weight_min, weight_max]``, headings in
-    ``[-pi, pi]``. Pair it with :class:`~pareto_rovers.repair.WeightRepair` so that ``H``
+    ``[-pi, pi]``. Pair it with :class:`~pareto_rovers.model.repair.WeightRepair` so that ``H``
     holds by construction.
 
     Parameters

@@ -15,9 +15,9 @@ import itertools
 import numpy as np
 import pandas as pd
 
-from .front import nondominated_mask
+from ..front import nondominated_mask
+from ..sweep.results import SweepData
 from .indicators import REFERENCE, bounds_of, coverage, hypervolume, igd_plus, spacing
-from .sweep.results import SweepData
 
 __all__ = ["Comparison", "compare_sweep", "summary_markdown"]
 

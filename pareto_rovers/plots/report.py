@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .compare import Comparison
-from .design import DesignLayout
-from .paper import PAPER_RUNS, PAPER_WEIGHTS
-from .selection import Chosen
-from .sweep.results import SweepData
+from ..analysis.compare import Comparison
+from ..analysis.selection import Chosen
+from ..model.design import DesignLayout
+from ..model.paper import PAPER_RUNS, PAPER_WEIGHTS
+from ..sweep.results import SweepData
 
 __all__ = ["build_report"]
 

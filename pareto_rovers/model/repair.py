@@ -7,6 +7,7 @@ from pymoo.core.repair import Repair
 
 from .design import DesignLayout
 from .scenario import Scenario
+from .scenario_rules import symmetric_centre
 
 __all__ = [
     "project_capped_simplex",
@@ -64,8 +65,8 @@ def repair_weights(scenario: Scenario, X: np.ndarray) -> np.ndarray:
     Free weights: each row projected onto ``{weight_min <= w <= weight_max, sum = 1}``.
     Symmetric weights (rows sum to one by construction; the derived diagonals must stay
     within the bounds): the variables clipped to the bounds, then moved towards the centre
-    point (every variable :func:`~pareto_rovers.scenario.symmetric_centre`) just as far as
-    keeps every diagonal within the bounds. Fixed weights: nothing to repair.
+    point (every variable :func:`~pareto_rovers.model.scenario_rules.symmetric_centre`)
+    just as far as keeps every diagonal within the bounds. Fixed weights: nothing to repair.
 
     Parameters
     ----------
@@ -95,8 +96,6 @@ _DIAGONAL_ROOM = 1e-12
 
 def _towards_centre(scenario: Scenario, layout: DesignLayout, V: np.ndarray) -> np.ndarray:
     """Symmetric weight variables ``V`` (``(n, k)``) moved into the feasible set."""
-    from .scenario import symmetric_centre
-
     lo, hi = scenario.weight_min, scenario.weight_max
     c = symmetric_centre(scenario.neighbours, lo, hi)
     V = np.clip(V, lo, hi)

@@ -112,7 +112,7 @@ def objectives(scenario: Scenario, trajectory: Trajectory, *, margin: bool = Tru
     scenario : Scenario
         The mission (``cell_size``).
     trajectory : Trajectory
-        Output of :func:`~pareto_rovers.swarm.simulate`.
+        Output of :func:`~pareto_rovers.model.swarm.simulate`.
     margin : bool
         Also compute :func:`boundary_margin` (solvers skip it; it is then ``None``).
 

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
 from .scenario_rules import (
     DIAMOND,
     check_combination,
@@ -40,10 +40,7 @@ __all__ = [
     "Scenario",
     "load_scenario",
     "parse_scenario",
-    "symmetric_centre",
 ]
-
-from .scenario_rules import symmetric_centre  # noqa: E402  (re-exported)
 
 #: Every key a scenario file may hold, in file order, with its default (``None``: required,
 #: or, for :data:`OPTIONAL_KEYS`, absent).
@@ -115,7 +112,7 @@ class Scenario:
     fixed_weights : tuple of tuple of float or None
         An ``(m-1) x m`` weight matrix held fixed (only the leader's path is designed).
     value_map : ValueMap or None
-        Cell values for f1 (see :mod:`pareto_rovers.value_map`); ``None``: count cells.
+        Cell values for f1 (see :mod:`pareto_rovers.model.value_map`); ``None``: count cells.
     source : str
         Where it was read from (a path, or ``"<dict>"``); not part of equality.
     """

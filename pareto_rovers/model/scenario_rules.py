@@ -1,6 +1,6 @@
 """The rules a scenario's keys must follow: one function per group of keys.
 
-:func:`~pareto_rovers.scenario.parse_scenario` calls them in file order; each raises the
+:func:`~pareto_rovers.model.scenario.parse_scenario` calls them in file order; each raises the
 ``InputError`` its ``err`` builds (naming the file, the key and the reason).
 """
 

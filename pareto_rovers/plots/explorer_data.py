@@ -4,7 +4,7 @@ For each scenario of a sweep: every stored point (method, seed, f1, f2, its desi
 pooled non-dominated front, ideal and nadir, the decision-making picks (knee, the weighted-sum
 choice at the scenario's ``a1``, the reference-point choice when asked for), and for rover
 missions each point's trajectory, headings, weights, visited cells and bounding box from
-:func:`~pareto_rovers.swarm.simulate`, stored as float32 so the page stays small and shows
+:func:`~pareto_rovers.model.swarm.simulate`, stored as float32 so the page stays small and shows
 what the model computes.
 """
 
@@ -15,12 +15,12 @@ import dataclasses
 import numpy as np
 import pandas as pd
 
-from .front import KEY_COLUMNS, nondominated_mask
-from .indicators import bounds_of
-from .objectives import cell_indices, objectives
-from .selection import NoSuchPoint, Rule, choose_point
-from .swarm import simulate
-from .sweep.results import SweepData
+from ..analysis.indicators import bounds_of
+from ..analysis.selection import NoSuchPoint, Rule, choose_point
+from ..front import KEY_COLUMNS, nondominated_mask
+from ..model.objectives import cell_indices, objectives
+from ..model.swarm import simulate
+from ..sweep.results import SweepData
 
 __all__ = ["RoverViews", "ScenarioView", "explorer_data"]
 

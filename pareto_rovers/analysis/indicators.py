@@ -31,7 +31,7 @@ def bounds_of(*fronts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     The nadir here is the component-wise worst over the union's non-dominated points, which
     for two objectives equals the worst of each objective over those points.
     """
-    from .front import nondominated_mask
+    from ..front import nondominated_mask
 
     F = np.vstack([np.asarray(f, float).reshape(-1, 2) for f in fronts])
     if len(F) == 0:

@@ -1,0 +1,1 @@
+"""Analysis of stored fronts: indicators, comparisons, the rules that choose one point."""
