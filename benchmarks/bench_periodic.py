@@ -24,16 +24,13 @@ from pareto_rovers import DesignLayout, parse_scenario  # noqa: E402
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.solvers import hybrid_front  # noqa: E402
 
+#: The same small hybrid on both path kinds, one start per payoff objective.
 HYBRID = {
     "pop_size": 40,
     "n_gen": 60,
-    # the README's table was measured without the focused stage, the push and the epsilon
-    # front's f1-alone solves, with one start per payoff objective
-    "n_focus": 0,
-    "n_push": 0,
-    "n_polish": 4,
-    "weighted_sum": {"n_weights": 5, "starts": 1, "payoff_starts": 1},
-    "epsilon": {"n_points": 5, "starts": 1, "payoff_starts": 1, "reach_starts": 0},
+    "payoff_starts": 1,
+    "weighted_sum": {"n_weights": 5, "starts": 1},
+    "epsilon": {"n_points": 5, "starts": 1},
 }
 
 

@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run without inst
 
 from pareto_rovers.sweep.executors import ProcessExecutor, SerialExecutor
 from pareto_rovers.sweep.runner import run_sweep
-from pareto_rovers.sweep.spec import load_plan
+from pareto_rovers.sweep.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = f"""
@@ -40,9 +40,9 @@ starts = 2
 def main() -> None:
     """Time the three executors and print the ratios."""
     with tempfile.TemporaryDirectory() as tmp:
-        spec = Path(tmp) / "bench.toml"
-        spec.write_text(SPEC)
-        plan = load_plan(spec)
+        path = Path(tmp) / "bench.toml"
+        path.write_text(SPEC)
+        spec = load_spec(path)
         times, files = {}, {}
         for label, executor in (
             ("serial", SerialExecutor()),
@@ -51,10 +51,10 @@ def main() -> None:
         ):
             out = Path(tmp) / label.replace(" ", "_")
             t0 = time.perf_counter()
-            run_sweep(plan, out, executor)
+            run_sweep(spec, out, executor)
             times[label] = time.perf_counter() - t0
             files[label] = (out / "fronts.parquet").read_bytes()
-            print(f"{label:>12}: {times[label]:6.1f} s for {len(plan.tasks)} tasks")
+            print(f"{label:>12}: {times[label]:6.1f} s for {len(spec.tasks)} tasks")
     same = len(set(files.values())) == 1
     s1 = times["serial"] / times["2 processes"]
     s2 = times["1 process"] / times["2 processes"]

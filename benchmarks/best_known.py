@@ -39,18 +39,14 @@ from pareto_rovers.sweep.results import load_sweep  # noqa: E402
 FOLDER = ROOT / "benchmarks" / "best_known"
 SCENARIOS = {"sim1": ROOT / "configs" / "sim1.toml", "sim2": ROOT / "configs" / "sim2.toml"}
 
-#: The long runs, several times the main job's budget each.
+#: The long runs, several times the main job's budget each (the stored files also hold the
+#: points of long runs made with earlier versions' hybrid; docs/experiments.md).
 LONG_HYBRID = {
     "pop_size": 200,
     "n_gen": 500,
-    # the long runs of the stored fronts were made before the focused stage, the push, the
-    # payoff table's own starts (4 starts per payoff objective) and the epsilon front's
-    # f1-alone solves existed
-    "n_focus": 0,
-    "n_push": 0,
-    "n_polish": 60,
-    "weighted_sum": {"n_weights": 31, "starts": 4, "payoff_starts": 4},
-    "epsilon": {"n_points": 31, "starts": 4, "payoff_starts": 4, "reach_starts": 0},
+    "payoff_starts": 4,
+    "weighted_sum": {"n_weights": 31, "starts": 4},
+    "epsilon": {"n_points": 31, "starts": 4},
 }
 LONG_SMSEMOA = {"pop_size": 200, "n_gen": 2000}
 RUNS = ("hybrid", "smsemoa")

@@ -43,10 +43,12 @@ scenarios = ["{(CONFIGS_DIR / "sim1.toml").as_posix()}", "pymoo:zdt1"]
 methods = ["weighted-sum", "nsga2"]
 seeds = [0, 1]
 
+[payoff]
+starts = 1
+
 [methods.weighted-sum]
 n_weights = 3
 starts = 1
-payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 12

@@ -22,7 +22,7 @@ from pareto_rovers.cli import main
 from pareto_rovers.front import MIN_SENSES, ROVER_SENSES, Front
 from pareto_rovers.sweep.results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep
-from pareto_rovers.sweep.spec import load_plan
+from pareto_rovers.sweep.spec import load_spec
 from pareto_rovers.sweep.tasks import TaskOutcome
 
 SPEC = """\
@@ -106,7 +106,7 @@ def sweep_dir(tmp_path_factory):
     folder = tmp_path_factory.mktemp("compare")
     shutil.copy(CONFIGS_DIR / "sim1.toml", folder / "sim1.toml")
     (folder / "spec.toml").write_text(SPEC, encoding="utf-8")
-    plan = load_plan(folder / "spec.toml")
+    plan = load_spec(folder / "spec.toml")
     out = folder / "known"
     result = run_sweep(plan, out, KnownFronts(load_scenario(CONFIGS_DIR / "sim1.toml")))
     assert result.ran == 12 and result.failed == 0

@@ -22,7 +22,7 @@ from pareto_rovers.plots.fronts import front_overlay_data
 from pareto_rovers.senses import MIN_SENSES
 from pareto_rovers.sweep.results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep
-from pareto_rovers.sweep.spec import load_plan
+from pareto_rovers.sweep.spec import load_spec
 from pareto_rovers.sweep.tasks import TaskOutcome
 
 SPEC = """\
@@ -66,7 +66,7 @@ class SomeFail:
 def folder(tmp_path_factory):
     root = tmp_path_factory.mktemp("failures")
     (root / "spec.toml").write_text(SPEC, encoding="utf-8")
-    result = run_sweep(load_plan(root / "spec.toml"), root / "out", SomeFail())
+    result = run_sweep(load_spec(root / "spec.toml"), root / "out", SomeFail())
     assert result.failed == 7  # zdt1's nsga2 seed 1, and all 6 of zdt2
     return root / "out"
 
@@ -157,10 +157,12 @@ scenarios = ["pymoo:zdt1", "broken_problem:Broken"]
 methods = ["weighted-sum", "nsga2"]
 seeds = [0, 1]
 
+[payoff]
+starts = 1
+
 [methods.weighted-sum]
 n_weights = 3
 starts = 1
-payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 8

@@ -29,10 +29,12 @@ scenarios = ["sim1.toml"]
 methods = ["weighted-sum", "nsga2"]
 seeds = [0]
 
+[payoff]
+starts = 1
+
 [methods.weighted-sum]
 n_weights = 2
 starts = 1
-payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 12
@@ -267,7 +269,7 @@ def test_ctrl_c_keeps_finished_tasks_and_resume_completes(work, workers, slow_re
     again = cli("sweep", "slow.toml", "--out", out, "--quiet", "--resume", cwd=work)
     assert again.returncode == 0, again.stderr
     assert f"({8 - finished} run now, {finished} already finished, 0 failed)" in again.stdout
-    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "plan.json"):
+    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"):
         assert (work / out / name).read_bytes() == (slow_reference / name).read_bytes(), name
 
 
@@ -286,7 +288,7 @@ def test_truncated_task_file_is_recomputed_on_resume(work, tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "(1 run now, 1 already finished, 0 failed)" in proc.stdout
     assert task.read_bytes() != original[: len(original) // 2]
-    for name in ("fronts.parquet", "traces.parquet", "plan.json"):
+    for name in ("fronts.parquet", "traces.parquet", "sweep.json"):
         assert (copy / name).read_bytes() == (work / "done" / name).read_bytes(), name
 
 
@@ -307,7 +309,7 @@ def test_two_sweeps_on_one_folder_end_with_the_right_fronts(work):
     # one of them ran the tasks; the other waited, then found them finished
     ran = sorted(int(s.split(" run now")[0].rsplit("(", 1)[1]) for s, _ in results)
     assert ran == [0, 2], [s for s, _ in results]
-    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "plan.json"):
+    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"):
         assert (work / "twice" / name).read_bytes() == (work / "done" / name).read_bytes(), name
     assert not list((work / "twice").rglob("*.tmp"))
 

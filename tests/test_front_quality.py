@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from pareto_rovers import load_scenario, parse_scenario, simulate
 from pareto_rovers.model.repair import RoverRepair, bend_leader_path, close_leader_path
 from pareto_rovers.solvers import RoverSearchModel, epsilon_constraint_front
-from pareto_rovers.solvers.epsilon import meeting_the_bound
+from pareto_rovers.solvers.epsilon import _meeting_the_bound
 from pareto_rovers.solvers.evolutionary import _pymoo_problem
 from pareto_rovers.solvers.warm_start import Candidate
 
@@ -92,7 +92,6 @@ def test_evolutionary_repair_closes_smoothly():
 
 def test_epsilon_warm_start_meets_its_bound():
     """Of the feasible candidates meeting f1 >= eps, the one with the best f2 (minimized)."""
-    choose = meeting_the_bound(-1.0)  # f1 maximized: F1 = -f1
     a, b, c, d = (np.full(2, v) for v in (1.0, 2.0, 3.0, 4.0))
     cands = [
         Candidate(a, np.array([-100.0, 9.0]), True),  # f1 100, f2 9
@@ -100,10 +99,11 @@ def test_epsilon_warm_start_meets_its_bound():
         Candidate(c, np.array([-90.0, 1.0]), False),  # infeasible
         Candidate(d, np.array([-60.0, 2.0]), True),  # f1 60: misses 70
     ]
-    np.testing.assert_array_equal(choose(70.0, cands, None), b)
-    np.testing.assert_array_equal(choose(95.0, cands, None), a)
+    # f1 maximized: F1 = -f1, the bound f1 >= 70 is F1 <= -70
+    np.testing.assert_array_equal(_meeting_the_bound(cands, -70.0, None), b)
+    np.testing.assert_array_equal(_meeting_the_bound(cands, -95.0, None), a)
     prev = np.zeros(2)
-    assert choose(200.0, cands, prev) is prev
+    assert _meeting_the_bound(cands, -200.0, prev) is prev
 
 
 def test_epsilon_walks_down_from_the_area_optimum():

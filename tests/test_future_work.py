@@ -162,9 +162,9 @@ def test_metropolis_weights_match_the_formula_on_a_ring():
 def test_fixed_weights_front_carries_the_fixed_matrix():
     s = load_scenario(CONFIGS_DIR / "sim2.toml")
     front = fixed_weights_front(
-        s, seed=0, weights="paper", pop_size=12, n_gen=3, n_polish=1,
-        weighted_sum={"n_weights": 2, "starts": 1, "payoff_starts": 1},
-        epsilon={"n_points": 2, "starts": 1, "payoff_starts": 1},
+        s, seed=0, weights="paper", payoff_starts=1,
+        hybrid={"pop_size": 12, "n_gen": 3, "weighted_sum": {"n_weights": 2, "starts": 1},
+                "epsilon": {"n_points": 2, "starts": 1}},
     )  # fmt: skip
     assert len(front) > 0 and set(front.data["method"]) == {"fixed-weights"}
     W = DesignLayout(s).weights(front.X)

@@ -1,4 +1,4 @@
-"""The hybrid: stage reuse gives the same bits, its hypervolume, and sweep deduplication."""
+"""The hybrid: stage reuse gives the same bits, its stages, its hypervolume, deduplication."""
 
 from __future__ import annotations
 
@@ -14,33 +14,40 @@ from reference_model import reference_evaluate
 from pareto_rovers import evaluate_designs, load_scenario
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.front import nondominated_mask
-from pareto_rovers.solvers import epsilon_constraint_front, evolve_front, weighted_sum_front
+from pareto_rovers.solvers import (
+    EvolutionaryOptions,
+    HybridOptions,
+    OptionError,
+    epsilon_constraint_front,
+    evolve_front,
+    weighted_sum_front,
+)
 from pareto_rovers.solvers.hybrid import hybrid_front
 from pareto_rovers.storage import load_front, read_parquet_with_meta
 from pareto_rovers.sweep.executors import SerialExecutor
 from pareto_rovers.sweep.results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep
-from pareto_rovers.sweep.spec import load_plan
+from pareto_rovers.sweep.spec import load_spec
 
-WS = {"n_weights": 3, "starts": 1, "payoff_starts": 1}
-EPS = {"n_points": 3, "starts": 1, "payoff_starts": 1}
-EVO = {"pop_size": 16, "n_gen": 10, "n_focus": 5, "n_push": 5}
-POLISH = 2
+WS = {"n_weights": 3, "starts": 1}
+EPS = {"n_points": 3, "starts": 1}
+EVO = {"pop_size": 16, "n_gen": 10}
 SPEC = """\
 [sweep]
 scenarios = {scenarios}
 methods = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
 seeds = [0]
 
+[payoff]
+starts = 1
+
 [methods.weighted-sum]
 n_weights = 3
 starts = 1
-payoff_starts = 1
 
 [methods.epsilon-constraint]
 n_points = 3
 starts = 1
-payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 16
@@ -49,9 +56,6 @@ n_gen = 10
 [methods.hybrid]
 pop_size = 16
 n_gen = 10
-n_focus = 5
-n_push = 5
-n_polish = 2
 """
 
 
@@ -78,7 +82,7 @@ def sweeps(tmp_path_factory):
     out = {}
     for name in ("a", "b"):
         out[name] = folder / f"out_{name}"
-        result = run_sweep(load_plan(folder / f"{name}.toml"), out[name], SerialExecutor())
+        result = run_sweep(load_spec(folder / f"{name}.toml"), out[name], SerialExecutor())
         assert result.failed == 0
     return out
 
@@ -95,14 +99,14 @@ def pure(sweeps):
 @pytest.fixture(scope="module")
 def by_itself(sim1):
     """The hybrid computing its own stages."""
-    return hybrid_front(sim1, seed=0, n_polish=POLISH, weighted_sum=WS, epsilon=EPS, **EVO)
+    return hybrid_front(sim1, seed=0, payoff_starts=1, weighted_sum=WS, epsilon=EPS, **EVO)
 
 
 @pytest.fixture(scope="module")
 def staged(sim1, pure, sweeps):
     """The hybrid started from the stored pure fronts: called here, and run by the sweep."""
     stages = (pure["weighted-sum"], pure["epsilon-constraint"])
-    opts = {"seed": 0, "n_polish": POLISH, "weighted_sum": WS, "epsilon": EPS, **EVO}
+    opts = {"seed": 0, "payoff_starts": 1, "weighted_sum": WS, "epsilon": EPS, **EVO}
     return {
         "called": hybrid_front(sim1, stages=stages, **opts),
         "in the sweep": load_front(sweeps["a"] / "tasks" / "sim1__hybrid__seed0.parquet"),
@@ -122,29 +126,37 @@ def test_stages_give_the_same_bits_as_computing_them(by_itself, staged, kind):
     assert untimed(h.meta["payoff"]) == untimed(by_itself.meta["payoff"])
 
 
-@pytest.mark.parametrize("eps_payoff_starts", [1, 2], ids=["shared table", "own table"])
-def test_stage_reuse_holds_when_the_stage_options_differ(eps_payoff_starts):
-    """ws and eps with different ``starts`` (and ``payoff_starts``): the stages still match.
+def test_stage_reuse_holds_when_the_stage_options_differ():
+    """ws and eps with different ``starts``: the stages still match, one payoff table.
 
-    Each pure method computes its payoff table with its own ``payoff_starts``; a hybrid
-    that computes its stages itself shares one table when those agree (whatever the
-    ``starts``) and must reproduce each pure front either way, not another.
+    A hybrid that computes its stages itself shares one payoff table between them and must
+    reproduce each pure front computed with that table's settings, not another.
     """
     problem = get_problem("zdt3")
-    ws_opts = {"n_weights": 3, "starts": 1, "payoff_starts": 1}
-    eps_opts = {"n_points": 3, "starts": 2, "payoff_starts": eps_payoff_starts}
-    ws = weighted_sum_front(problem, seed=0, **ws_opts)
-    eps = epsilon_constraint_front(problem, seed=0, **eps_opts)
-    opts = {"seed": 0, "pop_size": 16, "n_gen": 5, "n_polish": 2, "weighted_sum": ws_opts,
+    ws_opts, eps_opts = {"n_weights": 3, "starts": 1}, {"n_points": 3, "starts": 2}
+    ws = weighted_sum_front(problem, seed=0, payoff_starts=2, **ws_opts)
+    eps = epsilon_constraint_front(problem, seed=0, payoff_starts=2, **eps_opts)
+    opts = {"seed": 0, "pop_size": 16, "n_gen": 5, "payoff_starts": 2, "weighted_sum": ws_opts,
             "epsilon": eps_opts}  # fmt: skip
     a = hybrid_front(problem, **opts)
     b = hybrid_front(problem, stages=(ws, eps), **opts)
     assert a.meta["stages"]["epsilon_points"] == len(eps)
     pd.testing.assert_frame_equal(a.data, b.data, check_exact=True)
     # the shared table is paid for once
-    shared = ws.meta["payoff"]["nfev"] if eps_payoff_starts == 1 else 0
     paid = a.meta["stages"]["slsqp_evaluations"]
-    assert paid == ws.meta["evaluations"] + eps.meta["evaluations"] - shared
+    assert paid == ws.meta["evaluations"] + eps.meta["evaluations"] - ws.meta["payoff"]["nfev"]
+
+
+def test_stored_stages_with_another_payoff_table_are_refused():
+    problem = get_problem("zdt3")
+    ws = weighted_sum_front(problem, seed=0, payoff_starts=1, **WS)
+    eps = epsilon_constraint_front(problem, seed=0, payoff_starts=1, **EPS)
+    opts = {"pop_size": 8, "n_gen": 2, "weighted_sum": WS, "epsilon": EPS}
+    with pytest.raises(ValueError, match="payoff table had 1 starts per objective, not .* 2"):
+        hybrid_front(problem, stages=(ws, eps), payoff_starts=2, **opts)
+    with pytest.raises(ValueError, match="computed with options"):
+        other = {**opts, "epsilon": {"n_points": 3, "starts": 2}}
+        hybrid_front(problem, stages=(ws, eps), payoff_starts=1, **other)
 
 
 def test_hybrid_front_is_exactly_feasible(sim1, by_itself):
@@ -178,30 +190,45 @@ def test_hybrid_hypervolume_is_at_least_every_pure_methods(pure, by_itself):
 def test_meta_of_the_hybrid(by_itself, pure):
     m = by_itself.meta
     # the resolved options: every stage option spelled out
-    assert m["options"] == {
-        **EVO,
-        "n_polish": POLISH,
-        "weighted_sum": {**WS, "scalarization": "normalized"},
-        "epsilon": {**EPS, "reach_starts": 4},
-    }
+    assert m["options"] == {**EVO, "weighted_sum": WS, "epsilon": EPS}
     assert untimed(m["payoff"]) == untimed(pure["weighted-sum"].meta["payoff"])
-    assert m["stages"]["weighted_sum_points"] == len(pure["weighted-sum"])
-    assert m["stages"]["epsilon_points"] == len(pure["epsilon-constraint"])
-    assert m["stages"]["polished"] == POLISH
-    # the polished designs that made it into the front, counted bit for bit
-    assert 0 <= m["stages"]["polished_in_front"] <= POLISH
-    # every stage counted once: ws + eps (payoff shared) + NSGA-II + polish
+    st = m["stages"]
+    assert st["weighted_sum_points"] == len(pure["weighted-sum"])
+    assert st["epsilon_points"] == len(pure["epsilon-constraint"])
+    # every stage counted once: ws + eps (payoff shared) + NSGA-II + the focused run + the push
     shared = pure["weighted-sum"].meta["payoff"]["nfev"]
     slsqp = (
         pure["weighted-sum"].meta["evaluations"] + pure["epsilon-constraint"].meta["evaluations"]
     )
-    assert m["evaluations"] > slsqp - shared + EVO["pop_size"] * EVO["n_gen"]
+    assert st["slsqp_evaluations"] == slsqp - shared
+    assert st["nsga2_evaluations"] == by_itself.trace["evaluations"].iloc[-1]
+    assert m["evaluations"] == (
+        st["slsqp_evaluations"]
+        + st["nsga2_evaluations"]
+        + st["focus_evaluations"]
+        + st["push_evaluations"]
+    )
     assert by_itself.trace["generation"].tolist() == list(range(1, EVO["n_gen"] + 1))
 
 
-def test_n_polish_must_be_a_nonnegative_integer(sim1):
-    with pytest.raises(ValueError, match="n_polish"):
-        hybrid_front(sim1, n_polish=-1)
+@pytest.mark.parametrize("option", ["n_polish", "n_focus", "n_push", "payoff_starts"])
+def test_options_a_user_does_not_set_are_refused(sim1, option):
+    with pytest.raises(OptionError, match=f"^{option} unknown option"):
+        HybridOptions.from_mapping({option: 1})
+
+
+def test_the_side_stages_take_fixed_shares_of_the_generations(sim1, by_itself):
+    """Half and 3/8 of NSGA-II's generations, at half its population: 200 and 150 of the
+    default 400, and 5 and 4 (3.75 rounded) of the 10 here."""
+    from pareto_rovers.solvers.hybrid import _side
+
+    d = HybridOptions()
+    assert (d.pop_size, d.n_gen) == (200, 400)
+    assert _side(d, "focus") == EvolutionaryOptions(pop_size=100, n_gen=200)
+    assert _side(d, "push") == EvolutionaryOptions(pop_size=100, n_gen=150)
+    st = by_itself.meta["stages"]
+    assert (st["focus_generations"], st["push_generations"]) == (5, 4)
+    assert _side(HybridOptions(n_gen=1, pop_size=4), "push") == EvolutionaryOptions(4, 1)
 
 
 # ---------------------------------------------------------------------------------------
@@ -245,72 +272,21 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
     spec.write_text(
         '[sweep]\nscenarios = ["pymoo:zdt3"]\n'
         'methods = ["weighted-sum", "epsilon-constraint", "hybrid"]\nseeds = [0]\n'
-        "[methods.weighted-sum]\nn_weights = 3\nstarts = 1\npayoff_starts = 1\n"
-        "[methods.epsilon-constraint]\nn_points = 3\nstarts = 2\npayoff_starts = 2\n"
-        "[methods.hybrid]\npop_size = 16\nn_gen = 5\nn_polish = 2\n",
+        "[payoff]\nstarts = 2\n"
+        "[methods.weighted-sum]\nn_weights = 3\nstarts = 1\n"
+        "[methods.epsilon-constraint]\nn_points = 3\nstarts = 2\n"
+        "[methods.hybrid]\npop_size = 16\nn_gen = 5\n",
         encoding="utf-8",
     )
-    with_stages = run_sweep(load_plan(spec), tmp_path / "all", SerialExecutor())
-    alone = run_sweep(load_plan(spec, methods=["hybrid"]), tmp_path / "alone", SerialExecutor())
+    with_stages = run_sweep(load_spec(spec), tmp_path / "all", SerialExecutor())
+    alone = run_sweep(load_spec(spec, methods=["hybrid"]), tmp_path / "alone", SerialExecutor())
     assert with_stages.failed == alone.failed == 0
-    a = load_sweep(tmp_path / "all").front("zdt3__hybrid__seed0").data
-    b = load_sweep(tmp_path / "alone").front("zdt3__hybrid__seed0").data
-    pd.testing.assert_frame_equal(a, b, check_exact=True)
-
-
-def test_polished_in_front_counts_only_new_designs_kept_bit_for_bit():
-    from pareto_rovers.solvers.hybrid import _new_in_front
-
-    known = np.array([[0.1, 0.2], [0.3, 0.4]])  # seeds, NSGA-II's, the focus and push designs
-    new_kept, new_dropped = np.array([0.5, 0.6]), np.array([0.7, 0.8])
-    front = np.vstack([known[1], new_kept])
-    polished = [known[1].copy(), new_kept, new_dropped, np.array([0.5, 0.6 + 1e-16]), new_kept]
-    # the unchanged start is not counted, the dropped one neither, a near copy is another design
-    assert _new_in_front(polished, known, front) == 1
-    assert _new_in_front([], known, front) == 0
-    assert _new_in_front([new_kept], known, front[:0]) == 0
-
-
-def test_a_polish_ending_on_a_focus_or_push_design_is_not_new(monkeypatch):
-    """The designs the focused run and the push found count as known, like NSGA-II's."""
-    from pareto_rovers.solvers import hybrid as H
-
-    seen = {}
-    focus, evolve = H._focus, H.evolve_front
-
-    def remember_focus(model, X, F, share, *args, **kwargs):
-        r = focus(model, X, F, share, *args, **kwargs)
-        seen["focus" if share else "push"] = r.X
-        return r
-
-    def remember_evo(*args, **kwargs):
-        seen["evo"] = evolve(*args, **kwargs)
-        return seen["evo"]
-
-    def polish_onto_them(model, evo, bounds, n_polish, seed):
-        # every design only the focused run or the push found, "polished" into itself
-        old = H._row_keys(seen["evo"].X)
-        mine = [x.copy() for x in np.vstack([seen["focus"], seen["push"]])]
-        seen["polished"] = [x for x in mine if H._row_key(x) not in old]
-        return seen["polished"], 0
-
-    monkeypatch.setattr(H, "_focus", remember_focus)
-    monkeypatch.setattr(H, "evolve_front", remember_evo)
-    monkeypatch.setattr(H, "_polish", polish_onto_them)
-    problem = get_problem("zdt3", n_var=6)
-    front = H.hybrid_front(problem, seed=0, weighted_sum=WS, epsilon=EPS, **EVO)
-    in_front = H._row_keys(front.X) & {H._row_key(x) for x in seen["polished"]}
-    assert in_front  # some of them are in the front ...
-    assert front.meta["stages"]["polished_in_front"] == 0  # ... and none is new
-
-
-def test_hybrid_defaults_are_the_measured_ones():
-    # measured in docs/methods.md: 20 polishes never reached the front; 200 x 400, a
-    # 200-generation focused run on the largest areas and a 150-generation push beyond them pay
-    from pareto_rovers.solvers.options import HybridOptions
-
-    d = HybridOptions.from_mapping({})
-    assert (d.pop_size, d.n_gen, d.n_focus, d.n_push, d.n_polish) == (200, 400, 200, 150, 0)
+    a, b = load_sweep(tmp_path / "all"), load_sweep(tmp_path / "alone")
+    task = "zdt3__hybrid__seed0"
+    pd.testing.assert_frame_equal(a.front(task).data, b.front(task).data, check_exact=True)
+    # the one stage rule, recorded: the first started from its sweep's stored stages
+    assert a.stages_from(task) == ["zdt3__weighted-sum__seed0", "zdt3__epsilon-constraint__seed0"]
+    assert b.stages_from(task) == []
 
 
 def test_the_focused_stage_searches_the_largest_areas(by_itself):
@@ -328,14 +304,16 @@ def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
 
     model = search_model(sim1)
     evo = evolve_front(model, pop_size=16, n_gen=5, seed=0)
-    push = _focus(model, evo.X, evo.F, 0.0, 5, 8, 0, Stream.PUSH)
+    opts = EvolutionaryOptions(pop_size=8, n_gen=5)
+    push = _focus(model, evo.X, evo.F, 0.0, opts, 0, Stream.PUSH)
     # share 0: the floor is the largest area in the given front, every design it keeps is
     # an evaluated feasible design, and it starts from the design(s) holding that area
     assert push.floor == evo.f1.max() and push.evaluations > 0
     assert len(push.X) and np.all(np.isfinite(push.F))
     # its population starts with the largest-area design, so its front keeps that area
     assert model.senses.signs[0] * push.F[:, 0].min() >= push.floor
-    none = _focus(model, evo.X, evo.F, 0.0, 0, 8, 0, Stream.PUSH)
+    # one design has no range to focus on: nothing runs
+    none = _focus(model, evo.X[:1], evo.F[:1], 0.0, opts, 0, Stream.PUSH)
     assert none.floor is None and len(none.X) == 0 and none.evaluations == 0
 
 
@@ -351,8 +329,8 @@ def test_the_hybrid_records_its_push(by_itself):
 
 def test_f1_floor_adds_one_scaled_constraint_and_stages_get_their_own_stream(sim1):
     from pareto_rovers import RoverProblem
-    from pareto_rovers.solvers.evolutionary import _Floored, _pymoo_seed
-    from pareto_rovers.solvers.streams import Stream
+    from pareto_rovers.solvers.evolutionary import _evolve, _Floored, _pymoo_seed
+    from pareto_rovers.solvers.streams import Stream, child_rng
 
     p = RoverProblem(sim1)
     X = np.random.default_rng(2).uniform(p.xl, p.xu, (5, p.n_var))
@@ -361,10 +339,13 @@ def test_f1_floor_adds_one_scaled_constraint_and_stages_get_their_own_stream(sim
     np.testing.assert_array_equal(out["G"][:, :-1], inner["G"])
     np.testing.assert_array_equal(out["G"][:, -1], (inner["F"][:, 0] + 5000.0) / 5000.0)
     np.testing.assert_array_equal(out["F"], inner["F"])
+    # a method's own run takes its seed; a stage draws pymoo's seed from its own stream
     assert _pymoo_seed(3, Stream.POPULATION) == 3
-    assert _pymoo_seed(3, Stream.FOCUS) == _pymoo_seed(3, Stream.FOCUS) != 3
-    a = evolve_front(sim1, pop_size=8, n_gen=2, seed=0, stream=Stream.FOCUS, f1_floor=5000.0)
-    b = evolve_front(sim1, pop_size=8, n_gen=2, seed=0, stream=Stream.FOCUS, f1_floor=5000.0)
+    drawn = int(child_rng(3, Stream.FOCUS, 0, 1).integers(2**31))
+    assert _pymoo_seed(3, Stream.FOCUS) == drawn != _pymoo_seed(3, Stream.PUSH)
+    opts = EvolutionaryOptions(pop_size=8, n_gen=2)
+    a = _evolve(sim1, "nsga2", opts, 0, stream=Stream.FOCUS, f1_floor=5000.0)
+    b = _evolve(sim1, "nsga2", opts, 0, stream=Stream.FOCUS, f1_floor=5000.0)
     c = evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
     np.testing.assert_array_equal(a.X, b.X)
     assert a.meta["options"]["f1_floor"] == 5000.0 and not np.array_equal(a.X, c.X)

@@ -196,10 +196,9 @@ def test_report_references_only_files_that_exist(sweep_dir):
     for section in ("Runs", "Comparison", "Payoff tables", "beside the paper", "Settings"):
         assert section in page
     assert "0.7000" in page  # the paper's Simulation I weights are shown
-    # the settings are what ran, defaults included: the sweep file does not set the weighted
-    # sum's scalarization, the resolved options do
+    # the settings are what ran, with the payoff table each SLSQP method started from
     settings = page[page.index("<h2>Settings</h2>") :]
-    assert "n_weights = 3" in settings and "scalarization = normalized" in settings
+    assert "n_weights = 3, starts = 1" in settings and "starts = 1</td>" in settings
 
 
 def test_report_settings_show_a_stage_s_options_in_parentheses():

@@ -79,9 +79,9 @@ def test_hybrid_keeps_every_seed_even_with_a_small_population():
     s = load_scenario(CONFIGS_DIR / "sim1.toml")
     ws = weighted_sum_front(s, n_weights=5, starts=1, payoff_starts=1)
     eps = epsilon_constraint_front(s, n_points=5, starts=1, payoff_starts=1)
-    hy = hybrid_front(s, pop_size=4, n_gen=1, n_polish=0, stages=(ws, eps),
-                      weighted_sum={"n_weights": 5, "starts": 1, "payoff_starts": 1},
-                      epsilon={"n_points": 5, "starts": 1, "payoff_starts": 1})  # fmt: skip
+    hy = hybrid_front(s, pop_size=4, n_gen=1, stages=(ws, eps), payoff_starts=1,
+                      weighted_sum={"n_weights": 5, "starts": 1},
+                      epsilon={"n_points": 5, "starts": 1})  # fmt: skip
     ideal, nadir = bounds_of(ws.F, eps.F, hy.F)
     assert hypervolume(hy.F, ideal, nadir) >= hypervolume(ws.F, ideal, nadir)
     assert hypervolume(hy.F, ideal, nadir) >= hypervolume(eps.F, ideal, nadir)
@@ -164,9 +164,9 @@ def test_a_pymoo_problem_named_otherwise_keeps_its_label(tmp_path):
 def test_resume_accepts_an_option_spelled_out_at_its_default(tmp_path, capsys):
     """Review: --resume compared options as written, so a default spelled out was refused."""
     body = f'[sweep]\nscenarios = ["{SIM1}"]\nmethods = ["weighted-sum"]\n'
-    body += "[methods.weighted-sum]\nn_weights = 2\nstarts = 1\npayoff_starts = 1\n"
+    body += "[payoff]\nstarts = 1\n[methods.weighted-sum]\nn_weights = 2\n"
     spec, out = run_sweep_cli(tmp_path, body)
-    spec.write_text(body + 'scalarization = "normalized"\n')  # the default, now written
+    spec.write_text(body + "starts = 4\n")  # the default, now written
     capsys.readouterr()
     assert main(["sweep", str(spec), "--out", str(out), "--quiet", "--resume"]) == 0
     assert "(0 run now, 1 already finished, 0 failed)" in capsys.readouterr().out

@@ -40,15 +40,16 @@ scenarios = ["sim1.toml", "sim1b.toml", "pymoo:zdt1"]
 methods = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
 seeds = [0, 1]
 
+[payoff]
+starts = 1
+
 [methods.weighted-sum]
 n_weights = 3
 starts = 1
-payoff_starts = 1
 
 [methods.epsilon-constraint]
 n_points = 3
 starts = 1
-payoff_starts = 1
 
 [methods.nsga2]
 pop_size = 16
@@ -57,10 +58,9 @@ n_gen = 10
 [methods.hybrid]
 pop_size = 16
 n_gen = 10
-n_polish = 2
 """
 #: Files every run must leave byte for byte the same (plus every csv/*.csv).
-IDENTICAL = ["fronts.parquet", "traces.parquet", "trace_points.parquet", "plan.json"]
+IDENTICAL = ["fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"]
 
 
 def cli_env() -> dict[str, str]:
@@ -302,7 +302,7 @@ def test_resume_with_a_different_spec_is_refused(spec, reference_run, capsys, ch
     captured = capsys.readouterr()
     assert code == 2
     line = one_error_line(captured.err)
-    assert "plan.json" in line and "different sweep" in line
+    assert "sweep.json" in line and "different sweep" in line
     assert snapshot(reference_run) == before
 
 
@@ -314,7 +314,7 @@ def test_resume_into_a_folder_without_a_sweep_is_refused(spec, tmp_path, capsys)
     captured = capsys.readouterr()
     assert code == 2
     line = one_error_line(captured.err)
-    assert str(out) in line and "plan.json" in line
+    assert str(out) in line and "sweep.json" in line
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
 
 

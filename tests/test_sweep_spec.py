@@ -18,7 +18,8 @@ from conftest import CONFIGS_DIR, REPO_ROOT
 
 from pareto_rovers import load_scenario, parse_scenario
 from pareto_rovers.cli import main
-from pareto_rovers.sweep.spec import DEFAULT_METHODS, METHODS, load_plan
+from pareto_rovers.solvers.registry import DEFAULT_METHODS, METHODS
+from pareto_rovers.sweep.spec import load_spec
 
 HEAD = '[sweep]\nscenarios = ["sim1.toml"]\nmethods = ["nsga2"]\nseeds = [0]\n'
 
@@ -81,16 +82,20 @@ BAD_SPECS = [
      "methods.epsilon-constraint.n_points", "must be >= 2"),
     ("ws-n_weights-1", HEAD + M.format("weighted-sum", "n_weights = 1"),
      "methods.weighted-sum.n_weights", "must be >= 2"),
-    ("scalarization-x", HEAD + M.format("weighted-sum", 'scalarization = "x"'),
-     "methods.weighted-sum.scalarization", "'x'"),
+    ("scalarization-in-a-front", HEAD + M.format("weighted-sum", 'scalarization = "paper"'),
+     "methods.weighted-sum.scalarization", "unknown option (allowed: n_weights, starts)"),
+    ("payoff-starts-0", HEAD + "[payoff]\nstarts = 0\n", "payoff.starts", "must be >= 1"),
+    ("payoff-unknown", HEAD + "[payoff]\nrefine = true\n", "payoff.refine", "unknown option"),
+    ("payoff-in-a-method", HEAD + M.format("epsilon-constraint", "payoff_starts = 2"),
+     "methods.epsilon-constraint.payoff_starts", "unknown option"),
     ("pop_size-float", HEAD + M.format("nsga2", "pop_size = 20.0"), "methods.nsga2.pop_size",
      "must be an integer"),
     ("n_gen-bool", HEAD + M.format("smsemoa", "n_gen = true"), "methods.smsemoa.n_gen",
      "must be an integer"),
     ("n_gen-string", HEAD + M.format("moead", 'n_gen = "10"'), "methods.moead.n_gen",
      "must be an integer"),
-    ("n_polish-negative", HEAD + M.format("hybrid", "n_polish = -1"),
-     "methods.hybrid.n_polish", "must be >= 0"),
+    ("n_polish-removed", HEAD + M.format("hybrid", "n_polish = 1"),
+     "methods.hybrid.n_polish", "unknown option (allowed: pop_size, n_gen)"),
     ("hybrid-foreign-option", HEAD + M.format("hybrid", "starts = 2"),
      "methods.hybrid.starts", "unknown option"),
     ("method-not-a-table", HEAD + "[methods]\nnsga2 = 5\n", "methods.nsga2", "table"),
@@ -286,14 +291,17 @@ starts = 2
 pop_size = 12
 
 [methods.hybrid]
-n_polish = 1
+n_gen = 50
+
+[payoff]
+starts = 3
 """
 
 
 def test_good_spec_expands_to_the_task_product(folder):
     spec = folder / "good.toml"
     spec.write_text(GOOD, encoding="utf-8")
-    plan = load_plan(spec)
+    plan = load_spec(spec)
     assert plan.name == "good" and plan.source == str(spec)
     labels = ["sim1-min_spacing-0.1", "sim1-min_spacing-0.3", "zdt1", "zdt2"]
     methods = ["weighted-sum", "nsga2", "hybrid"]
@@ -302,7 +310,7 @@ def test_good_spec_expands_to_the_task_product(folder):
     by_id = {t.task_id: t for t in plan.tasks}
     t = by_id["sim1-min_spacing-0.3__nsga2__seed1"]
     assert (t.scenario, t.kind, t.method, t.seed) == ("sim1-min_spacing-0.3", "rover", "nsga2", 1)
-    assert t.options == {"pop_size": 12} and t.stage_options == {}
+    assert t.options == {"pop_size": 12} and t.stage_options == {} and t.payoff == {}
     scenario = parse_scenario(tomllib.loads(t.ref))
     sim1 = load_scenario(CONFIGS_DIR / "sim1.toml")
     assert scenario.min_spacing == 0.3 and scenario.name == "sim1-min_spacing-0.3"
@@ -311,19 +319,19 @@ def test_good_spec_expands_to_the_task_product(folder):
     assert by_id["zdt1__nsga2__seed3"].ref == "zdt1"
     z2 = by_id["zdt2__weighted-sum__seed3"]
     assert (z2.kind, z2.ref) == ("import", "pymoo.problems.multi.zdt:ZDT2")
-    assert z2.options == {"n_weights": 3, "starts": 2}
+    assert z2.options == {"n_weights": 3, "starts": 2} and z2.payoff == {"starts": 3}
     h = by_id["zdt1__hybrid__seed1"]
-    assert h.options == {"n_polish": 1}
+    assert h.options == {"n_gen": 50} and h.payoff == {"starts": 3}
     assert h.stage_options == {"weighted_sum": {"n_weights": 3, "starts": 2}, "epsilon": {}}
     # JSON-ready, and the same plan every time it is read
     assert json.loads(json.dumps(plan.to_dict())) == plan.to_dict()
-    assert load_plan(spec).to_dict() == plan.to_dict()
+    assert load_spec(spec).to_dict() == plan.to_dict()
 
 
 def test_flags_override_methods_and_seeds(folder):
     spec = folder / "good.toml"
     spec.write_text(GOOD, encoding="utf-8")
-    plan = load_plan(spec, methods=["epsilon-constraint"], seeds=[7])
+    plan = load_spec(spec, methods=["epsilon-constraint"], seeds=[7])
     assert [t.task_id for t in plan.tasks] == [
         "sim1-min_spacing-0.1__epsilon-constraint__seed7",
         "sim1-min_spacing-0.3__epsilon-constraint__seed7",
@@ -333,7 +341,7 @@ def test_flags_override_methods_and_seeds(folder):
 
 
 def test_scenario_file_is_a_one_scenario_sweep(folder):
-    plan = load_plan(folder / "sim1.toml")
+    plan = load_spec(folder / "sim1.toml")
     assert plan.name == "sim1"
     assert [t.task_id for t in plan.tasks] == [f"sim1__{m}__seed0" for m in DEFAULT_METHODS]
     assert DEFAULT_METHODS == ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
@@ -348,27 +356,36 @@ def test_every_method_accepts_its_documented_options(folder):
         M.format(m, "pop_size = 8\nn_gen = 2")
         for m in ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
     )
-    rest += M.format("weighted-sum", 'n_weights = 2\nstarts = 1\nscalarization = "paper"')
+    rest += M.format("weighted-sum", "n_weights = 2\nstarts = 1")
     rest += M.format("epsilon-constraint", "n_points = 2\nstarts = 1")
-    rest += M.format("hybrid", "pop_size = 8\nn_gen = 2\nn_polish = 0")
-    rest += M.format("fixed-weights", 'pop_size = 8\nn_gen = 2\nn_polish = 0\nweights = "uniform"')
+    rest += M.format("hybrid", "pop_size = 8\nn_gen = 2")
+    rest += M.format("fixed-weights", 'weights = "uniform"')
+    rest += "[payoff]\nstarts = 2\n"
     spec = folder / "all.toml"
     spec.write_text(sweep_text(methods=json.dumps(list(METHODS)), rest=rest), encoding="utf-8")
-    plan = load_plan(spec)
+    plan = load_spec(spec)
     assert [t.method for t in plan.tasks] == list(METHODS)
-    assert plan.tasks[-2].options == {"pop_size": 8, "n_gen": 2, "n_polish": 0}
-    assert plan.tasks[-1].options == {
-        "pop_size": 8,
-        "n_gen": 2,
-        "n_polish": 0,
-        "weights": "uniform",
+    hybrid, fixed = plan.tasks[-2], plan.tasks[-1]
+    assert hybrid.options == {"pop_size": 8, "n_gen": 2}
+    stages = {
+        "weighted_sum": {"n_weights": 2, "starts": 1},
+        "epsilon": {"n_points": 2, "starts": 1},
     }
-    assert plan.tasks[-1].stage_options == plan.tasks[-2].stage_options
+    assert hybrid.stage_options == stages
+    # the fixed-weights method runs the sweep's hybrid, with the hybrid's own stages
+    assert fixed.options == {"weights": "uniform"}
+    assert fixed.stage_options == {"hybrid": {"pop_size": 8, "n_gen": 2, **stages}}
+    resolved = fixed.method_options()
+    assert resolved.hybrid == hybrid.method_options() and resolved.weights == "uniform"
+    # the payoff settings go to every method that computes a payoff table, and only to them
+    with_payoff = {t.method for t in plan.tasks if t.payoff == {"starts": 2}}
+    assert with_payoff == {m for m, e in METHODS.items() if e.payoff}
+    assert with_payoff == {"weighted-sum", "epsilon-constraint", "hybrid", "fixed-weights"}
 
 
 @pytest.mark.parametrize("name", ["paper.toml", "seeds.toml", "swarms.toml"])
 def test_every_shipped_sweep_file_plans(name):
     # the shipped sweep files load and expand (a stale option would stop the README's jobs)
-    plan = load_plan(CONFIGS_DIR / name)
+    plan = load_spec(CONFIGS_DIR / name)
     spec = tomllib.loads((CONFIGS_DIR / name).read_text())["sweep"]
     assert len(plan.tasks) == len(spec["scenarios"]) * len(spec["methods"]) * len(spec["seeds"])

@@ -1,4 +1,4 @@
-"""The warm-started front skeleton's second pass (the weighted sum's revisit)."""
+"""What both SLSQP front methods share: the designs met, the second pass, f1 solved again."""
 
 from __future__ import annotations
 
@@ -13,7 +13,11 @@ from pareto_rovers.senses import MIN_SENSES
 from pareto_rovers.solvers import weighted_sum_front
 from pareto_rovers.solvers.payoff import PayoffTable
 from pareto_rovers.solvers.search import PymooSearchModel
-from pareto_rovers.solvers.warm_start import Candidate, Revisit, reach_starts, warm_started_front
+from pareto_rovers.solvers.warm_start import Candidate, Walk, reach_starts
+from pareto_rovers.solvers.weighted_sum import _better_design
+
+#: The weights the second pass solves again on Simulation I, seed 0 (5 weights, 2 starts).
+REVISITED = [1.0, 0.75, 0.0]
 
 
 class Curve(Problem):
@@ -30,84 +34,50 @@ def answer(v):
     return OptimizeResult(x=np.array([v]), f1=v, f2=(1 - v) ** 2, feasible=True, nfev=1)
 
 
-def test_revisit_solves_again_from_a_later_design_that_beats_an_answer():
-    model = PymooSearchModel(Curve())
+def curve_walk():
     payoff = PayoffTable((0.0, 0.0), (1.0, 1.0), np.zeros(1), np.ones(1), (False, False), 0, 0.0,
                          MIN_SENSES)  # fmt: skip
-    forward = {0: 0.0, 1: 0.5, 2: 0.9}  # a = 0 (f2 alone) answers x = 0, a = 1 (f1) x = 0.9
-    calls = []
+    return Walk(PymooSearchModel(Curve()), payoff)
 
-    def solve_again(k, a, x0):
-        calls.append((k, a, float(x0[0])))
-        return answer(float(x0[0]) * 0.5 + 0.05)
+
+def test_a_later_design_that_beats_an_answer_on_its_own_scalar_is_chosen_again():
+    walk = curve_walk()
+    for v in (0.0, 0.5, 0.9):
+        walk.meet(answer(v))
 
     def scalar(a):
         return lambda F: a * F[:, 0] + (1 - a) * F[:, 1]
 
-    front = warm_started_front(
-        model,
-        method="weighted-sum",
-        seed=0,
-        payoff=payoff,
-        parameters=[0.0, 0.5, 1.0],
-        parameter_name="a1",
-        solve=lambda k, a, x0: answer(forward[k]),
-        first_start=None,
-        options={},
-        started=0.0,
-        revisit=Revisit(scalar, solve_again),
-    )
-    # last to first: at a = 1, x = 0 (met at a = 0) beats 0.9; at a = 0.5 its own 0.5 (0.375)
-    # beats 0 (0.5), 0.9 (0.455) and the revisit's 0.05 (0.476); at a = 0 (f2 alone) 0.9
-    # (0.01) beats 0 (1) and 0.05 (0.9025)
-    assert calls == [(2, 1.0, 0.0), (0, 0.0, 0.9)]
-    assert front.meta["revisited"] == [1.0, 0.0]
-    # every answer stays (the forward ones, the revisits' 0.05 and 0.5, the payoff designs 0
-    # and 1), duplicates once: all lie on the front
-    assert sorted(np.round(front.X[:, 0], 6).tolist()) == [0.0, 0.05, 0.5, 0.9, 1.0]
+    # at a = 1 (F1 alone) x = 0 beats the answer 0.9; at a = 0.5 the answer 0.5 (0.375)
+    # beats 0 (0.5) and 0.9 (0.455); at a = 0 (F2 alone) 0.9 (0.01) beats the answer 0 (1)
+    assert _better_design(walk, walk.answer(answer(0.9)), scalar(1.0)).tolist() == [0.0]
+    assert _better_design(walk, walk.answer(answer(0.5)), scalar(0.5)) is None
+    assert _better_design(walk, walk.answer(answer(0.0)), scalar(0.0)).tolist() == [0.9]
+    # an infeasible answer is beaten by the best feasible design
+    lost = walk.answer(OptimizeResult(answer(0.5), feasible=False))
+    assert _better_design(walk, lost, scalar(0.5)).tolist() == [0.5]
 
 
-def test_weighted_sum_front_revisits_and_keeps_its_forward_answers():
+def test_weighted_sum_front_solves_beaten_weights_again_and_keeps_both_answers():
     s = load_scenario(CONFIGS_DIR / "sim1.toml")
     front = weighted_sum_front(s, seed=0, n_weights=5, starts=2, payoff_starts=2)
-    assert set(front.meta["revisited"]) <= set(front.meta["a1"])
+    # pinned: on this run the second pass solves a1 = 1, 0.75 and 0 again
+    assert front.meta["revisited"] == REVISITED
     again = weighted_sum_front(s, seed=0, n_weights=5, starts=2, payoff_starts=2)
     np.testing.assert_array_equal(front.X, again.X)
 
 
 def test_every_starts_answer_is_a_front_candidate():
-    # one subproblem, two starts: the best start's answer (x = 0.2) and another start's
-    # answer (x = 0.7) that loses on the subproblem's scalar but is non-dominated: both are
-    # in the front, and the other start's answer is a warm-start candidate too
-    model = PymooSearchModel(Curve())
-    payoff = PayoffTable((0.0, 0.0), (1.0, 1.0), np.zeros(1), np.ones(1), (False, False), 0, 0.0,
-                         MIN_SENSES)  # fmt: skip
-    seen = []
-
-    def solve(k, a, x0):
-        best, other = answer(0.2), answer(0.7)
-        return OptimizeResult(best, runs=[best, other], nfev=2)
-
-    def choose(value, candidates, prev):
-        seen.append(sorted(round(float(c.x[0]), 6) for c in candidates))
-        return prev
-
-    front = warm_started_front(
-        model,
-        method="epsilon-constraint",
-        seed=0,
-        payoff=payoff,
-        parameters=[0.5, 0.4],
-        parameter_name="eps",
-        solve=solve,
-        first_start=None,
-        options={},
-        started=0.0,
-        choose_start=choose,
-    )
+    # one solve, two starts: the best start's answer (x = 0.2) and another start's answer
+    # (x = 0.7) that loses on the solve's scalar but is non-dominated: both are candidates and
+    # in the front, with the payoff designs 0 and 1; every evaluation counts
+    walk = curve_walk()
+    best, other = answer(0.2), answer(0.7)
+    walk.meet(OptimizeResult(best, runs=[best, other], nfev=2))
+    assert [round(float(c.x[0]), 6) for c in walk.candidates] == [0.0, 1.0, 0.2, 0.7]
+    front = walk.front("epsilon-constraint", 0, {})
     assert sorted(np.round(front.X[:, 0], 6).tolist()) == [0.0, 0.2, 0.7, 1.0]
-    assert seen == [[0.0, 1.0], [0.0, 0.2, 0.7, 1.0]]
-    assert front.meta["evaluations"] == 4
+    assert walk.nfev == 2
 
 
 def test_payoff_starts_sets_the_payoff_tables_starts():
@@ -116,12 +86,12 @@ def test_payoff_starts_sets_the_payoff_tables_starts():
     s = load_scenario(CONFIGS_DIR / "sim1.toml")
     table = payoff_table(s, starts=2, seed=0).to_dict()
     table.pop("seconds")
+    assert table["starts"] == 2
     for front in (
         weighted_sum_front(s, seed=0, n_weights=2, starts=1, payoff_starts=2),
         epsilon_constraint_front(s, seed=0, n_points=2, starts=1, payoff_starts=2),
     ):
         assert {k: v for k, v in front.meta["payoff"].items() if k != "seconds"} == table
-        assert front.meta["options"]["payoff_starts"] == 2
 
 
 def test_reach_starts_are_the_front_s_designs_in_the_better_half_of_its_f1_range():
@@ -146,17 +116,18 @@ def test_reach_starts_are_the_front_s_designs_in_the_better_half_of_its_f1_range
     assert reach_starts(front, 0) == [] and reach_starts([c(0.0, 0.0, False)], 3) == []
 
 
-def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest():
+def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest(monkeypatch):
     """The f1-alone solves come after the bounds: the bounds are the same, every point of the
     front without them is kept bit for bit or beaten by a new one, and meta records the best
     f1 before and after."""
-    from pareto_rovers.solvers import epsilon_constraint_front
+    from pareto_rovers.solvers import epsilon, epsilon_constraint_front
 
     s = load_scenario(CONFIGS_DIR / "sim1.toml")
     opts = {"n_points": 3, "starts": 1, "payoff_starts": 1}
-    without = epsilon_constraint_front(s, seed=0, reach_starts=0, **opts)
-    reach = epsilon_constraint_front(s, seed=0, reach_starts=3, **opts)
-    assert "reach" not in without.meta and without.meta["options"]["reach_starts"] == 0
+    reach = epsilon_constraint_front(s, seed=0, **opts)
+    monkeypatch.setattr(epsilon, "REACH_STARTS", 0)
+    without = epsilon_constraint_front(s, seed=0, **opts)
+    assert "reach" not in without.meta
     assert reach.meta["eps"] == without.meta["eps"]
     r = reach.meta["reach"]
     assert r["before"] == pytest.approx(without.f1.max())
@@ -172,15 +143,16 @@ def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest():
         assert x.tobytes() in kept or beaten.any(), (f1, f2)
 
 
-def test_reach_reports_f1_in_its_own_sense_on_a_minimized_problem():
+def test_reach_reports_f1_in_its_own_sense_on_a_minimized_problem(monkeypatch):
     """ZDT3 minimizes f1: the reach's best f1 is the smallest, never worse after the solves."""
     from pymoo.problems import get_problem
 
-    from pareto_rovers.solvers import epsilon_constraint_front
+    from pareto_rovers.solvers import epsilon, epsilon_constraint_front
 
     opts = {"n_points": 4, "starts": 1, "payoff_starts": 1}
-    without = epsilon_constraint_front(get_problem("zdt3", n_var=6), seed=0, reach_starts=0, **opts)
-    front = epsilon_constraint_front(get_problem("zdt3", n_var=6), seed=0, reach_starts=2, **opts)
+    front = epsilon_constraint_front(get_problem("zdt3", n_var=6), seed=0, **opts)
+    monkeypatch.setattr(epsilon, "REACH_STARTS", 0)
+    without = epsilon_constraint_front(get_problem("zdt3", n_var=6), seed=0, **opts)
     r = front.meta["reach"]
     assert r["before"] == pytest.approx(without.f1.min())
     assert r["after"] <= r["before"] and front.f1.min() == pytest.approx(r["after"])

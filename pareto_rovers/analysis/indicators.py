@@ -11,6 +11,8 @@ import numpy as np
 from pymoo.indicators.hv import HV
 from pymoo.indicators.igd_plus import IGDPlus
 
+from ..arrays import unit_spans
+
 __all__ = [
     "REFERENCE",
     "normalize",
@@ -43,8 +45,7 @@ def bounds_of(*fronts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def normalize(F: np.ndarray, ideal: np.ndarray, nadir: np.ndarray) -> np.ndarray:
     """``(F - ideal) / (nadir - ideal)``; a zero range is replaced by 1."""
     ideal = np.asarray(ideal, float)
-    span = np.asarray(nadir, float) - ideal
-    span = np.where(span > 0, span, 1.0)
+    span = unit_spans(np.asarray(nadir, float) - ideal)
     return (np.asarray(F, float).reshape(-1, 2) - ideal) / span
 
 

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..sweep.spec import METHODS
+from ..solvers.registry import METHOD_NAMES
 from .args import name_list, positive_int, seed_list
 
 NAME = "sweep"
@@ -17,7 +17,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
     p.add_argument("spec", metavar="SPEC.toml", help="sweep file or scenario file")
     p.add_argument("--out", type=Path, help="output folder (default results/<spec name>)")
-    p.add_argument("--methods", type=name_list(METHODS), help="comma-separated methods")
+    p.add_argument("--methods", type=name_list(METHOD_NAMES), help="comma-separated methods")
     p.add_argument("--seeds", type=seed_list, help="comma-separated seeds, e.g. 0,1,2")
     p.add_argument("--workers", type=positive_int, default=1, help="local processes (default 1)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler")
@@ -33,17 +33,17 @@ def run(args: argparse.Namespace) -> int:
     from ..storage import check_writable_dir, prepare_output_dir
     from ..sweep.executors import make_executor
     from ..sweep.runner import SweepInterrupted, check_output_dir, run_sweep
-    from ..sweep.spec import load_plan
+    from ..sweep.spec import load_spec
 
-    plan = load_plan(args.spec, methods=args.methods, seeds=args.seeds)
-    out = args.out if args.out is not None else Path("results") / plan.name
-    check_output_dir(out, plan, args.resume)
+    spec = load_spec(args.spec, methods=args.methods, seeds=args.seeds)
+    out = args.out if args.out is not None else Path("results") / spec.name
+    check_output_dir(out, spec, args.resume)
     check_writable_dir(out)
     executor = make_executor(args.workers, args.scheduler)
     bar = tqdm(
-        total=len(plan.tasks),
+        total=len(spec.tasks),
         unit="task",
-        desc=plan.name,
+        desc=spec.name,
         file=sys.stderr,
         disable=args.quiet,
         dynamic_ncols=True,
@@ -61,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         prepare_output_dir(out)
-        result = run_sweep(plan, out, executor, on_start=started, on_done=done, on_wait=waiting)
+        result = run_sweep(spec, out, executor, on_start=started, on_done=done, on_wait=waiting)
     except SweepInterrupted as e:
         bar.close()
         print(
@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         executor.close()
     runs = result.runs
     print(
-        f"{plan.name}: {len(runs)} tasks on {executor.description} ({result.ran} run now, "
+        f"{spec.name}: {len(runs)} tasks on {executor.description} ({result.ran} run now, "
         f"{result.skipped} already finished, {result.failed} failed) -> {out}"
     )
     for row in runs.itertuples():

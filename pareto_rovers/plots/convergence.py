@@ -5,7 +5,7 @@ hypervolume after each generation. SLSQP fronts (weighted sum, epsilon-constrain
 finished only at the end, so each gives one point, at its total evaluations and seconds.
 Seconds along an evolutionary curve are the run's seconds spread in proportion to its
 evaluations (generations cost about the same), the one approximation on this figure; a
-hybrid that reused its sweep's SLSQP fronts starts after their seconds.
+hybrid that started from its sweep's stored SLSQP fronts starts after their seconds.
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
         for (_, e), g in rows.groupby(["generation", "evaluations"], sort=True):
             evals.append(int(e) + int(offset))
             hv.append(hypervolume(data.minimized(scenario, g), ideal, nadir))
-        if total_e > evals[-1] and len(stored[t]):  # the run went on (hybrid: focus, push, polish)
+        if total_e > evals[-1] and len(stored[t]):  # the run went on (focused run, push)
             evals.append(int(total_e))
             hv.append(hypervolume(stored[t], ideal, nadir))
         evals = np.array(evals)
@@ -102,27 +102,15 @@ def convergence_data(data: SweepData, scenario: str) -> ConvergenceData:
 def _seconds(data, runs, t, evals, offset, total_e, total_s) -> np.ndarray:
     """Seconds at each point of an evolutionary curve (see the module docstring).
 
-    A hybrid whose SLSQP stages are finished tasks of the same sweep starts after their
-    seconds (a sweep hands a hybrid its stored stages when their options match the hybrid's;
-    when they do not, the hybrid recomputes them and this counts their time twice, an
-    approximation the figure accepts); its own seconds are spread over its own evaluations.
+    A hybrid that started from its sweep's stored SLSQP fronts (the tasks its front names
+    under ``stages_from``) starts after their seconds, and its own seconds are spread over its
+    own evaluations; one that computed its stages itself has them in its own seconds.
     """
-    own_e = max(total_e - offset, 1.0)
-    start = 0.0
-    if offset:
-        seed = data.seed(t)
-        scenario = data.tasks[t]["task"]["scenario"]
-        stages = [
-            s
-            for m in ("weighted-sum", "epsilon-constraint")
-            for s in data.task_ids(scenario, m)
-            if data.seed(s) == seed and s in runs.index and data.status(s) != "failed"
-        ]
-        if len(stages) == 2:
-            start = float(runs.loc[stages, "seconds"].sum())
-        else:  # the hybrid computed its stages itself: they are in its own seconds
-            return total_s * evals / max(total_e, 1.0)
-    return start + total_s * (evals - offset) / own_e
+    stages = [s for s in data.stages_from(t) if s in runs.index]
+    if not (offset and stages):
+        return total_s * evals / max(total_e, 1.0)
+    start = float(runs.loc[stages, "seconds"].sum())
+    return start + total_s * (evals - offset) / max(total_e - offset, 1.0)
 
 
 @styled

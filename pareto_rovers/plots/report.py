@@ -216,16 +216,22 @@ def _settings_section(data: SweepData) -> str:
     for scenario in data.scenarios:
         task = data.tasks[data.task_ids(scenario)[0]]["task"]
         out.append(f"<h3>{_e(scenario)} ({_e(task['kind'])})</h3><pre>{_e(task['ref'])}</pre>")
-    methods: dict[str, dict] = {}
+    by_method: dict[str, dict] = {}
     for meta in data.tasks.values():
         t = meta["task"]
         # what ran: the options the method resolved (defaults filled in), as its front
         # records them; a failed task has none, and shows its options as written
         written = {**t["options"], **t.get("stage_options", {})}
         resolved = meta.get("options")
-        methods.setdefault(t["method"], resolved if isinstance(resolved, dict) else written)
-    rows = [{"method": m, "options": _options_text(o) or "defaults"} for m, o in methods.items()]
-    out += ["<h3>Methods</h3>", _table(pd.DataFrame(rows))]
+        options = resolved if isinstance(resolved, dict) else written
+        payoff = meta.get("payoff") if isinstance(meta.get("payoff"), dict) else {}
+        starts = payoff.get("starts")
+        by_method.setdefault(t["method"], {
+            "method": t["method"],
+            "options": _options_text(options) or "defaults",
+            "payoff table": "" if starts is None else f"starts = {starts}",
+        })  # fmt: skip
+    out += ["<h3>Methods</h3>", _table(pd.DataFrame(list(by_method.values())))]
     return "\n".join(out)
 
 

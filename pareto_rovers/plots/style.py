@@ -1,7 +1,8 @@
-"""One place for colours, markers, sizes and fonts of every figure.
+"""One place for sizes, fonts and agent colours of every figure.
 
-Colours are the Okabe-Ito palette (safe for the common colour-vision deficiencies); each
-method also has its own marker, so figures survive grey-scale printing.
+Colours are the Okabe-Ito palette (safe for the common colour-vision deficiencies). A
+method's colour, marker and label are its registry entry's
+(:data:`~pareto_rovers.solvers.registry.METHODS`).
 """
 
 from __future__ import annotations
@@ -13,8 +14,9 @@ from typing import Any
 import matplotlib as mpl
 from matplotlib.figure import Figure
 
+from ..solvers.registry import METHODS
+
 __all__ = [
-    "METHOD_STYLE",
     "method_style",
     "bokeh_marker",
     "BOKEH_MARKERS",
@@ -42,17 +44,6 @@ _OKABE_ITO = {
     "purple": "#CC79A7",
     "grey": "#999999",
 }
-METHOD_STYLE: dict[str, dict[str, Any]] = {
-    "weighted-sum": {"color": _OKABE_ITO["blue"], "marker": "o", "label": "weighted sum"},
-    "epsilon-constraint": {"color": _OKABE_ITO["orange"], "marker": "s", "label": "ε-constraint"},
-    "nsga2": {"color": _OKABE_ITO["green"], "marker": "^", "label": "NSGA-II"},
-    "hybrid": {"color": _OKABE_ITO["vermillion"], "marker": "D", "label": "hybrid"},
-    "nsga3": {"color": _OKABE_ITO["purple"], "marker": "v", "label": "NSGA-III"},
-    "moead": {"color": _OKABE_ITO["sky"], "marker": "P", "label": "MOEA/D"},
-    "smsemoa": {"color": _OKABE_ITO["grey"], "marker": "X", "label": "SMS-EMOA"},
-    "agemoea2": {"color": _OKABE_ITO["black"], "marker": "*", "label": "AGE-MOEA2"},
-    "fixed-weights": {"color": _OKABE_ITO["yellow"], "marker": "p", "label": "fixed weights"},
-}
 AGENT_COLORS = [_OKABE_ITO[k] for k in ("blue", "orange", "green", "purple", "sky", "grey")]
 LEADER_COLOR = _OKABE_ITO["vermillion"]
 RC = {
@@ -70,7 +61,7 @@ RC = {
 }
 
 
-#: Bokeh's names for the matplotlib markers of METHOD_STYLE (the explorer page's glyphs).
+#: Bokeh's names for the methods' matplotlib markers (the explorer page's glyphs).
 BOKEH_MARKERS = {
     "o": "circle",
     "s": "square",
@@ -91,7 +82,10 @@ def bokeh_marker(method: str) -> str:
 
 def method_style(method: str) -> dict[str, Any]:
     """Colour, marker and legend label of a method (grey circle for unknown names)."""
-    return METHOD_STYLE.get(method, {"color": _OKABE_ITO["grey"], "marker": "o", "label": method})
+    entry = METHODS.get(method)
+    if entry is None:
+        return {"color": _OKABE_ITO["grey"], "marker": "o", "label": method}
+    return {"color": entry.color, "marker": entry.marker, "label": entry.label}
 
 
 def agent_color(i: int, leader: int) -> str:

@@ -1,34 +1,47 @@
-"""Solvers: each returns a result object or a :class:`~pareto_rovers.front.Front`."""
+"""Solvers: each front method returns a :class:`~pareto_rovers.front.Front`.
+
+The methods a sweep runs, with their options and how figures draw them, are one table:
+:data:`~pareto_rovers.solvers.registry.METHODS`.
+"""
 
 from .epsilon import epsilon_constraint_front, solve_epsilon
 from .evolutionary import ALGORITHMS, evolve_front
+from .fixed_weights import fixed_weights_front
 from .hybrid import hybrid_front
 from .options import (
-    METHOD_OPTIONS,
-    METHODS,
     EpsilonOptions,
     EvolutionaryOptions,
+    FixedWeightsOptions,
     HybridOptions,
     MethodOptions,
     OptionError,
+    PayoffOptions,
+    SolveOptions,
     WeightedSumOptions,
 )
 from .payoff import PayoffTable, payoff_table
+from .registry import DEFAULT_METHODS, METHOD_NAMES, METHODS, Method
 from .scalarize import SCALARIZATIONS
 from .search import PymooSearchModel, RoverSearchModel, SearchModel, search_model
 from .weighted_sum import solve_weighted_sum, weighted_sum_front
 
 __all__ = [
     "ALGORITHMS",
+    "DEFAULT_METHODS",
     "METHODS",
-    "METHOD_OPTIONS",
+    "METHOD_NAMES",
+    "Method",
     "EpsilonOptions",
     "EvolutionaryOptions",
+    "FixedWeightsOptions",
     "HybridOptions",
     "MethodOptions",
     "OptionError",
+    "PayoffOptions",
+    "SolveOptions",
     "WeightedSumOptions",
     "evolve_front",
+    "fixed_weights_front",
     "hybrid_front",
     "SCALARIZATIONS",
     "PayoffTable",

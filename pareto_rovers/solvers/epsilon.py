@@ -5,29 +5,37 @@ Unlike a weighted sum, an epsilon constraint reaches points in non-convex parts 
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import numpy as np
 from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
 
+from ..arrays import unit_spans
 from ..front import Front
 from ..model.scenario import Scenario
-from .options import EpsilonOptions
-from .payoff import PayoffTable
+from .options import EpsilonOptions, PayoffOptions
+from .payoff import PayoffTable, payoff_table
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
 from .streams import Stream
-from .warm_start import Candidate, start_front, warm_started_front
+from .warm_start import Candidate, Walk, reach_again
 
-__all__ = ["solve_epsilon", "epsilon_constraint_front", "meeting_the_bound"]
+__all__ = ["REACH_STARTS", "solve_epsilon", "epsilon_constraint_front"]
 
-#: Relative margin by which a rover search overshoots its f1 bound (see solve_epsilon).
+#: An epsilon search with the cell-count anchor aims this much (relative) above its bound:
+#: the exact cell count of its answer may be a cell or two below the one it searched with.
 EPS_SLACK = 0.02
-#: Epsilon solves converge or give up sooner than weighted sums: most iterations beyond
-#: these are spent on bounds that cannot be met.
+#: SLSQP settings of an epsilon solve: a bound that cannot be met gives up sooner than a
+#: weighted sum would.
 EPS_OPTIONS = {"maxiter": 150}
+#: Rounds (cell-count anchors) of an epsilon solve.
+EPS_ROUNDS = 3
+#: f1-alone solves from the front's own designs after the bounds (:func:`reach_again`);
+#: none in the scaled form, where each costs a whole solve of a large swarm.
+REACH_STARTS = 4
 
 
 def solve_epsilon(
@@ -38,9 +46,6 @@ def solve_epsilon(
     x0: np.ndarray | None = None,
     starts: int = EpsilonOptions.starts,
     seed: int = 0,
-    stream: tuple[Stream, int] = (Stream.EPSILON, 0),
-    options: dict | None = None,
-    max_rounds: int = 3,
 ) -> OptimizeResult:
     """Best f2 subject to f1 at least as good as ``eps`` (natural units).
 
@@ -63,11 +68,6 @@ def solve_epsilon(
         Number of starts.
     seed : int
         Seed of the random starts.
-    stream : (Stream, int)
-        The random stream of the starts (each point of a front has its own).
-    options, max_rounds
-        Passed to :func:`~pareto_rovers.solvers.slsqp.slsqp_run` (default
-        ``EPS_OPTIONS``, 3 rounds).
 
     Returns
     -------
@@ -75,32 +75,27 @@ def solve_epsilon(
         As :func:`~pareto_rovers.solvers.slsqp.multistart`, plus ``eps``; ``extra_ok`` says
         whether the exact f1 meets ``eps``.
     """
-    model = search_model(target)
+    return _solve(search_model(target), eps, payoff, x0, starts, seed, (Stream.EPSILON, 0))
+
+
+def _solve(model: SearchModel, eps, payoff, x0, starts, seed, stream) -> OptimizeResult:
+    """One epsilon solve by multistart SLSQP, its starts drawn from ``stream``."""
     bound = model.senses.signs[0] * eps  # minimized units: F1 <= bound
-    span = np.abs(np.asarray(payoff.nadir, float) - np.asarray(payoff.ideal, float))
-    span = np.where(span > 0, span, 1.0)
-    # With a cell-count anchor the search meets its bound on area * (N0 + S - S0); the exact
-    # count of the answer may be a cell or two lower, so the search aims EPS_SLACK higher.
+    span = unit_spans(np.abs(np.asarray(payoff.nadir, float) - np.asarray(payoff.ideal, float)))
     xs = make_starts(model, starts, seed, *stream, x0=x0)
     slack = EPS_SLACK * abs(bound) if model.anchor(xs[0]) is not None else 0.0
 
     def scalar(F):
         return F[:, 1] / span[1]
 
-    def aim(F):
+    def aim(F):  # what the search meets
         return ((bound - slack - F[:, 0]) / span[0])[:, None]
 
-    def check(F):
+    def check(F):  # what its answer is judged by
         return ((bound - F[:, 0]) / span[0])[:, None]
 
     res = multistart(
-        model,
-        xs,
-        scalar,
-        aim,
-        options=options or EPS_OPTIONS,
-        max_rounds=max_rounds,
-        extra_check=check,
+        model, xs, scalar, aim, options=EPS_OPTIONS, max_rounds=EPS_ROUNDS, extra_check=check
     )
     res.eps = float(eps)
     return res
@@ -111,6 +106,7 @@ def epsilon_constraint_front(
     *,
     seed: int = 0,
     payoff: PayoffTable | None = None,
+    payoff_starts: int = PayoffOptions.starts,
     **options: Any,
 ) -> Front:
     """A front from epsilon-constraint solves with ``eps`` over the payoff table's f1 range.
@@ -119,11 +115,12 @@ def epsilon_constraint_front(
     optimum) in ``n_points`` even steps. Each solve is warm-started from the best design met
     so far that already meets its bound (the feasible one with the best f2 among every
     start's answer and the payoff optima), so SLSQP starts inside its feasible set and only
-    has to trade f1 surplus for f2; then ``starts - 1`` seeded random starts. The payoff
-    optima are candidates too. Last, f1 alone is optimized again from up to
-    ``reach_starts`` of the front's designs in the better half of its f1 range (one start
-    each, :func:`~pareto_rovers.solvers.warm_start.reach_starts`): the payoff table's
-    random starts often stop at a smaller area than a start the walk found.
+    has to trade f1 surplus for f2; then ``starts - 1`` seeded random starts. Every start's
+    answer and the payoff optima are candidates. Last, f1 alone is optimized again from up
+    to :data:`REACH_STARTS` of the front's designs in the better half of its f1 range (one
+    start each, :func:`~pareto_rovers.solvers.warm_start.reach_again`; not in the scaled
+    form of large swarms): the payoff table's random starts often stop at a smaller area
+    than a start the walk found.
 
     Parameters
     ----------
@@ -133,63 +130,59 @@ def epsilon_constraint_front(
         Seed of every random start.
     payoff : PayoffTable, optional
         A payoff table to reuse (else computed with ``payoff_starts`` starts and ``seed``).
+    payoff_starts : int
+        SLSQP starts per objective of the payoff table computed when none is given.
     **options
-        :class:`~pareto_rovers.solvers.options.EpsilonOptions`: ``n_points`` (21),
-        ``starts`` (4), ``payoff_starts`` (8), ``reach_starts`` (4).
+        :class:`~pareto_rovers.solvers.options.EpsilonOptions`.
 
     Returns
     -------
     Front
         Feasible non-dominated points; ``meta`` records options, the payoff table, every
-        ``eps``, evaluations, seconds and, with ``reach_starts > 0``, ``reach`` (the best
-        f1 before and after the f1-alone solves).
+        ``eps``, evaluations, seconds and, where f1 was solved again, ``reach`` (the best
+        f1 before and after).
 
     Raises
     ------
     OptionError
         An unknown option or a bad value.
     """
-    t0, opts, model, payoff = start_front(target, EpsilonOptions, options, seed, payoff)
-
-    def solve(k: int, eps: float, x0: np.ndarray | None) -> OptimizeResult:
-        return solve_epsilon(
-            model,
-            eps,
-            payoff=payoff,
-            x0=x0,
-            starts=opts.starts,
-            seed=seed,
-            stream=(Stream.EPSILON, k),
-        )
-
-    return warm_started_front(
-        model,
-        method="epsilon-constraint",
-        seed=seed,
-        payoff=payoff,
-        parameters=np.linspace(payoff.ideal[0], payoff.nadir[0], opts.n_points),
-        parameter_name="eps",
-        solve=solve,
-        first_start=payoff.x_f1,
-        options=opts.to_dict(),
-        started=t0,
-        choose_start=meeting_the_bound(model.senses.signs[0]),
-        n_reach=opts.reach_starts,
-    )
+    t0 = time.perf_counter()
+    opts = EpsilonOptions.from_mapping(options)
+    model = search_model(target)
+    if payoff is None:
+        payoff = payoff_table(model, starts=payoff_starts, seed=seed)
+    bounds = np.linspace(payoff.ideal[0], payoff.nadir[0], opts.n_points)
+    walk = Walk(model, payoff)
+    prev = payoff.x_f1
+    for k, eps in enumerate(bounds):
+        x0 = _meeting_the_bound(walk.candidates, model.senses.signs[0] * float(eps), prev)
+        res = _solve(model, float(eps), payoff, x0, opts.starts, seed, (Stream.EPSILON, k))
+        walk.meet(res)
+        prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
+    n_reach = 0 if model.scaled else REACH_STARTS
+    reach = reach_again(walk, payoff, n_reach) if n_reach else None
+    meta = {
+        "options": opts.to_dict(),
+        "payoff": payoff.to_dict(),
+        "eps": [float(v) for v in bounds],
+        "evaluations": int(walk.nfev),
+        "seconds": time.perf_counter() - t0,
+    }
+    if reach is not None:
+        meta["reach"] = reach
+    return walk.front("epsilon-constraint", seed, meta)
 
 
-def meeting_the_bound(sign: float):
+def _meeting_the_bound(
+    candidates: list[Candidate], bound: float, prev: np.ndarray | None
+) -> np.ndarray | None:
     """Warm start of an epsilon solve: the best-f2 feasible candidate meeting its bound.
 
-    ``sign`` is the first objective's sign (-1 when it is maximized): a candidate meets
-    ``eps`` when its minimized F1 is at most ``sign * eps``. Without one, the previous
-    feasible answer.
+    A candidate meets the bound when its minimized F1 is at most ``bound``; ties go to the
+    one met first. Without one, the previous feasible answer.
     """
-
-    def choose(eps: float, candidates: list[Candidate], prev):
-        meets = [c for c in candidates if c.feasible and c.F[0] <= sign * eps]
-        if not meets:
-            return prev
-        return min(meets, key=lambda c: c.F[1]).x
-
-    return choose
+    meets = [c for c in candidates if c.feasible and c.F[0] <= bound]
+    if not meets:
+        return prev
+    return min(meets, key=lambda c: c.F[1]).x

@@ -33,13 +33,17 @@ from ..model.problem import RoverProblem
 from ..model.repair import RoverRepair
 from ..model.scenario import Scenario
 from .operators import PathBlend
-from .options import ALGORITHMS, EvolutionaryOptions
+from .options import EvolutionaryOptions
 from .search import RoverSearchModel, SearchModel, search_model
 from .streams import Stream, child_rng
 
 __all__ = ["ALGORITHMS", "evolve_front"]
 
-#: Penalty factor on constraint violation for algorithms without constraint handling.
+#: The pymoo algorithms ``evolve_front`` runs.
+ALGORITHMS = ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
+
+#: MOEA/D has no constraint handling: it sees ``F + MOEAD_PENALTY * CV * (1 + |F|)``, large
+#: enough that any violation costs more than any objective gains.
 MOEAD_PENALTY = 1e3
 
 
@@ -49,9 +53,6 @@ def evolve_front(
     algorithm: str = "nsga2",
     seed: int = 0,
     initial: np.ndarray | None = None,
-    method: str | None = None,
-    f1_floor: float | None = None,
-    stream: Stream = Stream.POPULATION,
     **options: Any,
 ) -> Front:
     """Run a pymoo algorithm and return the feasible non-dominated front it found.
@@ -63,24 +64,16 @@ def evolve_front(
     algorithm : {"nsga2", "nsga3", "moead", "smsemoa", "agemoea2"}
         pymoo algorithm. MOEA/D has no constraint handling in pymoo; on constrained problems
         it runs on a penalized copy (``F + MOEAD_PENALTY * CV * (1 + |F|)``) and the archive
-        keeps only truly feasible points.
+        keeps only truly feasible points. ``agemoea2`` needs numba
+        (``pip install "pareto-rovers[agemoea2]"``).
     seed : int
         Seed of the initial population and of pymoo's own generator.
     initial : numpy.ndarray, optional
-        Designs placed first in the initial population (the hybrid's seeds); the rest is
-        sampled (rovers: random weights and a random-walk leader path closed on the target).
-    method : str, optional
-        Method name stored in the front (defaults to ``algorithm``).
-    f1_floor : float, optional
-        Search only where f1 is at least this good (natural units): one more inequality
-        constraint for the algorithm's selection (the hybrid's focused run). The front is
-        still every feasible non-dominated design evaluated, whatever its f1.
-    stream : Stream
-        The random stream of the run (its sampled population and pymoo's generator); a
-        stage of another method (the hybrid's focus) gets its own.
+        Designs placed first in the initial population, for a run that starts from designs
+        known to be good (as the hybrid does); the rest is sampled (rovers: random weights
+        and a random-walk leader path closed on the target).
     **options
-        :class:`~pareto_rovers.solvers.options.EvolutionaryOptions`: ``pop_size`` (100),
-        ``n_gen`` (200).
+        :class:`~pareto_rovers.solvers.options.EvolutionaryOptions`.
 
     Returns
     -------
@@ -100,6 +93,27 @@ def evolve_front(
     if algorithm not in ALGORITHMS:
         raise ValueError(f"unknown algorithm {algorithm!r} (choose from {', '.join(ALGORITHMS)})")
     opts = EvolutionaryOptions.from_mapping(options)
+    return _evolve(target, algorithm, opts, seed, initial=initial)
+
+
+def _evolve(
+    target: Scenario | Problem | SearchModel,
+    algorithm: str,
+    opts: EvolutionaryOptions,
+    seed: int,
+    *,
+    initial: np.ndarray | None = None,
+    method: str | None = None,
+    f1_floor: float | None = None,
+    stream: Stream = Stream.POPULATION,
+) -> Front:
+    """:func:`evolve_front` with what the hybrid's stages set besides (not for users).
+
+    ``method`` labels the front (default: ``algorithm``); ``f1_floor`` (natural units)
+    holds selection where f1 is at least that good, one more inequality constraint, while the
+    front is still every feasible non-dominated design evaluated; ``stream`` is the run's
+    random stream (a stage of another method gets its own).
+    """
     t0 = time.perf_counter()
     model = search_model(target)
     problem, repair = _pymoo_problem(model, target)
@@ -108,8 +122,7 @@ def evolve_front(
     X0 = _initial_population(model, opts.pop_size, seed, initial, stream)
     penalized = algorithm == "moead" and problem.has_constraints()
     run_problem = _Penalized(problem) if penalized else problem
-    crossover = _crossover(model)
-    algo = _make_algorithm(algorithm, opts.pop_size, X0, repair, crossover)
+    algo = _make_algorithm(algorithm, opts.pop_size, X0, repair, _crossover(model))
     archive = _Archive(model)
     res = minimize(
         run_problem,

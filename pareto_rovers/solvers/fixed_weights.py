@@ -2,7 +2,7 @@
 
 The ``fixed-weights`` method holds the followers' weights at a matrix chosen by a rule and
 optimizes only the leader's path, with the hybrid (its SLSQP stages, seeded NSGA-II, the
-focused run, the push and the optional polish) on the scenario with ``fixed_weights``. Its
+focused run and the push) on the scenario with ``fixed_weights``. Its
 points are stored as designs of the original scenario (the fixed weights written out), so
 ``compare`` sets them against the methods that optimize the weights too.
 
@@ -32,10 +32,10 @@ from ..model.design import DesignLayout
 from ..model.paper import PAPER_WEIGHTS
 from ..model.scenario import Scenario
 from .hybrid import hybrid_front
-from .options import FixedWeightsOptions, HybridOptions
+from .options import FixedWeightsOptions, OptionError, PayoffOptions
 from .search import RoverSearchModel
 
-__all__ = ["fixed_weight_matrix", "fixed_weights_front", "fixed_scenario"]
+__all__ = ["check_fixed_weights", "fixed_weight_matrix", "fixed_weights_front", "fixed_scenario"]
 
 
 def fixed_weight_matrix(scenario: Scenario, rule: str | Any) -> np.ndarray:
@@ -94,18 +94,40 @@ def fixed_scenario(scenario: Scenario, rule: str | Any) -> Scenario:
                          f"{e.reason}") from None  # fmt: skip
 
 
-def fixed_weights_front(target: Scenario, *, seed: int = 0, **options: Any) -> Front:
+def check_fixed_weights(scenario: Scenario, options: FixedWeightsOptions) -> None:
+    """Refuse, before anything runs, a scenario the options' weight rule cannot fix.
+
+    Raises
+    ------
+    OptionError
+        Naming ``weights``, with :func:`fixed_scenario`'s reason.
+    """
+    try:
+        fixed_scenario(scenario, options.weights)
+    except ValueError as e:
+        raise OptionError("weights", str(e)) from None
+
+
+def fixed_weights_front(
+    target: Scenario | RoverSearchModel,
+    *,
+    seed: int = 0,
+    payoff_starts: int = PayoffOptions.starts,
+    **options: Any,
+) -> Front:
     """The hybrid's front of the leader's path with the weights held fixed.
 
     Parameters
     ----------
-    target : Scenario
+    target : Scenario or RoverSearchModel
         A rover scenario with free weights.
     seed : int
         Seed of every stage.
+    payoff_starts : int
+        SLSQP starts per objective of the hybrid's payoff table.
     **options
-        :class:`~pareto_rovers.solvers.options.FixedWeightsOptions`: ``weights``
-        (``"metropolis"``) and the hybrid's options.
+        :class:`~pareto_rovers.solvers.options.FixedWeightsOptions`: ``weights`` and
+        ``hybrid`` (the hybrid's options, as a mapping).
 
     Returns
     -------
@@ -121,11 +143,12 @@ def fixed_weights_front(target: Scenario, *, seed: int = 0, **options: Any) -> F
         A rule without a matrix for ``target``, or one its bounds refuse.
     """
     opts = FixedWeightsOptions.from_mapping(options)
+    if isinstance(target, RoverSearchModel):
+        target = target.scenario
     if not isinstance(target, Scenario):
         raise ValueError("fixed-weights runs on rover scenarios only")
     fixed = fixed_scenario(target, opts.weights)
-    hybrid = {k: v for k, v in opts.to_dict().items() if k in HybridOptions.names()}
-    inner = hybrid_front(fixed, seed=seed, **hybrid)
+    inner = hybrid_front(fixed, seed=seed, payoff_starts=payoff_starts, **opts.hybrid.to_dict())
     W = np.array(fixed.fixed_weights)
     headings = inner.X  # the fixed scenario's designs are heading variables only
     X = DesignLayout(target).encode(np.broadcast_to(W, (len(headings), *W.shape)), headings)

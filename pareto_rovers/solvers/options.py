@@ -3,9 +3,10 @@
 Each method's options are a frozen dataclass; its fields are the only options the method
 takes, their defaults the only defaults, and their checks run whenever one is built. The
 solvers build theirs from keyword arguments, the sweep validates a spec's
-``[methods.<name>]`` tables against the same classes, and the hybrid's stages and a sweep's
-stage reuse compare resolved options, so a stored stage and a recomputed one cannot differ
-(like scipy's per-method option tables, which reject anything else).
+``[methods.<name>]`` tables against the same classes, and a sweep's stage reuse compares
+resolved options, so a stored stage and a recomputed one cannot differ (like scipy's
+per-method option tables, which reject anything else). The documentation's option tables
+are generated from these declarations (:func:`option_rows`).
 """
 
 from __future__ import annotations
@@ -17,11 +18,9 @@ from typing import Any, TypeVar
 from .scalarize import SCALARIZATIONS
 
 __all__ = [
-    "ALGORITHMS",
-    "PAYOFF_STARTS",
-    "REACH_STARTS",
     "OptionError",
     "MethodOptions",
+    "PayoffOptions",
     "WeightedSumOptions",
     "EpsilonOptions",
     "EvolutionaryOptions",
@@ -30,22 +29,8 @@ __all__ = [
     "FIXED_WEIGHT_RULES",
     "SolveOptions",
     "SOLVE_DEFAULTS",
-    "METHOD_OPTIONS",
-    "METHODS",
+    "option_rows",
 ]
-
-#: SLSQP starts per payoff objective of the front methods: the payoff table fixes a front's
-#: two ends (and the epsilon bounds' range), and 3 starts left Simulation I's largest area
-#: anywhere between 10,983 and 14,220 over seeds 0-4 (8 starts: 13,584-14,220; docs/methods.md).
-PAYOFF_STARTS = 8
-
-#: f1-alone solves from the epsilon-constraint front's own designs after its bounds: on
-#: Simulation II they extend the front's largest area, for about 1 s per front
-#: (docs/methods.md, "The area optimum again").
-REACH_STARTS = 4
-
-#: The pymoo algorithms ``evolve_front`` runs.
-ALGORITHMS = ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
 
 Check = Callable[[Any], "str | None"]
 OptionsT = TypeVar("OptionsT", bound="MethodOptions")
@@ -76,8 +61,8 @@ def _one_of(choices: tuple[str, ...]) -> Check:
     return check
 
 
-def _option(default: Any, check: Check) -> Any:
-    return dataclasses.field(default=default, metadata={"check": check})
+def _option(default: Any, check: Check, doc: str) -> Any:
+    return dataclasses.field(default=default, metadata={"check": check, "doc": doc})
 
 
 @dataclasses.dataclass(frozen=True)
@@ -142,98 +127,91 @@ def _stage_class(f: dataclasses.Field) -> type[MethodOptions]:
 
 
 @dataclasses.dataclass(frozen=True)
+class PayoffOptions(MethodOptions):
+    """The payoff table every SLSQP-based method starts from (a sweep's ``[payoff]`` table).
+
+    The payoff table optimizes each objective alone; it fixes a front's two ends, the
+    weighted sum's normalization and the range of the epsilon bounds. A sweep computes it
+    with the same settings for every method of a scenario and seed, so a hybrid and the
+    SLSQP fronts it starts from share it.
+
+    Attributes
+    ----------
+    starts : int
+        SLSQP starts per objective.
+    """
+
+    starts: int = _option(8, _int_at_least(1), "SLSQP starts per objective optimized alone")
+
+
+@dataclasses.dataclass(frozen=True)
 class WeightedSumOptions(MethodOptions):
-    """``weighted-sum``: a weighted sum per ``a1`` in ``linspace(0, 1, n_weights)``.
+    """``weighted-sum``: one weighted sum per ``a1`` in ``linspace(0, 1, n_weights)``.
 
     Attributes
     ----------
     n_weights : int
-        Number of weights, ``>= 2``.
+        Number of weights.
     starts : int
-        SLSQP starts per weight, ``>= 1``.
-    scalarization : {"normalized", "paper"}
-        See :mod:`pareto_rovers.solvers.scalarize`.
-    payoff_starts : int
-        SLSQP starts per payoff objective (the front's two ends), ``>= 1``.
+        SLSQP starts per weight.
     """
 
-    n_weights: int = _option(21, _int_at_least(2))
-    starts: int = _option(4, _int_at_least(1))
-    scalarization: str = _option("normalized", _one_of(SCALARIZATIONS))
-    payoff_starts: int = _option(PAYOFF_STARTS, _int_at_least(1))
+    n_weights: int = _option(21, _int_at_least(2), "weights a1 spread evenly over [0, 1]")
+    starts: int = _option(4, _int_at_least(1), "SLSQP starts per weight")
 
 
 @dataclasses.dataclass(frozen=True)
 class EpsilonOptions(MethodOptions):
-    """``epsilon-constraint``: best f2 with f1 bounded, ``n_points`` bounds.
+    """``epsilon-constraint``: the best f2 with f1 bounded, ``n_points`` bounds.
 
     Attributes
     ----------
     n_points : int
-        Number of bounds, ``>= 2``.
+        Number of bounds.
     starts : int
-        SLSQP starts per bound, ``>= 1``.
-    payoff_starts : int
-        SLSQP starts per payoff objective (the range of the bounds), ``>= 1``.
-    reach_starts : int
-        After the bounds: SLSQP solves of f1 alone, one from each of up to this many of the
-        front's designs in the better half of its f1 range, ``>= 0`` (0: none). Each costs
-        a whole SLSQP solve: at 16 rovers and more, seconds each (``configs/swarms.toml``
-        sets 0).
+        SLSQP starts per bound.
     """
 
-    n_points: int = _option(21, _int_at_least(2))
-    starts: int = _option(4, _int_at_least(1))
-    payoff_starts: int = _option(PAYOFF_STARTS, _int_at_least(1))
-    reach_starts: int = _option(REACH_STARTS, _int_at_least(0))
+    n_points: int = _option(21, _int_at_least(2), "bounds on f1 spread over its payoff range")
+    starts: int = _option(4, _int_at_least(1), "SLSQP starts per bound")
 
 
 @dataclasses.dataclass(frozen=True)
 class EvolutionaryOptions(MethodOptions):
-    """Every pymoo algorithm of :data:`ALGORITHMS`.
+    """Every pymoo algorithm ``evolve_front`` runs (NSGA-II and the others of the registry).
 
     Attributes
     ----------
     pop_size : int
-        Population size, ``>= 4``.
+        Population size.
     n_gen : int
-        Generations, ``>= 1``.
+        Generations.
     """
 
-    pop_size: int = _option(100, _int_at_least(4))
-    n_gen: int = _option(200, _int_at_least(1))
+    pop_size: int = _option(100, _int_at_least(4), "population size")
+    n_gen: int = _option(200, _int_at_least(1), "generations")
 
 
 @dataclasses.dataclass(frozen=True)
 class HybridOptions(MethodOptions):
-    """``hybrid``: NSGA-II seeded with the SLSQP fronts, optionally polished (off by default).
+    """``hybrid``: NSGA-II seeded with the SLSQP fronts, then a focused run and a push.
 
     Attributes
     ----------
-    pop_size, n_gen : int
-        NSGA-II settings (as :class:`EvolutionaryOptions`).
-    n_focus : int
-        Generations of the focused NSGA-II run on the largest-area end (population
-        ``pop_size // 2``), ``>= 0`` (0: none).
-    n_push : int
-        Generations of the push beyond the largest area found (population
-        ``pop_size // 2``), ``>= 0`` (0: none).
-    n_polish : int
-        NSGA-II points polished by epsilon SLSQP, ``>= 0``. Off by default: on Simulations
-        I-II the polished points never improved the front (docs/methods.md), and the same
-        time spent on a larger population and more generations does (200 x 400 instead of
-        100 x 200 with 20 polishes).
+    pop_size : int
+        Population of its NSGA-II run (the focused run and the push use half).
+    n_gen : int
+        Generations of its NSGA-II run; the focused run and the push get fixed shares of it
+        (:data:`~pareto_rovers.solvers.hybrid.STAGE_GENERATIONS`).
     weighted_sum : WeightedSumOptions
         Options of its weighted-sum stage (a sweep passes its ``[methods.weighted-sum]``).
     epsilon : EpsilonOptions
-        Options of its epsilon-constraint stage.
+        Options of its epsilon-constraint stage (a sweep passes its
+        ``[methods.epsilon-constraint]``).
     """
 
-    pop_size: int = _option(200, _int_at_least(4))
-    n_gen: int = _option(400, _int_at_least(1))
-    n_focus: int = _option(200, _int_at_least(0))
-    n_push: int = _option(150, _int_at_least(0))
-    n_polish: int = _option(0, _int_at_least(0))
+    pop_size: int = _option(200, _int_at_least(4), "population of its NSGA-II run")
+    n_gen: int = _option(400, _int_at_least(1), "generations of its NSGA-II run")
     weighted_sum: WeightedSumOptions = dataclasses.field(default_factory=WeightedSumOptions)
     epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)
 
@@ -263,18 +241,22 @@ def _weights_rule(v: Any) -> str | None:
 
 
 @dataclasses.dataclass(frozen=True)
-class FixedWeightsOptions(HybridOptions):
+class FixedWeightsOptions(MethodOptions):
     """``fixed-weights``: the hybrid on the leader's path alone, the weights held fixed.
 
     Attributes
     ----------
-    pop_size, n_gen, n_focus, n_push, n_polish, weighted_sum, epsilon
-        As :class:`HybridOptions`.
     weights : str or list of list of float
         ``"metropolis"``, ``"uniform"``, ``"paper"`` or an ``(m-1) x m`` matrix.
+    hybrid : HybridOptions
+        The hybrid it runs (a sweep passes its ``[methods.hybrid]``, so that both spend the
+        same budget).
     """
 
-    weights: Any = _option("metropolis", _weights_rule)
+    weights: Any = _option(
+        "metropolis", _weights_rule, '"metropolis", "uniform", "paper" or an (m-1) x m matrix'
+    )
+    hybrid: HybridOptions = dataclasses.field(default_factory=HybridOptions)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -284,25 +266,29 @@ class SolveOptions(MethodOptions):
     Attributes
     ----------
     starts : int
-        SLSQP starts (and starts per payoff objective), ``>= 1``.
+        SLSQP starts (and starts per objective of its payoff table).
     scalarization : {"normalized", "paper"}
-        See :mod:`pareto_rovers.solvers.scalarize`.
+        See :mod:`pareto_rovers.solvers.scalarize`; ``"paper"`` reproduces the paper's.
     """
 
-    starts: int = _option(8, _int_at_least(1))
-    scalarization: str = _option("normalized", _one_of(SCALARIZATIONS))
+    starts: int = _option(8, _int_at_least(1), "SLSQP starts")
+    scalarization: str = _option(
+        "normalized", _one_of(SCALARIZATIONS), "normalized, or the paper's"
+    )
 
 
 #: The defaults of a single solve: the signatures and the CLI read them here.
 SOLVE_DEFAULTS = SolveOptions()
 
-#: Every method a sweep can run, and the class of its options.
-METHOD_OPTIONS: dict[str, type[MethodOptions]] = {
-    "weighted-sum": WeightedSumOptions,
-    "epsilon-constraint": EpsilonOptions,
-    **{name: EvolutionaryOptions for name in ALGORITHMS},
-    "hybrid": HybridOptions,
-    "fixed-weights": FixedWeightsOptions,
-}
-#: Method names, in help order.
-METHODS = tuple(METHOD_OPTIONS)
+
+def option_rows(cls: type[MethodOptions]) -> list[tuple[str, Any, str]]:
+    """``(name, default, meaning)`` of every option a user sets, stage options left out.
+
+    The documentation's option tables are made from these rows, so a default is written in
+    one place only.
+    """
+    return [
+        (f.name, f.default, f.metadata["doc"])
+        for f in dataclasses.fields(cls)
+        if "check" in f.metadata
+    ]

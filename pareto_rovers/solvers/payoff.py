@@ -11,7 +11,7 @@ from pymoo.core.problem import Problem
 
 from ..model.scenario import Scenario
 from ..senses import Senses
-from .options import SOLVE_DEFAULTS
+from .options import PayoffOptions
 from .search import SearchModel, search_model
 from .slsqp import multistart, slsqp_run
 from .starts import make_starts
@@ -36,6 +36,8 @@ class PayoffTable:
         Whether each optimum is feasible.
     nfev : int
         Designs simulated.
+    starts : int
+        SLSQP starts per objective it was computed with.
     seconds : float
         Wall time.
     senses : Senses
@@ -50,6 +52,7 @@ class PayoffTable:
     nfev: int
     seconds: float
     senses: Senses
+    starts: int = PayoffOptions.starts
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary (without the designs)."""
@@ -60,18 +63,17 @@ class PayoffTable:
             "nfev": self.nfev,
             "seconds": self.seconds,
             "senses": list(self.senses),
+            "starts": self.starts,
         }
 
 
-#: The lexicographic refinement's budget in the scaled form (large swarms): a local polish.
-#: There an iteration costs tens of milliseconds, and holding the area optimum's f1 exactly
-#: under the cell-count anchor mostly fails (16 rovers x 120 steps: 994 iterations in 23 s,
-#: the bound missed, the refinement discarded). Below the scaled form nothing changes.
+#: The lexicographic refinement's budget in the scaled form (large swarms): a short local
+#: solve, since there an iteration is costly and the refinement mostly misses its bound.
 SCALED_REFINEMENT = {"options": {"maxiter": 150}, "max_rounds": 2}
 
 
 def payoff_table(
-    target: Scenario | Problem | SearchModel, *, starts: int = SOLVE_DEFAULTS.starts, seed: int = 0
+    target: Scenario | Problem | SearchModel, *, starts: int = PayoffOptions.starts, seed: int = 0
 ) -> PayoffTable:
     """Optimize f1 alone and f2 alone (multistart SLSQP), then refine lexicographically.
 
@@ -113,7 +115,7 @@ def payoff_table(
             res.x,
             lambda F, o=o, s=o_scale: F[:, o] / s,
             lambda F, k=k, b=F_res[k] + slack, s=scale: ((b - F[:, k]) / s)[:, None],
-            **(SCALED_REFINEMENT if getattr(model, "scaled", False) else {}),
+            **(SCALED_REFINEMENT if model.scaled else {}),
         )
         nfev += ref.nfev
         F_ref = model.senses.minimized([ref.f1, ref.f2])
@@ -130,6 +132,7 @@ def payoff_table(
         nfev=int(nfev),
         seconds=time.perf_counter() - t0,
         senses=model.senses,
+        starts=int(starts),
     )
 
 

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..arrays import unit_spans
 from ..senses import ROVER_SENSES, Senses
 
 __all__ = ["SCALARIZATIONS", "normalized", "paper", "make_scalar"]
@@ -40,8 +41,7 @@ def normalized(F, a1, ideal_min, nadir_min):
     """
     F = np.asarray(F, float)
     I = np.asarray(ideal_min, float)  # noqa: E741
-    span = np.asarray(nadir_min, float) - I
-    span = np.where(span > 0, span, 1.0)
+    span = unit_spans(np.asarray(nadir_min, float) - I)
     Z = (F - I) / span
     return a1 * Z[:, 0] + (1.0 - a1) * Z[:, 1]
 

@@ -112,6 +112,9 @@ class SearchModel:
     #: Sense of (f1, f2): the one place a model's objectives are flipped to minimized units.
     senses: Senses = MIN_SENSES
     name: str = "problem"
+    #: The form for large problems (working set, exact derivatives); the solvers spend less
+    #: on refinements there.
+    scaled: bool = False
     names: tuple[str, ...] = ()
     lower: np.ndarray
     upper: np.ndarray

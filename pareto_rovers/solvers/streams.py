@@ -4,11 +4,11 @@ A subproblem is named by ``(purpose, index, part)``: the :class:`Stream` it serv
 solve, a weighted-sum point, ...), its index within that purpose (the objective, the point
 k) and the part of it (0: the dithered initial guess, 1: the random starts). Its generator is
 ``default_rng(SeedSequence(entropy))`` with the entropy of :func:`stream_entropy`: the run's
-seed, then a stage number that encodes purpose and index, then the part.
+seed, then a stream number that encodes purpose and index, then the part.
 
-Stage numbers follow one table (:data:`STAGES`): each purpose numbers its first indices from
-its own base, in ranges that do not overlap (the numbering of pareto_rovers 0.1, kept so that
-stored results reproduce bit for bit); an index beyond its purpose's range gets the overflow
+Stream numbers follow one table (:data:`STREAM_NUMBERS`): each purpose numbers its first
+indices from its own base, in ranges that do not overlap (fixed, so that stored results
+reproduce bit for bit); an index beyond its purpose's range gets the overflow
 entropy ``[seed, OVERFLOW, purpose, index, part]``, longer than any numbered one. Distinct
 subproblems therefore get distinct entropy by construction, however many points a front has,
 and a subproblem's stream does not depend on the order in which subproblems or tasks run.
@@ -20,11 +20,11 @@ import enum
 
 import numpy as np
 
-__all__ = ["Stream", "STAGES", "OVERFLOW", "MAX_SEED", "stream_entropy", "child_rng"]
+__all__ = ["Stream", "STREAM_NUMBERS", "OVERFLOW", "MAX_SEED", "stream_entropy", "child_rng"]
 
 
 class Stream(enum.IntEnum):
-    """What a random stream is for."""
+    """What a random stream is for (its value enters the overflow entropy: never reused)."""
 
     #: The payoff table; index: the objective optimized alone (0 or 1).
     PAYOFF = 0
@@ -36,28 +36,25 @@ class Stream(enum.IntEnum):
     EPSILON = 3
     #: The initial population of an evolutionary run (one per run: index and part 0).
     POPULATION = 4
-    #: Polish k of the hybrid.
-    POLISH = 5
     #: The hybrid's focused NSGA-II run on the largest-area end (one per run: index 0).
     FOCUS = 6
     #: The hybrid's push beyond the largest area found (one per run: index 0).
     PUSH = 7
 
 
-#: Per purpose: (first stage number, how many indices are numbered; None: all of them).
+#: Per purpose: (first stream number, how many indices are numbered).
 #: The ranges [first, first + count) are disjoint; the population's entropy is
-#: ``[seed, 2000]`` (its stage alone, no part), a stage no range holds.
-STAGES: dict[Stream, tuple[int, int | None]] = {
+#: ``[seed, 2000]`` (its number alone, no part), a number no range holds.
+STREAM_NUMBERS: dict[Stream, tuple[int, int]] = {
     Stream.PAYOFF: (0, 2),
     Stream.SOLVE: (10, 1),
     Stream.WEIGHTED_SUM: (11, 990),
     Stream.EPSILON: (1001, 999),
     Stream.POPULATION: (2000, 1),
-    Stream.POLISH: (3000, None),
     Stream.FOCUS: (2001, 1),
     Stream.PUSH: (2002, 1),
 }
-#: Second entropy word of an index beyond its purpose's numbered range (no stage uses it).
+#: Second entropy word of an index beyond its purpose's numbered range (no number is it).
 OVERFLOW = 2**32 - 1
 #: Seeds are below this: a larger one would take two entropy words and could meet another
 #: seed's stream.
@@ -77,11 +74,11 @@ def stream_entropy(seed: int, purpose: Stream, index: int = 0, part: int = 0) ->
         raise ValueError(
             f"seed must be in [0, 2**32) and index, part >= 0, got {seed}, {index}, {part}"
         )
-    first, count = STAGES[purpose]
+    first, count = STREAM_NUMBERS[purpose]
     if purpose is Stream.POPULATION:
         if index == part == 0:
             return (seed, first)
-    elif count is None or index < count:
+    elif index < count:
         return (seed, first + index, part)
     return (seed, OVERFLOW, int(purpose), index, part)
 

@@ -12,14 +12,14 @@ from scipy.optimize import OptimizeResult
 
 from ..front import Front
 from ..model.scenario import Scenario
-from .options import SOLVE_DEFAULTS, WeightedSumOptions
+from .options import SOLVE_DEFAULTS, PayoffOptions, WeightedSumOptions
 from .payoff import PayoffTable, payoff_table
 from .scalarize import make_scalar
 from .search import SearchModel, search_model
 from .slsqp import multistart
 from .starts import make_starts
 from .streams import Stream
-from .warm_start import Revisit, start_front, warm_started_front
+from .warm_start import Candidate, Walk
 
 __all__ = ["solve_weighted_sum", "weighted_sum_front"]
 
@@ -35,7 +35,6 @@ def solve_weighted_sum(
     seed: int = 0,
     scalarization: str = SOLVE_DEFAULTS.scalarization,
     payoff: PayoffTable | None = None,
-    stream: tuple[Stream, int] = (Stream.SOLVE, 0),
 ) -> OptimizeResult:
     """Minimize one weighted sum of the normalized objectives with multistart SLSQP.
 
@@ -57,11 +56,9 @@ def solve_weighted_sum(
     seed : int
         Seed of the dither and the random starts.
     scalarization : {"normalized", "paper"}
-        See :mod:`pareto_rovers.solvers.scalarize`.
+        See :mod:`pareto_rovers.solvers.scalarize`; ``"paper"`` reproduces the paper's.
     payoff : PayoffTable, optional
         A payoff table to reuse.
-    stream : (Stream, int)
-        The random stream of the starts (a front gives each of its points its own).
 
     Returns
     -------
@@ -85,8 +82,8 @@ def solve_weighted_sum(
             nfev += payoff.nfev
         ideal = payoff.ideal if ideal is None else ideal
         nadir = payoff.nadir if nadir is None else nadir
-    scalar = make_scalar(scalarization, float(a1), ideal, nadir, model.senses)
-    res = multistart(model, make_starts(model, starts, seed, *stream, x0=x0), scalar)
+    res = _solve(model, float(a1), ideal, nadir, x0, starts, seed, scalarization,
+                 (Stream.SOLVE, 0))  # fmt: skip
     out = OptimizeResult(res)
     out.update(model.describe(res.x))
     out.update(
@@ -100,11 +97,18 @@ def solve_weighted_sum(
     return out
 
 
+def _solve(model, a1, ideal, nadir, x0, starts, seed, scalarization, stream) -> OptimizeResult:
+    """One weighted sum by multistart SLSQP, its starts drawn from ``stream``."""
+    scalar = make_scalar(scalarization, a1, ideal, nadir, model.senses)
+    return multistart(model, make_starts(model, starts, seed, *stream, x0=x0), scalar)
+
+
 def weighted_sum_front(
     target: Scenario | Problem | SearchModel,
     *,
     seed: int = 0,
     payoff: PayoffTable | None = None,
+    payoff_starts: int = PayoffOptions.starts,
     **options: Any,
 ) -> Front:
     """A front from weighted sums with ``a1`` over ``linspace(0, 1, n_weights)``.
@@ -115,9 +119,9 @@ def weighted_sum_front(
     sum by a design met afterwards (a start's answer at another weight, a payoff optimum) is
     solved again from that design with one start; both answers stay (when the chain of warm
     starts stays at one end of the front and then jumps to the other, the weights before the
-    jump get a start from beyond it). The payoff optima (``a1 = 1`` and ``a1 = 0`` solved alone)
-    are candidates too. Weighted sums reach only the
-    convex hull of a front; see :func:`~pareto_rovers.solvers.epsilon.epsilon_constraint_front`.
+    jump get a start from beyond it). Every start's answer and the payoff optima are
+    candidates. Weighted sums reach only the convex hull of a front; see
+    :func:`~pareto_rovers.solvers.epsilon.epsilon_constraint_front`.
 
     Parameters
     ----------
@@ -127,9 +131,10 @@ def weighted_sum_front(
         Seed of every random start.
     payoff : PayoffTable, optional
         A payoff table to reuse (else computed with ``payoff_starts`` starts and ``seed``).
+    payoff_starts : int
+        SLSQP starts per objective of the payoff table computed when none is given.
     **options
-        :class:`~pareto_rovers.solvers.options.WeightedSumOptions`: ``n_weights`` (21),
-        ``starts`` (4), ``scalarization`` (``"normalized"``), ``payoff_starts`` (8).
+        :class:`~pareto_rovers.solvers.options.WeightedSumOptions`.
 
     Returns
     -------
@@ -142,37 +147,57 @@ def weighted_sum_front(
     OptionError
         An unknown option or a bad value.
     """
-    t0, opts, model, payoff = start_front(target, WeightedSumOptions, options, seed, payoff)
+    t0 = time.perf_counter()
+    opts = WeightedSumOptions.from_mapping(options)
+    model = search_model(target)
+    if payoff is None:
+        payoff = payoff_table(model, starts=payoff_starts, seed=seed)
+    weights = np.linspace(0.0, 1.0, opts.n_weights)
+    walk = Walk(model, payoff)
 
-    def solver(starts: int):
-        def solve(k: int, a1: float, x0: np.ndarray | None) -> OptimizeResult:
-            return solve_weighted_sum(
-                model,
-                a1,
-                ideal=payoff.ideal,
-                nadir=payoff.nadir,
-                x0=x0,
-                starts=starts,
-                seed=seed,
-                scalarization=opts.scalarization,
-                stream=(Stream.WEIGHTED_SUM, k),
-            )
+    def solve(k: int, x0: np.ndarray | None, starts: int) -> OptimizeResult:
+        a1 = float(weights[k])
+        stream = (Stream.WEIGHTED_SUM, k)
+        return _solve(model, a1, payoff.ideal, payoff.nadir, x0, starts, seed, "normalized",
+                      stream)  # fmt: skip
 
-        return solve
+    answers, prev = [], None
+    for k in range(len(weights)):
+        res = solve(k, prev, opts.starts)
+        answers.append(walk.answer(res))
+        walk.meet(res)
+        prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
+    revisited = []
+    for k in reversed(range(len(weights))):  # the second pass: one start, the better design
+        better = _better_design(walk, answers[k], _scalar(model, payoff, float(weights[k])))
+        if better is not None:
+            walk.meet(solve(k, better, 1))
+            revisited.append(float(weights[k]))
+    meta = {
+        "options": opts.to_dict(),
+        "payoff": payoff.to_dict(),
+        "a1": [float(v) for v in weights],
+        "evaluations": int(walk.nfev),
+        "seconds": time.perf_counter() - t0,
+        "revisited": revisited,
+    }
+    return walk.front("weighted-sum", seed, meta)
 
-    def scalar(a1: float):
-        return make_scalar(opts.scalarization, a1, payoff.ideal, payoff.nadir, model.senses)
 
-    return warm_started_front(
-        model,
-        method="weighted-sum",
-        seed=seed,
-        payoff=payoff,
-        parameters=np.linspace(0.0, 1.0, opts.n_weights),
-        parameter_name="a1",
-        solve=solver(opts.starts),
-        first_start=None,
-        options=opts.to_dict(),
-        started=t0,
-        revisit=Revisit(scalar, solver(1)),  # the second pass: one start, the better design
-    )
+def _scalar(model: SearchModel, payoff: PayoffTable, a1: float):
+    return make_scalar("normalized", a1, payoff.ideal, payoff.nadir, model.senses)
+
+
+def _better_design(walk: Walk, own: Candidate, scalar) -> np.ndarray | None:
+    """The feasible design met so far that is best on ``scalar``, if it beats ``own``.
+
+    Ties go to the design met first, and to ``own`` when it is feasible.
+    """
+    feasible = walk.feasible()
+    if not feasible:
+        return None
+    scores = scalar(np.array([c.F for c in feasible]))
+    best = int(np.argmin(scores))
+    if own.feasible and scores[best] >= scalar(own.F[None])[0]:
+        return None
+    return feasible[best].x

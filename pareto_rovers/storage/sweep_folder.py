@@ -2,7 +2,7 @@
 
 Layout::
 
-    plan.json                    the resolved tasks (compared on --resume)
+    sweep.json                    the resolved tasks (compared on --resume)
     tasks/<task>.parquet         one finished task: its front and provenance (written last)
     tasks/<task>.trace.parquet   evolutionary tasks: per-generation trace and archive points
     csv/<task>.csv               one front per task
@@ -109,7 +109,7 @@ class SweepTables:
     fronts : pandas.DataFrame
         Every task's front, design columns unioned.
     tasks : dict
-        Per task id, in plan order: its provenance (spec, senses, status, message, options,
+        Per task id, in sweep order: its provenance (spec, senses, status, message, options,
         payoff table, ...); failed tasks included.
     runs, traces, trace_points : pandas.DataFrame
         ``runs.parquet``, ``traces.parquet``, ``trace_points.parquet``.
@@ -135,9 +135,9 @@ class SweepFolder:
         self.path = Path(path)
 
     @property
-    def plan_file(self) -> Path:
-        """``plan.json``."""
-        return self.path / "plan.json"
+    def spec_file(self) -> Path:
+        """``sweep.json``."""
+        return self.path / "sweep.json"
 
     def task_file(self, task_id: str) -> Path:
         """``tasks/<task>.parquet``: a finished task."""
@@ -151,15 +151,15 @@ class SweepFolder:
         """``csv/<task>.csv``."""
         return self.path / "csv" / f"{task_id}.csv"
 
-    # -- the plan ----------------------------------------------------------------------
+    # -- the spec ----------------------------------------------------------------------
 
-    def read_plan(self) -> dict[str, Any] | None:
-        """The stored plan, or ``None`` when there is none; ``ValueError`` if unreadable."""
-        return read_json(self.plan_file) if self.plan_file.exists() else None
+    def read_spec(self) -> dict[str, Any] | None:
+        """The stored spec, or ``None`` when there is none; ``ValueError`` if unreadable."""
+        return read_json(self.spec_file) if self.spec_file.exists() else None
 
-    def write_plan(self, plan: Mapping[str, Any]) -> None:
-        """Write ``plan.json``."""
-        write_json(self.plan_file, plan)
+    def write_spec(self, spec: Mapping[str, Any]) -> None:
+        """Write ``sweep.json``."""
+        write_json(self.spec_file, spec)
 
     @contextlib.contextmanager
     def lock(self, on_busy: Callable[[], None] | None = None) -> Iterator[None]:
@@ -250,7 +250,7 @@ class SweepFolder:
     def write_tables(self, name: str, records: Sequence[TaskRecord]) -> pd.DataFrame:
         """Write ``fronts.parquet``, ``runs.parquet`` and the traces from every task's record.
 
-        Records come in plan order; failed tasks have empty fronts and appear in
+        Records come in sweep order; failed tasks have empty fronts and appear in
         ``runs.parquet`` and in the fronts table's task provenance. Returns the runs table.
         """
         # fronts.parquet marks a finished assembly: it goes first and comes back last, so an

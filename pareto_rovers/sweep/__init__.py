@@ -1,14 +1,12 @@
 """Sweeps: specs to tasks, executors (local processes, Dask), resumable runs, stored fronts."""
 
-from .spec import DEFAULT_METHODS, METHODS, SweepPlan, TaskSpec, load_plan
+from .spec import SweepSpec, TaskSpec, load_spec
 from .tasks import TaskOutcome, run_task
 
 __all__ = [
-    "DEFAULT_METHODS",
-    "METHODS",
-    "SweepPlan",
+    "SweepSpec",
     "TaskOutcome",
     "TaskSpec",
-    "load_plan",
+    "load_spec",
     "run_task",
 ]

@@ -24,7 +24,7 @@ __all__ = ["SweepData", "load_sweep"]
 class SweepData:
     """A sweep's stored results.
 
-    Every task of the plan is here, failed ones included (with an empty front, their status
+    Every task of the spec is here, failed ones included (with an empty front, their status
     and message).
 
     Attributes
@@ -34,7 +34,7 @@ class SweepData:
     fronts : pandas.DataFrame
         Every task's front (``fronts.parquet``).
     tasks : dict
-        Per-task provenance, in plan order (task spec, senses, status, message, options,
+        Per-task provenance, in sweep order (task spec, senses, status, message, options,
         payoff table, ...).
     runs : pandas.DataFrame
         ``runs.parquet``.
@@ -51,19 +51,27 @@ class SweepData:
 
     @property
     def scenarios(self) -> list[str]:
-        """Scenario labels in plan order."""
+        """Scenario labels in sweep order."""
         return list(dict.fromkeys(m["task"]["scenario"] for m in self.tasks.values()))
 
     def task_ids(self, scenario: str, method: str | None = None) -> list[str]:
-        """Tasks of one scenario (and method), in plan order."""
+        """Tasks of one scenario (and method), in sweep order."""
         return [
             k
             for k, m in self.tasks.items()
             if m["task"]["scenario"] == scenario and method in (None, m["task"]["method"])
         ]
 
+    def stages_from(self, task_id: str) -> list[str]:
+        """The tasks whose stored fronts a task started from (its stages), in stage order.
+
+        Empty for a task that computed its stages itself or has none; the runner decides
+        this by :func:`~pareto_rovers.sweep.spec.stage_tasks` and records it with the front.
+        """
+        return list(self.tasks[task_id].get("stages_from", []))
+
     def methods(self, scenario: str) -> list[str]:
-        """Methods of a scenario's tasks, in plan order."""
+        """Methods of a scenario's tasks, in sweep order."""
         return list(dict.fromkeys(self.method(t) for t in self.task_ids(scenario)))
 
     def method(self, task_id: str) -> str:
@@ -121,7 +129,7 @@ class SweepData:
         return self.tasks[task_id].get("payoff")
 
     def scenario_payoff(self, scenario: str) -> dict[str, Any] | None:
-        """The first payoff table stored by a scenario's tasks (plan order), else ``None``."""
+        """The first payoff table stored by a scenario's tasks (sweep order), else ``None``."""
         return next((p for t in self.task_ids(scenario) if (p := self.payoff(t)) is not None), None)
 
     def minimized(self, scenario: str, rows: pd.DataFrame) -> np.ndarray:

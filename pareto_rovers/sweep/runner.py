@@ -20,8 +20,9 @@ import pandas as pd
 
 from ..errors import InputError
 from ..front import Front
+from ..solvers.registry import METHODS
 from ..storage import SweepFolder, TaskRecord, to_jsonable
-from .spec import HYBRID_STAGES, SweepPlan, TaskSpec
+from .spec import SweepSpec, TaskSpec, stage_tasks
 from .tasks import TaskOutcome
 
 __all__ = ["SweepResult", "SweepInterrupted", "check_output_dir", "run_sweep", "fingerprint"]
@@ -48,7 +49,7 @@ class SweepInterrupted(Exception):
     Attributes
     ----------
     finished, total : int
-        Tasks stored in the folder, tasks in the plan.
+        Tasks stored in the folder, tasks in the spec.
     """
 
     def __init__(self, finished: int, total: int) -> None:
@@ -57,7 +58,7 @@ class SweepInterrupted(Exception):
         super().__init__(f"interrupted: {finished} of {total} tasks finished")
 
 
-def check_output_dir(out: Path, plan: SweepPlan, resume: bool) -> None:
+def check_output_dir(out: Path, spec: SweepSpec, resume: bool) -> None:
     """Refuse a non-empty folder without ``--resume``, or one that holds another sweep.
 
     Raises
@@ -79,24 +80,24 @@ def check_output_dir(out: Path, plan: SweepPlan, resume: bool) -> None:
         raise InputError(
             str(out), None, "output folder is not empty (use --resume or another --out)"
         )
-    _check_same_plan(SweepFolder(out), plan, missing_ok=False)
+    _check_same_spec(SweepFolder(out), spec, missing_ok=False)
 
 
-def _check_same_plan(folder: SweepFolder, plan: SweepPlan, *, missing_ok: bool) -> None:
-    """The folder's stored plan must be ``plan`` (however the spec's path was spelled)."""
+def _check_same_spec(folder: SweepFolder, spec: SweepSpec, *, missing_ok: bool) -> None:
+    """The folder's stored spec must be ``spec`` (however the spec's path was spelled)."""
     try:
-        stored = folder.read_plan()
+        stored = folder.read_spec()
     except ValueError as e:
-        raise InputError(str(folder.plan_file), None, str(e).split(": ", 1)[-1]) from None
+        raise InputError(str(folder.spec_file), None, str(e).split(": ", 1)[-1]) from None
     if stored is None:
         if missing_ok:
             return
         raise InputError(
-            str(folder.path), "plan.json", "missing: the folder holds no sweep to resume"
+            str(folder.path), "sweep.json", "missing: the folder holds no sweep to resume"
         )
-    if _comparable(stored) != _comparable(to_jsonable(plan.to_dict())):
+    if _comparable(stored) != _comparable(to_jsonable(spec.to_dict())):
         raise InputError(
-            str(folder.plan_file), None, "the folder holds a different sweep; use another --out"
+            str(folder.spec_file), None, "the folder holds a different sweep; use another --out"
         )
 
 
@@ -105,22 +106,22 @@ def _same_task(stored: dict[str, Any], task: dict[str, Any]) -> bool:
     return _comparable({"tasks": [stored]}) == _comparable({"tasks": [task]})
 
 
-def _comparable(plan: dict[str, Any]) -> Any:
-    """A plan as compared on ``--resume``: without its source path, options resolved.
+def _comparable(spec: dict[str, Any]) -> Any:
+    """A spec as compared on ``--resume``: without its source path, options resolved.
 
     The same tasks make the same sweep however the spec's path was spelled, and an option
     spelled out at its default is the same option.
     """
     try:
-        tasks = [TaskSpec(**t) for t in plan["tasks"]]
-        resolved = [{**t.to_dict(), "options": t.method_options().to_dict()} for t in tasks]
-    except (KeyError, TypeError, ValueError):  # another version's plan: compare as written
-        return {k: v for k, v in plan.items() if k != "source"}
-    return {"name": plan.get("name"), "tasks": resolved}
+        tasks = [TaskSpec(**t) for t in spec["tasks"]]
+        resolved = [{**t.to_dict(), **_resolved(t)} for t in tasks]
+    except (KeyError, TypeError, ValueError):  # another version's spec: compare as written
+        return {k: v for k, v in spec.items() if k != "source"}
+    return {"name": spec.get("name"), "tasks": resolved}
 
 
 def run_sweep(
-    plan: SweepPlan,
+    spec: SweepSpec,
     out: Path,
     executor,
     *,
@@ -128,14 +129,14 @@ def run_sweep(
     on_done: Callable[[TaskOutcome], None] | None = None,
     on_wait: Callable[[], None] | None = None,
 ) -> SweepResult:
-    """Run the plan's unfinished tasks on ``executor``, storing each as it ends, then assemble.
+    """Run the sweep's unfinished tasks on ``executor``, storing each as it ends, then assemble.
 
     The folder is locked while the sweep runs: a second sweep on the same folder waits for
     the first, then finds its tasks finished.
 
     Parameters
     ----------
-    plan : SweepPlan
+    spec : SweepSpec
         The tasks.
     out : pathlib.Path
         Output folder (checked with :func:`check_output_dir` by the caller).
@@ -160,17 +161,17 @@ def run_sweep(
     done: set[str] = set()
     with folder.lock(on_busy=on_wait):
         try:
-            _check_same_plan(folder, plan, missing_ok=True)
+            _check_same_spec(folder, spec, missing_ok=True)
             folder.remove_temporaries()
-            folder.write_plan(plan.to_dict())
+            folder.write_spec(spec.to_dict())
             done |= {
                 t.task_id
-                for t in plan.tasks
+                for t in spec.tasks
                 if folder.read_task(t.to_dict(), _same_task) is not None
             }
-            pending = [t for t in plan.tasks if t.task_id not in done]
+            pending = [t for t in spec.tasks if t.task_id not in done]
             if on_start:
-                on_start(len(plan.tasks), len(done))
+                on_start(len(spec.tasks), len(done))
             failures: dict[str, TaskOutcome] = {}
 
             def record(outcome: TaskOutcome) -> None:
@@ -182,39 +183,40 @@ def run_sweep(
                 if on_done:
                     on_done(outcome)
 
-            _run_pending(plan, folder, executor, pending, record)
+            _run_pending(spec, folder, executor, pending, record)
             records = [
                 _record(failures[t.task_id])
                 if t.task_id in failures
                 else folder.read_task(t.to_dict(), _same_task)
-                for t in plan.tasks
+                for t in spec.tasks
             ]
-            runs = folder.write_tables(plan.name, records)
+            runs = folder.write_tables(spec.name, records)
         except KeyboardInterrupt:
-            raise SweepInterrupted(len(done), len(plan.tasks)) from None
-    return SweepResult(out=out, runs=runs, ran=len(pending), skipped=len(plan.tasks) - len(pending))
+            raise SweepInterrupted(len(done), len(spec.tasks)) from None
+    return SweepResult(out=out, runs=runs, ran=len(pending), skipped=len(spec.tasks) - len(pending))
 
 
-def _run_pending(plan, folder: SweepFolder, executor, pending, record) -> None:
+def _run_pending(spec, folder: SweepFolder, executor, pending, record) -> None:
     """Run the pending tasks: independent ones first, then staged hybrids, then copies."""
     # Tasks that differ only in the scenario's name and a1 compute the same front: the
-    # first in plan order runs, the others are copies (relabelled) of its stored result.
+    # first in sweep order runs, the others are copies (relabelled) of its stored result.
     first: dict[str, TaskSpec] = {}
-    for t in plan.tasks:
+    for t in spec.tasks:
         first.setdefault(fingerprint(t), t)
     copies = [t for t in pending if first[fingerprint(t)] is not t]
     own = [t for t in pending if first[fingerprint(t)] is t]
-    # Hybrids whose weighted-sum and epsilon-constraint stages are tasks of this plan run
-    # after them and start from their stored fronts (the same bits as recomputing).
-    staged = {t.task_id: _stage_tasks(plan, t) for t in own if t.method == "hybrid"}
-    later = [t for t in own if staged.get(t.task_id)]
-    now = sorted((t for t in own if not staged.get(t.task_id)), key=_cost_rank)
+    # Tasks whose stages are tasks of this spec (stage_tasks) run after them and start from
+    # their stored fronts (the same bits as recomputing).
+    staged = {t.task_id: stage_tasks(spec.tasks, t) for t in own}
+    later = [t for t in own if staged[t.task_id]]
+    now = [t for t in own if not staged[t.task_id]]
+    now.sort(key=lambda t: -METHODS[t.method].cost)  # the costliest first
     _run_jobs(executor, [(t, None) for t in now], record)
     jobs = []
     for t in later:
         stored = [folder.read_task(s.to_dict(), _same_task) for s in staged[t.task_id]]
-        # a stage that failed: the hybrid computes its stages itself
-        fronts = None if None in stored else tuple(r.front for r in stored)
+        # a stage that failed: the task computes its stages itself
+        fronts = None if None in stored else {r.task_id: r.front for r in stored}
         jobs.append((t, fronts))
     _run_jobs(executor, jobs, record)
     for t in copies:
@@ -247,30 +249,15 @@ def fingerprint(task: TaskSpec) -> str:
         "ref": ref,
         "method": task.method,
         "seed": task.seed,
-        "options": task.method_options().to_dict(),
+        **_resolved(task),
     }
     return json.dumps(to_jsonable(key), sort_keys=True)
 
 
-def _stage_tasks(plan: SweepPlan, hybrid: TaskSpec) -> tuple[TaskSpec, ...] | None:
-    """The plan's weighted-sum and epsilon-constraint tasks a hybrid can start from.
-
-    A stage task qualifies when its resolved options are the hybrid's stage options.
-    """
-    opts = hybrid.method_options()
-    found = []
-    for field, method in HYBRID_STAGES:
-        want = getattr(opts, field)
-        match = [
-            t
-            for t in plan.tasks
-            if (t.scenario, t.seed, t.method) == (hybrid.scenario, hybrid.seed, method)
-            and t.method_options() == want
-        ]
-        if not match:
-            return None
-        found.append(match[0])
-    return tuple(found)
+def _resolved(task: TaskSpec) -> dict[str, Any]:
+    """A task's options and payoff settings with their defaults filled in."""
+    payoff = task.payoff_options().to_dict() if METHODS[task.method].payoff else {}
+    return {"options": task.method_options().to_dict(), "payoff": payoff}
 
 
 def _copy_outcome(stored: TaskRecord, task: TaskSpec) -> TaskOutcome:
@@ -292,8 +279,3 @@ def _record(outcome: TaskOutcome) -> TaskRecord:
         evaluations=outcome.evaluations,
         message=outcome.message,
     )
-
-
-def _cost_rank(task: TaskSpec) -> int:
-    order = {"hybrid": 0, "epsilon-constraint": 1, "weighted-sum": 2}
-    return order.get(task.method, 3)

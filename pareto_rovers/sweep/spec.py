@@ -13,6 +13,9 @@ A sweep file::
     [methods.nsga2]             # options per method, validated
     pop_size = 100
 
+    [payoff]                    # optional: the payoff table of every SLSQP-based method
+    starts = 8
+
 A scenario file is a one-scenario sweep whose methods and seeds come from the command line.
 Everything is checked here, before any task runs; problems raise ``InputError``.
 """
@@ -30,25 +33,23 @@ from typing import Any
 from ..errors import InputError
 from ..model.scenario import SCENARIO_KEYS, Scenario, load_scenario, parse_scenario, read_toml
 from ..senses import Senses
-from ..solvers.options import METHOD_OPTIONS, METHODS, MethodOptions, OptionError
+from ..solvers.options import MethodOptions, OptionError, PayoffOptions
+from ..solvers.registry import DEFAULT_METHODS, METHOD_NAMES, METHODS
 from ..solvers.search import PymooSearchModel, RoverSearchModel
 from ..solvers.streams import MAX_SEED
 from ..storage import to_jsonable
 
 __all__ = [
-    "METHODS",
-    "DEFAULT_METHODS",
     "TaskSpec",
-    "SweepPlan",
-    "load_plan",
+    "SweepSpec",
+    "load_spec",
     "validate_options",
+    "stage_tables",
+    "stage_tasks",
 ]
 
-DEFAULT_METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
-#: The methods whose options a hybrid's stages take (the stage field, the method).
-HYBRID_STAGES = (("weighted_sum", "weighted-sum"), ("epsilon", "epsilon-constraint"))
-#: Methods with SLSQP stages (they take the stage methods' options).
-STAGED_METHODS = ("hybrid", "fixed-weights")
+#: The tables a sweep file may hold.
+SWEEP_TABLES = ("sweep", "grid", "methods", "payoff")
 
 
 def validate_options(method: str, options: Mapping[str, Any], source: str) -> dict[str, Any]:
@@ -63,11 +64,17 @@ def validate_options(method: str, options: Mapping[str, Any], source: str) -> di
         Unknown method, unknown option, or bad value.
     """
     key = f"methods.{method}"
-    if method not in METHOD_OPTIONS:
-        raise InputError(source, key, f"unknown method (choose from {', '.join(METHODS)})")
+    if method not in METHODS:
+        raise InputError(source, key, f"unknown method (choose from {', '.join(METHOD_NAMES)})")
+    return _validate_table(METHODS[method].options, options, source, key)
+
+
+def _validate_table(
+    cls: type[MethodOptions], options: Any, source: str, key: str
+) -> dict[str, Any]:
+    """Check one table against an options class (its stage options are not set here)."""
     if not isinstance(options, Mapping):
         raise InputError(source, key, "must be a table of options")
-    cls = METHOD_OPTIONS[method]
     allowed = cls.names(nested=False)
     for name in options:
         if name not in allowed:
@@ -95,13 +102,15 @@ class TaskSpec:
     ref : str
         The scenario's TOML text (rovers), a pymoo problem name, or ``module:attr``.
     method : str
-        One of :data:`METHODS`.
+        A name of :data:`~pareto_rovers.solvers.registry.METHODS`.
     seed : int
         Seed of the run.
     options : dict
         The method's options as the spec gives them (defaults left out).
     stage_options : dict
-        For the hybrid: the weighted-sum and epsilon-constraint options it reuses.
+        Its stage options, from its stage methods' tables (:func:`stage_tables`).
+    payoff : dict
+        The payoff table's settings as the spec gives them (methods that compute one).
     """
 
     task_id: str
@@ -112,9 +121,10 @@ class TaskSpec:
     seed: int
     options: dict = dataclasses.field(default_factory=dict)
     stage_options: dict = dataclasses.field(default_factory=dict)
+    payoff: dict = dataclasses.field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (the plan file and the stored metadata)."""
+        """JSON-ready form (the spec file and the stored metadata)."""
         return to_jsonable(dataclasses.asdict(self))
 
     @property
@@ -123,12 +133,16 @@ class TaskSpec:
         return (RoverSearchModel if self.kind == "rover" else PymooSearchModel).senses
 
     def method_options(self) -> MethodOptions:
-        """The method's resolved options (defaults filled in; a hybrid's stages included)."""
-        return METHOD_OPTIONS[self.method].from_mapping({**self.options, **self.stage_options})
+        """The method's resolved options (defaults filled in, stage options included)."""
+        return METHODS[self.method].options.from_mapping({**self.options, **self.stage_options})
+
+    def payoff_options(self) -> PayoffOptions:
+        """The payoff table's resolved settings."""
+        return PayoffOptions.from_mapping(self.payoff)
 
 
 @dataclasses.dataclass(frozen=True)
-class SweepPlan:
+class SweepSpec:
     """A validated sweep: its name, source and tasks in canonical order."""
 
     name: str
@@ -136,7 +150,7 @@ class SweepPlan:
     tasks: tuple[TaskSpec, ...]
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form, written as ``plan.json`` and compared on ``--resume``."""
+        """JSON-ready form, written as ``sweep.json`` and compared on ``--resume``."""
         return {
             "name": self.name,
             "source": self.source,
@@ -144,12 +158,12 @@ class SweepPlan:
         }
 
 
-def load_plan(
+def load_spec(
     path: str | Path,
     *,
     methods: Sequence[str] | None = None,
     seeds: Sequence[int] | None = None,
-) -> SweepPlan:
+) -> SweepSpec:
     """Read a sweep file or a scenario file and expand it into tasks.
 
     Parameters
@@ -173,9 +187,11 @@ def load_plan(
         problems = [("rover", scenario.name, scenario)]
         grid: dict[str, list] = {}
         method_opts: dict[str, dict] = {}
+        payoff: dict[str, Any] = {}
         file_methods, file_seeds, name = None, None, scenario.name
     else:
         problems, grid, method_opts, file_methods, file_seeds = _parse_sweep(data, path)
+        payoff = _validate_table(PayoffOptions, data.get("payoff", {}), src, "payoff")
         name = path.stem
     use_methods = list(methods) if methods is not None else (file_methods or DEFAULT_METHODS)
     use_seeds = list(seeds) if seeds is not None else (file_seeds or [0])
@@ -184,11 +200,10 @@ def load_plan(
     dup = {x for x in labels if labels.count(x) > 1}
     if dup:
         raise InputError(src, "sweep.scenarios", f"two problems share the name {sorted(dup)[0]!r}")
-    stage = {field: method_opts.get(m, {}) for field, m in HYBRID_STAGES}
     tasks = []
     for kind, label, obj in problems:
-        if "fixed-weights" in use_methods:
-            _check_fixed_weights(kind, label, obj, method_opts.get("fixed-weights", {}), src)
+        for method in use_methods:
+            _check_method(method, kind, label, obj, method_opts, src)
         ref = obj.to_toml() if kind == "rover" else obj
         for method, seed in itertools.product(use_methods, use_seeds):
             tasks.append(
@@ -200,30 +215,73 @@ def load_plan(
                     method=method,
                     seed=int(seed),
                     options=dict(method_opts.get(method, {})),
-                    stage_options=stage if method in STAGED_METHODS else {},
+                    stage_options=stage_tables(method, method_opts),
+                    payoff=dict(payoff) if METHODS[method].payoff else {},
                 )
             )
-    return SweepPlan(name=name, source=src, tasks=tuple(tasks))
+    return SweepSpec(name=name, source=src, tasks=tuple(tasks))
 
 
-def _check_fixed_weights(kind: str, label: str, obj: Any, options: dict, src: str) -> None:
-    """``fixed-weights`` runs on rover scenarios whose weights its rule can fix."""
-    from ..solvers.fixed_weights import fixed_scenario
-    from ..solvers.options import FixedWeightsOptions
+def stage_tables(method: str, tables: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
+    """A method's stage options from the sweep's ``[methods.<name>]`` tables.
 
-    if kind != "rover":
-        raise InputError(src, "sweep.methods", f"fixed-weights needs rover scenarios, not {label}")
+    Each stage field takes its stage method's table, with that method's own stage options
+    inside it (the fixed-weights method's hybrid takes the hybrid's table and the hybrid's
+    stages).
+    """
+    return {
+        field: {**tables.get(stage, {}), **stage_tables(stage, tables)}
+        for field, stage in METHODS[method].stages.items()
+    }
+
+
+def stage_tasks(tasks: Sequence[TaskSpec], task: TaskSpec) -> tuple[TaskSpec, ...] | None:
+    """The tasks whose stored fronts ``task`` starts from, or ``None``.
+
+    The one rule of stage reuse: a method that reuses its stages (the hybrid) starts from,
+    for each of its stages, the first task of the same scenario, seed and stage method whose
+    resolved options are that stage's options and whose payoff settings are its own; when
+    any stage has no such task it computes its stages itself (``None``).
+    """
+    entry = METHODS[task.method]
+    if not entry.reuses_stages:
+        return None
+    opts, payoff = task.method_options(), task.payoff_options()
+    found = []
+    for field, stage in entry.stages.items():
+        want = getattr(opts, field)
+        match = [
+            t
+            for t in tasks
+            if (t.scenario, t.seed, t.method) == (task.scenario, task.seed, stage)
+            and t.method_options() == want
+            and t.payoff_options() == payoff
+        ]
+        if not match:
+            return None
+        found.append(match[0])
+    return tuple(found)
+
+
+def _check_method(method: str, kind: str, label: str, obj: Any, tables: dict, src: str) -> None:
+    """A method runs on rover scenarios only if its entry says so, and passes its own check."""
+    entry = METHODS[method]
+    if entry.rovers_only and kind != "rover":
+        raise InputError(src, "sweep.methods", f"{method} needs rover scenarios, not {label}")
+    if entry.check is None:
+        return
+    opts = entry.options.from_mapping({**tables.get(method, {}), **stage_tables(method, tables)})
     try:
-        fixed_scenario(obj, FixedWeightsOptions.from_mapping(options).weights)
-    except ValueError as e:
-        raise InputError(src, "methods.fixed-weights.weights", f"{e} ({label})") from None
+        entry.check(obj, opts)
+    except OptionError as e:
+        raise InputError(src, f"methods.{method}.{e.option}", f"{e.reason} ({label})") from None
 
 
 def _parse_sweep(data: dict, path: Path):
     src = str(path)
-    unknown = [k for k in data if k not in ("sweep", "grid", "methods")]
+    unknown = [k for k in data if k not in SWEEP_TABLES]
     if unknown:
-        raise InputError(src, unknown[0], "unknown table (allowed: sweep, grid, methods)")
+        raise InputError(src, unknown[0], f"unknown table (allowed: {', '.join(SWEEP_TABLES)})")
     sweep = data["sweep"]
     if not isinstance(sweep, dict):
         raise InputError(src, "sweep", "must be a table")
@@ -238,9 +296,8 @@ def _parse_sweep(data: dict, path: Path):
         methods = _nonempty_list(sweep["methods"], src, "sweep.methods", str)
         for m in methods:
             if m not in METHODS:
-                raise InputError(
-                    src, "sweep.methods", f"unknown method {m!r} (choose from {', '.join(METHODS)})"
-                )
+                why = f"unknown method {m!r} (choose from {', '.join(METHOD_NAMES)})"
+                raise InputError(src, "sweep.methods", why)
     seeds = None
     if "seeds" in sweep:
         seeds = _nonempty_list(sweep["seeds"], src, "sweep.seeds", int)

@@ -7,10 +7,7 @@ import time
 import traceback
 
 from ..front import Front
-from ..solvers import epsilon_constraint_front, weighted_sum_front
-from ..solvers.evolutionary import ALGORITHMS, evolve_front
-from ..solvers.fixed_weights import fixed_weights_front
-from ..solvers.hybrid import hybrid_front
+from ..solvers.registry import METHODS
 from ..solvers.search import search_model
 from .spec import TaskSpec, build_problem
 
@@ -63,20 +60,29 @@ class TaskOutcome:
         return cls(task, "failed", empty, seconds, 0, message)
 
 
-def run_task(task: TaskSpec, stages: tuple[Front, Front] | None = None) -> TaskOutcome:
+def run_task(task: TaskSpec, stages: dict[str, Front] | None = None) -> TaskOutcome:
     """Build the task's problem, run its method, and return the outcome (never raises).
 
-    ``stages``: for a hybrid, the finished weighted-sum and epsilon-constraint fronts of the
-    same problem, seed and options (see :func:`~pareto_rovers.solvers.hybrid.hybrid_front`).
+    ``stages``: for a method that reuses its stages (the hybrid), the finished fronts of its
+    stage tasks (:func:`~pareto_rovers.sweep.spec.stage_tasks`) by task id, in the order of
+    its stages; their ids are recorded in the front's ``meta["stages_from"]``.
     """
     t0 = time.perf_counter()
     try:
         # fronts carry the task's label (a pymoo problem's own name may differ from it)
         target = search_model(build_problem(task), name=task.scenario)
-        front = _run_method(target, task, stages)
+        front = METHODS[task.method].run(
+            target,
+            task.method_options(),
+            seed=task.seed,
+            payoff=task.payoff_options(),
+            stages=None if stages is None else tuple(stages.values()),
+        )
     except Exception as e:  # a task's failure is its result; the sweep goes on
         detail = traceback.format_exception_only(type(e), e)[-1].strip()
         return TaskOutcome.failure(task, detail, time.perf_counter() - t0)
+    if stages is not None:
+        front.meta["stages_from"] = list(stages)
     return TaskOutcome(
         task=task,
         status="ok" if len(front) else "empty",
@@ -85,18 +91,3 @@ def run_task(task: TaskSpec, stages: tuple[Front, Front] | None = None) -> TaskO
         evaluations=int(front.meta.get("evaluations", 0)),
         message=front.message,
     )
-
-
-def _run_method(target, task: TaskSpec, stages) -> Front:
-    options = task.method_options().to_dict()
-    if task.method == "weighted-sum":
-        return weighted_sum_front(target, seed=task.seed, **options)
-    if task.method == "epsilon-constraint":
-        return epsilon_constraint_front(target, seed=task.seed, **options)
-    if task.method in ALGORITHMS:
-        return evolve_front(target, algorithm=task.method, seed=task.seed, **options)
-    if task.method == "hybrid":
-        return hybrid_front(target, seed=task.seed, stages=stages, **options)
-    if task.method == "fixed-weights":
-        return fixed_weights_front(target.scenario, seed=task.seed, **options)
-    raise ValueError(f"unknown method {task.method!r}")

@@ -1,10 +1,11 @@
 """One mechanism per concept: senses, random streams, method options, results, feasibility.
 
-Each test pins the single place a concept lives and that its users go through it.
+Each test pins the single place a concept lives, through what its users see.
 """
 
 from __future__ import annotations
 
+import builtins
 import dataclasses
 import inspect
 import json
@@ -12,7 +13,7 @@ import re
 
 import numpy as np
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT
+from conftest import CONFIGS_DIR
 
 from pareto_rovers import evaluate_designs, load_scenario
 from pareto_rovers.front import Front
@@ -32,11 +33,15 @@ from pareto_rovers.solvers import (
 from pareto_rovers.solvers.hybrid import _spread_seeds
 from pareto_rovers.solvers.search import PymooSearchModel, RoverSearchModel
 from pareto_rovers.solvers.starts import make_starts
-from pareto_rovers.solvers.streams import OVERFLOW, STAGES, Stream, child_rng, stream_entropy
-from pareto_rovers.sweep.runner import _stage_tasks, fingerprint
-from pareto_rovers.sweep.spec import SweepPlan, TaskSpec
-
-PACKAGE = REPO_ROOT / "pareto_rovers"
+from pareto_rovers.solvers.streams import (
+    OVERFLOW,
+    STREAM_NUMBERS,
+    Stream,
+    child_rng,
+    stream_entropy,
+)
+from pareto_rovers.sweep.runner import fingerprint
+from pareto_rovers.sweep.spec import TaskSpec, stage_tasks
 
 
 @pytest.fixture(scope="module")
@@ -82,19 +87,6 @@ def test_models_and_fronts_carry_the_senses(sim1):
     np.testing.assert_array_equal(front.F, [[-10.0, 1.0], [-20.0, 2.0]])
 
 
-def test_no_module_but_senses_flips_a_sign():
-    """The natural-to-minimized flip is written once: no other module tests for "max"."""
-    offenders = []
-    for path in PACKAGE.rglob("*.py"):
-        if path.name == "senses.py":
-            continue
-        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-            code = line.split("#", 1)[0]
-            if re.search(r"""==\s*["']max["']|["']max["']\s*==|-1\.0 if""", code):
-                offenders.append(f"{path.relative_to(REPO_ROOT)}:{n}: {line.strip()}")
-    assert offenders == []
-
-
 # ---------------------------------------------------------------------------------------
 # random streams
 # ---------------------------------------------------------------------------------------
@@ -123,22 +115,21 @@ def test_streams_are_disjoint_by_construction():
                 seen[e] = (purpose, index, part)
     # the numbered ranges do not overlap and leave the population's stage alone
     spans = sorted(
-        (first, first + (count or 10**9))
-        for p, (first, count) in STAGES.items()
+        (first, first + count)
+        for p, (first, count) in STREAM_NUMBERS.items()
         if p is not Stream.POPULATION
     )
     assert all(a[1] <= b[0] for a, b in zip(spans, spans[1:], strict=False))
-    assert not any(lo <= STAGES[Stream.POPULATION][0] < hi for lo, hi in spans)
+    assert not any(lo <= STREAM_NUMBERS[Stream.POPULATION][0] < hi for lo, hi in spans)
 
 
 def test_stream_numbering_is_pinned():
-    """The numbering of pareto_rovers 0.1: stored results reproduce bit for bit."""
+    """The numbering is fixed: stored results reproduce bit for bit."""
     assert stream_entropy(7, Stream.PAYOFF, 1, 0) == (7, 1, 0)
     assert stream_entropy(7, Stream.SOLVE, 0, 1) == (7, 10, 1)
     assert stream_entropy(7, Stream.WEIGHTED_SUM, 3, 1) == (7, 14, 1)
     assert stream_entropy(7, Stream.EPSILON, 998, 0) == (7, 1999, 0)
     assert stream_entropy(7, Stream.POPULATION) == (7, 2000)
-    assert stream_entropy(7, Stream.POLISH, 4, 1) == (7, 3004, 1)
     assert stream_entropy(7, Stream.FOCUS, 0, 1) == (7, 2001, 1)
     assert stream_entropy(7, Stream.PUSH, 0, 1) == (7, 2002, 1)
     assert stream_entropy(7, Stream.WEIGHTED_SUM, 990, 1) == (7, OVERFLOW, 2, 990, 1)
@@ -160,12 +151,17 @@ def test_weighted_sum_and_epsilon_points_never_share_starts(sim1):
             assert not np.array_equal(a, b)
 
 
-def test_no_module_seeds_a_global_generator():
-    for path in PACKAGE.rglob("*.py"):
-        text = path.read_text(encoding="utf-8")
-        assert "np.random.seed" not in text and "random.seed(" not in text, path
-        if path.name != "streams.py":
-            assert "SeedSequence" not in text, f"{path}: streams belong in streams.py"
+def test_no_method_touches_the_global_generators(sim1):
+    """Every random draw comes from the run's own streams: the global state is untouched."""
+    import random
+
+    state, py_state = np.random.get_state(), random.getstate()  # noqa: NPY002 (read only)
+    weighted_sum_front(sim1, seed=0, n_weights=2, starts=2, payoff_starts=1)
+    stages = {"weighted_sum": {"n_weights": 2}, "epsilon": {"n_points": 2}}
+    hybrid_front(sim1, seed=0, pop_size=8, n_gen=2, payoff_starts=1, **stages)
+    after = np.random.get_state()  # noqa: NPY002
+    assert after[0] == state[0] and np.array_equal(after[1], state[1]) and after[2:] == state[2:]
+    assert random.getstate() == py_state
 
 
 # ---------------------------------------------------------------------------------------
@@ -194,39 +190,34 @@ def test_hybrid_stage_defaults_are_the_pure_methods_defaults():
     h = HybridOptions()
     assert h.weighted_sum == WeightedSumOptions() and h.epsilon == EpsilonOptions()
     assert HybridOptions.from_mapping({"weighted_sum": {}}).weighted_sum == WeightedSumOptions()
-    assert HybridOptions.names(nested=False) == (
-        "pop_size",
-        "n_gen",
-        "n_focus",
-        "n_push",
-        "n_polish",
-    )
+    assert HybridOptions.names(nested=False) == ("pop_size", "n_gen")
 
 
 @pytest.mark.parametrize(
     ("cls", "options", "message"),
     [
         (WeightedSumOptions, {"n_weights": 1}, "n_weights must be >= 2, got 1"),
-        (WeightedSumOptions, {"scalarization": "x"}, "scalarization must be one of"),
+        (WeightedSumOptions, {"scalarization": "paper"}, "scalarization unknown option"),
         (WeightedSumOptions, {"colour": 1}, "colour unknown option (allowed: n_weights"),
         (EpsilonOptions, {"starts": True}, "starts must be an integer, got bool True"),
         (HybridOptions, {"weighted_sum": {"starts": 0}}, "weighted_sum.starts must be >= 1"),
-        (HybridOptions, {"n_polish": -1}, "n_polish must be >= 0, got -1"),
-        (EpsilonOptions, {"reach_starts": -1}, "reach_starts must be >= 0, got -1"),
+        (HybridOptions, {"pop_size": 3}, "pop_size must be >= 4, got 3"),
+        (EpsilonOptions, {"reach_starts": 1}, "reach_starts unknown option"),
     ],
 )
 def test_bad_options_raise_the_same_error_everywhere(cls, options, message):
     with pytest.raises(OptionError, match=re.escape(message)):
         cls.from_mapping(options)
-    if not any(isinstance(v, dict) for v in options.values()) and "colour" not in options:
+    if not any(isinstance(v, dict) for v in options.values()) and "unknown" not in message:
         with pytest.raises(OptionError, match=re.escape(message)):
             cls(**options)
 
 
-def _task(method: str, options=None, stage_options=None, scenario="zdt1") -> TaskSpec:
+def _task(method, options=None, stage_options=None, scenario="zdt1", seed=0, payoff=None):
     return TaskSpec(
-        task_id=f"{scenario}__{method}__seed0", scenario=scenario, kind="pymoo", ref="zdt1",
-        method=method, seed=0, options=options or {}, stage_options=stage_options or {},
+        task_id=f"{scenario}__{method}__seed{seed}", scenario=scenario, kind="pymoo", ref="zdt1",
+        method=method, seed=seed, options=options or {}, stage_options=stage_options or {},
+        payoff=payoff or {},
     )  # fmt: skip
 
 
@@ -235,12 +226,32 @@ def test_stage_reuse_and_dedup_compare_resolved_options():
     ws = _task("weighted-sum", {"n_weights": 21, "starts": 4})
     eps = _task("epsilon-constraint", {})
     hybrid = _task("hybrid", {}, {"weighted_sum": {}, "epsilon": {"n_points": 21}})
-    plan = SweepPlan(name="p", source="<test>", tasks=(ws, eps, hybrid))
-    assert _stage_tasks(plan, hybrid) == (ws, eps)
+    assert stage_tasks((ws, eps, hybrid), hybrid) == (ws, eps)
     other = _task("hybrid", {}, {"weighted_sum": {"n_weights": 5}, "epsilon": {}})
-    assert _stage_tasks(SweepPlan("p", "<test>", (ws, eps, other)), other) is None
+    assert stage_tasks((ws, eps, other), other) is None
     assert fingerprint(_task("nsga2", {})) == fingerprint(_task("nsga2", {"pop_size": 100}))
     assert fingerprint(_task("nsga2", {})) != fingerprint(_task("nsga2", {"pop_size": 50}))
+    # the payoff settings are compared resolved too
+    eight = _task("weighted-sum", payoff={"starts": 8})
+    assert fingerprint(eight) == fingerprint(_task("weighted-sum"))
+    assert fingerprint(eight) != fingerprint(_task("weighted-sum", payoff={"starts": 2}))
+
+
+def test_the_stage_rule_wants_the_same_scenario_seed_and_payoff_table():
+    ws, eps = _task("weighted-sum"), _task("epsilon-constraint")
+    hybrid = _task("hybrid", {}, {"weighted_sum": {}, "epsilon": {}})
+    assert stage_tasks((ws, eps, hybrid), hybrid) == (ws, eps)
+    # another payoff table, seed or scenario: no stage of this hybrid
+    assert stage_tasks((ws, eps), _task("hybrid", payoff={"starts": 2})) is None
+    assert stage_tasks((ws, eps), _task("hybrid", seed=1)) is None
+    assert stage_tasks((ws, eps), _task("hybrid", scenario="zdt2")) is None
+    # two candidates: the first in sweep order
+    ws2 = _task("weighted-sum", {"n_weights": 21})
+    assert stage_tasks((ws, ws2, eps), hybrid) == (ws, eps)
+    # a method that does not reuse stages has none, whatever the sweep holds
+    fixed = _task("fixed-weights", {}, {"hybrid": {}})
+    assert stage_tasks((ws, eps, hybrid), fixed) is None
+    assert stage_tasks((ws, eps), ws) is None
 
 
 def test_hybrid_refuses_stages_made_with_other_options():
@@ -311,12 +322,6 @@ def test_fronts_keep_exactly_what_constraints_call_feasible(sim1):
     assert evaluate_designs(sim1, x).feasible[0] == model.exact(x[None])[2][0]
 
 
-def test_search_model_has_no_sign_flips_of_its_own():
-    from pareto_rovers.solvers.search import SearchModel
-
-    assert not hasattr(SearchModel, "minimized") and not hasattr(SearchModel, "natural")
-
-
 # ---------------------------------------------------------------------------------------
 # the hybrid's seeds
 # ---------------------------------------------------------------------------------------
@@ -337,21 +342,20 @@ def test_hybrid_seeds_are_a_spread_along_the_front():
     np.testing.assert_array_equal(_spread_seeds(X, F, 20), X)  # all fit: kept as given
 
 
-def test_package_has_one_place_per_file_format():
-    """Format tags and parquet writes live in storage/ only."""
-    for path in PACKAGE.rglob("*.py"):
-        if path.parent.name == "storage":
-            continue
-        text = path.read_text(encoding="utf-8")
-        assert "pareto_rovers.front/" not in text and "pareto_rovers.fronts/" not in text, path
-        assert "to_parquet(" not in text and "os.replace(" not in text, path
-        assert "tempfile" not in text, path
+def test_computation_writes_no_file(sim1, tmp_path, monkeypatch):
+    """The model and the solvers never write: with every file open for writing refused, a
+    front of each kind still computes, and the working folder stays empty."""
+    real_open = builtins.open
 
+    def refuse(file, mode="r", *args, **kwargs):
+        if any(c in mode for c in "wax+"):
+            raise AssertionError(f"opened {file} for writing ({mode})")
+        return real_open(file, mode, *args, **kwargs)
 
-def test_no_file_is_opened_for_writing_outside_storage():
-    pattern = re.compile(r"""open\([^)]*["'][wa]b?["']|\.write_(text|bytes)\(|mkstemp|os\.open\(""")
-    for path in PACKAGE.rglob("*.py"):
-        if path.parent.name == "storage":
-            continue
-        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-            assert not pattern.search(line), f"{path}:{n}: {line.strip()}"
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(builtins, "open", refuse)
+    weighted_sum_front(sim1, seed=0, n_weights=2, starts=1, payoff_starts=1)
+    epsilon_constraint_front(sim1, seed=0, n_points=2, starts=1, payoff_starts=1)
+    evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
+    evaluate_designs(sim1, RoverSearchModel(sim1).random_starts(4, np.random.default_rng(0)))
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,25 @@
+"""Two small array helpers the model, the solvers and the analysis share."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["unit_spans", "evenly_spread"]
+
+
+def unit_spans(span: np.ndarray) -> np.ndarray:
+    """The spans to divide by when normalizing: each positive span, or 1 where it is not.
+
+    A degenerate range (both ends equal) then leaves its coordinate unscaled instead of
+    dividing by zero.
+    """
+    span = np.asarray(span, float)
+    return np.where(span > 0, span, 1.0)
+
+
+def evenly_spread(n: int, k: int) -> np.ndarray:
+    """Indices of ``k`` items spread evenly over ``n`` (first and last included, rounded).
+
+    For ``k > n`` some indices repeat; callers that need distinct ones take ``np.unique``.
+    """
+    return np.linspace(0, n - 1, k).round().astype(int)

@@ -1,0 +1,211 @@
+"""Every method the toolkit runs, in one table: its options, how it runs, how it is drawn.
+
+A :class:`Method` holds all the toolkit knows of a method: the class of its options, the
+function that computes its front, its label, colour and marker in every figure, which other
+methods' option tables fill its stage options, and whether a sweep hands it those methods'
+stored fronts. The sweep, the runner, the figures, compare, report and the documentation all
+read :data:`METHODS`; nothing else switches on a method's name. Adding a method is one
+module with its front function and one entry here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from ..front import Front
+from .epsilon import epsilon_constraint_front
+from .evolutionary import evolve_front
+from .fixed_weights import check_fixed_weights, fixed_weights_front
+from .hybrid import hybrid_front
+from .options import (
+    EpsilonOptions,
+    EvolutionaryOptions,
+    FixedWeightsOptions,
+    HybridOptions,
+    MethodOptions,
+    PayoffOptions,
+    WeightedSumOptions,
+)
+from .weighted_sum import weighted_sum_front
+
+__all__ = ["Method", "METHODS", "METHOD_NAMES", "DEFAULT_METHODS", "method"]
+
+# The Okabe-Ito palette (safe for the common colour-vision deficiencies); each method also
+# has its own marker, so figures survive grey-scale printing.
+_BLUE, _ORANGE, _GREEN, _VERMILLION = "#0072B2", "#E69F00", "#009E73", "#D55E00"
+_PURPLE, _SKY, _GREY, _BLACK, _YELLOW = "#CC79A7", "#56B4E9", "#999999", "#000000", "#F0E442"
+
+
+@dataclasses.dataclass(frozen=True)
+class Method:
+    """One method: what it takes, how it runs, how it is shown.
+
+    Attributes
+    ----------
+    name : str
+        The name a sweep file and ``--methods`` use.
+    summary : str
+        One line: what it does.
+    options : type of MethodOptions
+        Its options (their declaration is the only place of their defaults).
+    front : callable
+        ``front(target, *, seed, **kwargs, **options) -> Front``.
+    label, color, marker : str
+        Legend label, colour (hex) and matplotlib marker in every figure.
+    stages : mapping of str to str
+        Stage options: option field -> the method whose ``[methods.<name>]`` table fills it.
+    reuses_stages : bool
+        A sweep hands it the stored fronts of its stage methods (same scenario, seed,
+        options and payoff table) instead of letting it compute them.
+    payoff : bool
+        It computes a payoff table (a sweep's ``[payoff]`` settings apply).
+    evolutionary : bool
+        It records a per-generation trace (convergence curves).
+    rovers_only : bool
+        It runs on rover scenarios only.
+    cost : int
+        Rough rank of its cost: a sweep starts the costliest tasks first.
+    extra : str or None
+        The pip extra it needs beyond the default install.
+    check : callable or None
+        ``check(problem, options)`` before any task runs: raises
+        :class:`~pareto_rovers.solvers.options.OptionError` naming the option that cannot
+        run on the problem.
+    """
+
+    name: str
+    summary: str
+    options: type[MethodOptions]
+    front: Callable[..., Front]
+    label: str
+    color: str
+    marker: str
+    stages: Mapping[str, str] = dataclasses.field(default_factory=dict)
+    reuses_stages: bool = False
+    payoff: bool = False
+    evolutionary: bool = False
+    rovers_only: bool = False
+    cost: int = 0
+    extra: str | None = None
+    check: Callable[[Any, MethodOptions], None] | None = None
+
+    def run(
+        self,
+        target: Any,
+        options: MethodOptions,
+        *,
+        seed: int,
+        payoff: PayoffOptions | None = None,
+        stages: tuple[Front, ...] | None = None,
+    ) -> Front:
+        """Compute the front with resolved ``options``.
+
+        ``payoff`` holds the payoff table's settings (methods that compute one); ``stages``
+        the stored fronts of its stage methods, in the order of :attr:`stages` (methods that
+        reuse them; ``None``: it computes them).
+        """
+        kwargs: dict[str, Any] = {"seed": seed}
+        if self.payoff:
+            kwargs["payoff_starts"] = (payoff or PayoffOptions()).starts
+        if self.reuses_stages:
+            kwargs["stages"] = stages
+        return self.front(target, **kwargs, **options.to_dict())
+
+
+def _evolutionary(name: str, summary: str, label: str, color: str, marker: str, **kw) -> Method:
+    return Method(
+        name=name,
+        summary=summary,
+        options=EvolutionaryOptions,
+        front=functools.partial(evolve_front, algorithm=name),
+        label=label,
+        color=color,
+        marker=marker,
+        evolutionary=True,
+        **kw,
+    )
+
+
+_ENTRIES = (
+    Method(
+        name="weighted-sum",
+        summary="the paper's method: one weighted sum per weight a1, multistart SLSQP",
+        options=WeightedSumOptions,
+        front=weighted_sum_front,
+        label="weighted sum",
+        color=_BLUE,
+        marker="o",
+        payoff=True,
+        cost=1,
+    ),
+    Method(
+        name="epsilon-constraint",
+        summary="the best f2 with f1 bounded, bounds over the payoff range, multistart SLSQP",
+        options=EpsilonOptions,
+        front=epsilon_constraint_front,
+        label="ε-constraint",
+        color=_ORANGE,
+        marker="s",
+        payoff=True,
+        cost=2,
+    ),
+    _evolutionary(
+        "nsga2", "pymoo's NSGA-II with the rover repair and path crossover", "NSGA-II", _GREEN, "^"
+    ),  # fmt: skip
+    Method(
+        name="hybrid",
+        summary="NSGA-II seeded with both SLSQP fronts, a focused run and a push",
+        options=HybridOptions,
+        front=hybrid_front,
+        label="hybrid",
+        color=_VERMILLION,
+        marker="D",
+        stages={"weighted_sum": "weighted-sum", "epsilon": "epsilon-constraint"},
+        reuses_stages=True,
+        payoff=True,
+        evolutionary=True,
+        cost=3,
+    ),
+    _evolutionary("nsga3", "pymoo's NSGA-III", "NSGA-III", _PURPLE, "v"),
+    _evolutionary("moead", "pymoo's MOEA/D (constraints as a penalty)", "MOEA/D", _SKY, "P"),
+    _evolutionary("smsemoa", "pymoo's SMS-EMOA", "SMS-EMOA", _GREY, "X"),
+    _evolutionary("agemoea2", "pymoo's AGE-MOEA2", "AGE-MOEA2", _BLACK, "*", extra="agemoea2"),
+    Method(
+        name="fixed-weights",
+        summary="the hybrid on the leader's path alone, the weights held at a rule's matrix",
+        options=FixedWeightsOptions,
+        front=fixed_weights_front,
+        label="fixed weights",
+        color=_YELLOW,
+        marker="p",
+        stages={"hybrid": "hybrid"},
+        payoff=True,
+        evolutionary=True,
+        rovers_only=True,
+        check=check_fixed_weights,
+    ),
+)
+
+#: Every method, by name, in help order.
+METHODS: dict[str, Method] = {m.name: m for m in _ENTRIES}
+#: Method names, in help order.
+METHOD_NAMES = tuple(METHODS)
+#: What a sweep runs when it names no methods.
+DEFAULT_METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
+
+
+def method(name: str) -> Method:
+    """The registry entry of ``name``.
+
+    Raises
+    ------
+    KeyError
+        An unknown name (the message lists the known ones).
+    """
+    try:
+        return METHODS[name]
+    except KeyError:
+        raise KeyError(f"unknown method {name!r} (choose from {', '.join(METHODS)})") from None
