@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 from hypothesis import HealthCheck, settings
+from hypothesis.configuration import set_hypothesis_home_dir
 
 TESTS_DIR = Path(__file__).resolve().parent
 REPO_ROOT = TESTS_DIR.parent
@@ -17,7 +19,9 @@ for p in (str(TESTS_DIR), str(REPO_ROOT)):
     if p not in sys.path:
         sys.path.insert(0, p)
 
-# "ci" (default): deterministic, no example database written into the work tree.
+# Hypothesis keeps its files (an example database, caches) in a temporary folder, never in
+# the work tree; "ci" (default): deterministic, no example database at all.
+set_hypothesis_home_dir(tempfile.mkdtemp(prefix="pareto-rovers-hypothesis-"))
 # "dev": random exploration with more examples (HYPOTHESIS_PROFILE=dev).
 settings.register_profile(
     "ci",

@@ -351,7 +351,11 @@ def test_scenario_file_is_a_one_scenario_sweep(folder):
     assert parse_scenario(tomllib.loads(plan.tasks[0].ref)).to_toml() == sim1.to_toml()
 
 
-def test_every_method_accepts_its_documented_options(folder):
+def test_every_method_accepts_its_documented_options(folder, monkeypatch):
+    import importlib.util
+
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: object())  # numba or not
+
     rest = "".join(
         M.format(m, "pop_size = 8\nn_gen = 2")
         for m in ("nsga2", "nsga3", "moead", "smsemoa", "agemoea2")
@@ -365,7 +369,8 @@ def test_every_method_accepts_its_documented_options(folder):
     spec.write_text(sweep_text(methods=json.dumps(list(METHODS)), rest=rest), encoding="utf-8")
     plan = load_spec(spec)
     assert [t.method for t in plan.tasks] == list(METHODS)
-    hybrid, fixed = plan.tasks[-2], plan.tasks[-1]
+    by_method = {t.method: t for t in plan.tasks}
+    hybrid, fixed = by_method["hybrid"], by_method["fixed-weights"]
     assert hybrid.options == {"pop_size": 8, "n_gen": 2}
     stages = {
         "weighted_sum": {"n_weights": 2, "starts": 1},
@@ -389,3 +394,27 @@ def test_every_shipped_sweep_file_plans(name):
     plan = load_spec(CONFIGS_DIR / name)
     spec = tomllib.loads((CONFIGS_DIR / name).read_text())["sweep"]
     assert len(plan.tasks) == len(spec["scenarios"]) * len(spec["methods"]) * len(spec["seeds"])
+
+
+def test_a_method_whose_extra_is_missing_is_refused_before_anything_runs(
+    folder, monkeypatch, capsys
+):
+    """agemoea2 needs numba: without it the sweep file is refused with the install line."""
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "numba" else real(name, *a)
+    )
+    spec = folder / "age.toml"
+    spec.write_text(sweep_text(methods='["agemoea2"]'), encoding="utf-8")
+    out = folder / "age_out"
+    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [
+        f'{spec}: sweep.methods: agemoea2 needs numba: pip install "pareto-rovers[agemoea2]"'
+    ]
+    assert not out.exists()
+    # with numba there, the same file plans
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: object())
+    assert [t.method for t in load_spec(spec).tasks] == ["agemoea2"]

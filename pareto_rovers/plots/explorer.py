@@ -177,20 +177,47 @@ def _store(v: ScenarioView):
 
 
 def _scenario_layout(v: ScenarioView):
+    """One scenario's tab: the front and the selection table, beside the chosen point's panels."""
     from bokeh.layouts import column, row
-    from bokeh.models import (
-        Button,
-        ColumnDataSource,
-        CustomJS,
-        DataTable,
-        Div,
-        HoverTool,
-        TableColumn,
-    )
-    from bokeh.plotting import figure
+    from bokeh.models import Button, ColumnDataSource, CustomJS, Div
 
     lb = v.label
     store, flat = _store(v)
+    front, sources = _front_figure(v)
+    table, columns, grid, download = _selection_table(v)
+    info = Div(text="click a point", width=420, name=f"{lb}:info")
+    shown = v.picks.get("by", v.picks.get("a1", v.picks.get("knee", (0, ""))))
+    first = shown[0] if len(v.points) else -1
+    current = ColumnDataSource({"i": []}, name=f"{lb}:current", tags=[first])
+    args = {"store": store, "flat": flat, "info": info, "current": current,
+            "sources": sources, "table": table, "columns": columns}  # fmt: skip
+    panels, extra = _rover_panels(v, first) if v.rover is not None else _generic_panels(v)
+    args.update(extra)
+    select = CustomJS(args=args, code=_JS_SELECT)
+    for src in sources:
+        src.selected.js_on_change("indices", select)
+    left = column(front, grid, download)
+    if v.rover is not None and first >= 0:
+        slider = args["slider"]
+        slider.js_on_change("value", CustomJS(args=args, code=_JS_SLIDER))
+        play = Button(label="play", width=80, name=f"{lb}:play")
+        play.js_on_click(CustomJS(args={"button": play, "slider": slider}, code=_JS_PLAY))
+        right = column(info, panels[0], row(slider, play), panels[1], panels[2])
+    else:
+        right = column(info, *panels)
+    on_ready = None
+    if len(v.points) and first >= 0:  # draw the first point once the page is loaded
+        t = "slider.value" if v.rover is not None else "0"
+        on_ready = CustomJS(args=args, code=_JS_DRAW + f"draw({first}, {t});")
+    return row(left, right), on_ready
+
+
+def _front_figure(v: ScenarioView):
+    """The front: every point per method (hover, click, select), pooled front, picks."""
+    from bokeh.models import ColumnDataSource, HoverTool
+    from bokeh.plotting import figure
+
+    lb = v.label
     front = figure(
         width=680,
         height=430,
@@ -235,7 +262,14 @@ def _scenario_layout(v: ScenarioView):
         front.legend.click_policy = "hide"
         front.legend.label_text_font_size = "8pt"
         front.add_layout(front.legend[0], "right")
+    return front, sources
 
+
+def _selection_table(v: ScenarioView):
+    """The table a box or lasso selection fills, and its CSV download button."""
+    from bokeh.models import Button, ColumnDataSource, CustomJS, DataTable, TableColumn
+
+    lb = v.label
     columns = ["point", "method", "seed", "f1", "f2"]
     if v.rover is not None:
         columns += ["n_cells", "area"]
@@ -252,35 +286,7 @@ def _scenario_layout(v: ScenarioView):
             code=_JS_DOWNLOAD,
         )
     )
-    info = Div(text="click a point", width=420, name=f"{lb}:info")
-    shown = v.picks.get("by", v.picks.get("a1", v.picks.get("knee", (0, ""))))
-    first = shown[0] if len(v.points) else -1
-    current = ColumnDataSource({"i": []}, name=f"{lb}:current", tags=[first])
-    args = {"store": store, "flat": flat, "info": info, "current": current,
-            "sources": sources, "table": table, "columns": columns}  # fmt: skip
-    if v.rover is not None:
-        panels, extra = _rover_panels(v, first)
-        args.update(extra)
-    else:
-        panels, extra = _generic_panels(v)
-        args.update(extra)
-    select = CustomJS(args=args, code=_JS_SELECT)
-    for src in sources:
-        src.selected.js_on_change("indices", select)
-    left = column(front, grid, download)
-    if v.rover is not None and first >= 0:
-        slider = args["slider"]
-        slider.js_on_change("value", CustomJS(args=args, code=_JS_SLIDER))
-        play = Button(label="play", width=80, name=f"{lb}:play")
-        play.js_on_click(CustomJS(args={"button": play, "slider": slider}, code=_JS_PLAY))
-        right = column(info, panels[0], row(slider, play), panels[1], panels[2])
-    else:
-        right = column(info, *panels)
-    on_ready = None
-    if len(v.points) and first >= 0:  # draw the first point once the page is loaded
-        t = "slider.value" if v.rover is not None else "0"
-        on_ready = CustomJS(args=args, code=_JS_DRAW + f"draw({first}, {t});")
-    return row(left, right), on_ready
+    return table, columns, grid, download
 
 
 def _rover_panels(v: ScenarioView, first: int):

@@ -106,58 +106,8 @@ def plot_paths(d: PathData, ax=None):
         fig = ax.figure
     c = d.cell_size
     draw_value_map(d, ax)
-    for cx, cy in d.cells:
-        ax.add_patch(
-            Rectangle(
-                (cx * c, cy * c),
-                c,
-                c,
-                facecolor="#56B4E9",
-                alpha=0.18,
-                edgecolor="#56B4E9",
-                linewidth=0.3,
-                zorder=0,
-            )
-        )
-    ax.add_patch(
-        Rectangle(
-            (xmin, ymin),
-            xmax - xmin,
-            ymax - ymin,
-            fill=False,
-            linestyle="--",
-            edgecolor="0.35",
-            linewidth=0.8,
-            zorder=1,
-            label="bounding box",
-        )
-    )
-    m = d.positions.shape[1]
-    for i in range(m):
-        track = d.positions[:, i]
-        lead = i == d.leader
-        ax.plot(
-            track[:, 0],
-            track[:, 1],
-            color=agent_color(i, d.leader),
-            linewidth=2.0 if lead else 1.1,
-            marker="o",
-            markersize=2.2 if lead else 1.6,
-            zorder=4 if lead else 3,
-            label=f"agent {i} (leader)" if lead else f"agent {i}",
-        )
-    start = d.positions[0]
-    ax.scatter(
-        start[:, 0],
-        start[:, 1],
-        s=28,
-        facecolors="white",
-        edgecolors="black",
-        linewidths=0.9,
-        zorder=5,
-        label="start",
-    )
-    ax.scatter(*d.target, marker="*", s=140, color="black", zorder=6, label="target")
+    _draw_cells_and_box(d, ax)
+    _draw_tracks(d, ax)
     ax.set_aspect("equal")
     ax.set_xlim(xmin - c, xmax + c)
     ax.set_ylim(ymin - c, ymax + c)
@@ -166,3 +116,30 @@ def plot_paths(d: PathData, ax=None):
     ax.set_title(f"{d.scenario}: paths\nf1 = {d.f1:.0f}, f2 = {d.f2:.3g}, {len(d.cells)} cells")
     legend(fig, ax, own, ncol=2)
     return fig
+
+
+def _draw_cells_and_box(d: PathData, ax) -> None:
+    """The visited cells, shaded, and the bounding box, dashed."""
+    c = d.cell_size
+    for cx, cy in d.cells:
+        ax.add_patch(Rectangle((cx * c, cy * c), c, c, facecolor="#56B4E9", alpha=0.18,
+                               edgecolor="#56B4E9", linewidth=0.3, zorder=0))  # fmt: skip
+    xmin, xmax, ymin, ymax = d.bbox
+    ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, linestyle="--",
+                           edgecolor="0.35", linewidth=0.8, zorder=1,
+                           label="bounding box"))  # fmt: skip
+
+
+def _draw_tracks(d: PathData, ax) -> None:
+    """Every rover's track (the leader thick), the start formation and the target."""
+    for i in range(d.positions.shape[1]):
+        track = d.positions[:, i]
+        lead = i == d.leader
+        ax.plot(track[:, 0], track[:, 1], color=agent_color(i, d.leader),
+                linewidth=2.0 if lead else 1.1, marker="o", markersize=2.2 if lead else 1.6,
+                zorder=4 if lead else 3,
+                label=f"agent {i} (leader)" if lead else f"agent {i}")  # fmt: skip
+    start = d.positions[0]
+    ax.scatter(start[:, 0], start[:, 1], s=28, facecolors="white", edgecolors="black",
+               linewidths=0.9, zorder=5, label="start")  # fmt: skip
+    ax.scatter(*d.target, marker="*", s=140, color="black", zorder=6, label="target")

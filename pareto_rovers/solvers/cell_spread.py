@@ -1,11 +1,9 @@
 """A smooth stand-in for f1's visited cells, for the gradient solvers' cell-count rounds.
 
-f1 is ``area * N_cells`` and ``N_cells`` is piecewise constant, so SLSQP rounds hold it at
-its value ``N0`` where the round starts (see
-:class:`~pareto_rovers.solvers.search.RoverSearchModel`). Held fixed, it hides that
-straightening the paths and bunching the rovers loses cells: on Simulation II an epsilon solve
-started from a design with 106 cells kept its box (347 -> 350) and ended on 76 cells, 28% below
-its bound, and most epsilon solves ended like that.
+f1 is ``area * N_cells`` and ``N_cells`` is piecewise constant, so each SLSQP round starts
+from its value ``N0`` where the round starts (see
+:class:`~pareto_rovers.solvers.search.RoverSearchModel`). Held fixed, it would hide that
+straightening the paths and bunching the rovers loses cells.
 
 The **cell spread** ``S`` counts the positions (every agent, ``t = 0 .. T``, in cell units) with
 each one shared among its near neighbours::

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import importlib.util
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -70,6 +71,9 @@ class Method:
         Rough rank of its cost: a sweep starts the costliest tasks first.
     extra : str or None
         The pip extra it needs beyond the default install.
+    requires : tuple of str
+        Modules that extra brings: a sweep that names the method without them is refused
+        before anything runs (:meth:`missing`).
     check : callable or None
         ``check(problem, options)`` before any task runs: raises
         :class:`~pareto_rovers.solvers.options.OptionError` naming the option that cannot
@@ -90,7 +94,15 @@ class Method:
     rovers_only: bool = False
     cost: int = 0
     extra: str | None = None
+    requires: tuple[str, ...] = ()
     check: Callable[[Any, MethodOptions], None] | None = None
+
+    def missing(self) -> str | None:
+        """Why the method cannot run here (a module of its extra is missing), or ``None``."""
+        absent = [m for m in self.requires if importlib.util.find_spec(m) is None]
+        if not absent:
+            return None
+        return f'needs {", ".join(absent)}: pip install "pareto-rovers[{self.extra}]"'
 
     def run(
         self,
@@ -172,7 +184,8 @@ _ENTRIES = (
     _evolutionary("nsga3", "pymoo's NSGA-III", "NSGA-III", _PURPLE, "v"),
     _evolutionary("moead", "pymoo's MOEA/D (constraints as a penalty)", "MOEA/D", _SKY, "P"),
     _evolutionary("smsemoa", "pymoo's SMS-EMOA", "SMS-EMOA", _GREY, "X"),
-    _evolutionary("agemoea2", "pymoo's AGE-MOEA2", "AGE-MOEA2", _BLACK, "*", extra="agemoea2"),
+    _evolutionary("agemoea2", "pymoo's AGE-MOEA2", "AGE-MOEA2", _BLACK, "*", extra="agemoea2",
+                  requires=("numba",)),  # fmt: skip
     Method(
         name="fixed-weights",
         summary="the hybrid on the leader's path alone, the weights held at a rule's matrix",

@@ -2,8 +2,9 @@
 
 A :class:`SearchModel` evaluates a batch of designs once and returns everything SLSQP needs:
 exact minimized objectives, a smooth version of them for finite differences, equality and
-inequality constraints. Two kinds exist: :class:`RoverSearchModel` (the mission; f1's cell
-count is held at the base design's value for derivatives, the target is an equality) and
+inequality constraints. Two kinds exist: :class:`RoverSearchModel` (the mission; within a
+round f1 is the area times the round's cell count plus the change of the smooth cell spread,
+:mod:`~pareto_rovers.solvers.cell_spread`; the target is an equality) and
 :class:`PymooSearchModel` (any 2-objective pymoo ``Problem``).
 """
 
@@ -51,9 +52,8 @@ __all__ = [
 WALK_STEPS = 30
 #: Spacing constraints within this many step lengths of binding are shown to SLSQP.
 WORKING_MARGIN = 1.0
-#: With fewer spacing constraints than this, SLSQP is shown all of them: its dense
-#: subproblem is cheap there, and working-set re-solves would cost more than they save
-#: (Simulation I, 8 starts: 5.4 s with every constraint, 14.5 s with a working set).
+#: From this many spacing constraints on, the scaled form (working set, exact derivatives):
+#: below it SLSQP's dense subproblem is cheap and re-solves would cost more than they save.
 WORKING_SET_MIN_ROWS = 1000
 #: SLSQP keeps rover spacing constraints this far (length units) inside their bounds, so that
 #: its answers, which meet active constraints only to about 1e-10, are exactly feasible.

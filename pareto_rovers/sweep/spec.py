@@ -266,6 +266,9 @@ def stage_tasks(tasks: Sequence[TaskSpec], task: TaskSpec) -> tuple[TaskSpec, ..
 def _check_method(method: str, kind: str, label: str, obj: Any, tables: dict, src: str) -> None:
     """A method runs on rover scenarios only if its entry says so, and passes its own check."""
     entry = METHODS[method]
+    why = entry.missing()
+    if why:
+        raise InputError(src, "sweep.methods", f"{method} {why}")
     if entry.rovers_only and kind != "rover":
         raise InputError(src, "sweep.methods", f"{method} needs rover scenarios, not {label}")
     if entry.check is None:

@@ -1,0 +1,101 @@
+"""The documentation: the README's tour runs, tables come from the declarations, no history."""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import importlib.util
+import io
+import re
+
+import pytest
+from conftest import REPO_ROOT
+
+from pareto_rovers.model.scenario import SCENARIO_KEYS
+from pareto_rovers.solvers import METHODS, PayoffOptions, SolveOptions
+from pareto_rovers.solvers.options import option_rows
+
+DOCS = REPO_ROOT / "docs"
+README = (REPO_ROOT / "README.md").read_text(encoding="utf-8")
+
+
+def _hooks():
+    spec = importlib.util.spec_from_file_location("docs_hooks", DOCS / "hooks.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_readme_tour_runs_and_prints_what_it_says(monkeypatch):
+    block = re.search(r"```python\n(.*?)```", README, re.S).group(1)
+    monkeypatch.chdir(REPO_ROOT)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(block, "README.md", "exec"), {})
+    first = out.getvalue().splitlines()[0]
+    assert first == "[2860.] [0.] [False]"  # as the tour's comment says
+
+
+def test_the_readme_opens_with_the_two_commands_and_stays_short():
+    lines = README.splitlines()
+    commands = lines[lines.index("```bash") + 1 : lines.index("```bash") + 3]
+    assert commands[0].startswith("python3 -m venv .venv && .venv/bin/pip install -q . &&")
+    assert commands[1].startswith('python3 -m venv .venv && .venv/bin/pip install -q ".[test]"')
+    assert commands[1].endswith("pytest -q")
+    assert len(lines) <= 200
+
+
+#: Words of a development history: they belong in CHANGELOG.md and docs/experiments.md only.
+HISTORY = re.compile(
+    r"this round|the round before|rounds? before|before #\d|#\d+\b|\bcommit [0-9a-f]{7}\b"
+    r"|\b[0-9a-f]{7}\b \(|still short of",
+    re.IGNORECASE,
+)
+
+
+@pytest.mark.parametrize(
+    "path",
+    [
+        "README.md",
+        *(f"docs/{p.name}" for p in sorted(DOCS.glob("*.md")) if p.name != "experiments.md"),
+    ],
+)
+def test_user_docs_describe_the_toolkit_as_it_is(path):
+    text = (REPO_ROOT / path).read_text(encoding="utf-8")
+    assert not HISTORY.findall(text), path
+
+
+def test_every_scenario_key_is_in_the_generated_table():
+    table = _hooks().scenario_key_table()
+    for key in SCENARIO_KEYS:
+        assert f"| `{key}` |" in table, key
+    assert (DOCS / "scenarios.md").read_text().count("<!-- scenario-keys -->") == 1
+
+
+def test_every_method_and_every_option_a_user_sets_is_documented_from_the_registry():
+    hooks = _hooks()
+    page = (DOCS / "methods.md").read_text(encoding="utf-8")
+    rendered = hooks.render(page)
+    assert "<!--" not in rendered  # every marker replaced
+    for name, method in METHODS.items():
+        assert f"| `{name}` | {method.summary} |" in rendered, name
+        for option, default, doc in option_rows(method.options):
+            assert f"| `{option}` | {hooks._value(default)} | {doc} |" in rendered, (name, option)
+        for f in dataclasses.fields(method.options):
+            assert f"`{f.name}`" in rendered, (name, f.name)
+    for cls in (PayoffOptions, SolveOptions):
+        for option, _, doc in option_rows(cls):
+            assert doc in rendered, option
+
+
+def test_no_default_is_restated_in_prose():
+    """A default is written once, in its declaration: docstrings and pages refer to it."""
+    texts = {"README.md": README}
+    texts.update({p.name: p.read_text() for p in DOCS.glob("*.md") if p.name != "experiments.md"})
+    for m in METHODS.values():
+        texts[f"{m.name} docstring"] = (getattr(m.front, "func", m.front).__doc__) or ""
+    for where, text in texts.items():
+        for m in METHODS.values():
+            for option, default, _ in option_rows(m.options):
+                spelled = re.compile(rf"``?{option}``? \(`?{re.escape(repr(default))}`?[),;:]")
+                assert not spelled.search(text), (where, option)
