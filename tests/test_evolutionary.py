@@ -99,8 +99,8 @@ def test_trace_and_trace_points(fronts, algorithm):
 def test_meta_records_options_and_counts(fronts, algorithm):
     meta = fronts[algorithm].meta
     assert meta["options"] == {"algorithm": algorithm, "pop_size": POP, "n_gen": GEN}
-    assert meta["evaluations"] >= GEN  # at least one evaluation per generation
-    assert meta["seconds"] > 0
+    # every evaluation counted: what the trace's last generation says pymoo had evaluated
+    assert meta["evaluations"] == fronts[algorithm].trace["evaluations"].iloc[-1] >= GEN
     assert meta["penalized"] is (algorithm == "moead")
 
 

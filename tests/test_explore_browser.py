@@ -102,6 +102,10 @@ class Page:
             )
         )
 
+    def wait_for(self, condition: str, timeout_ms: int = 15000) -> None:
+        """Wait until a JavaScript condition holds (bounded: fails after ``timeout_ms``)."""
+        self.page.wait_for_function(f"() => {condition}", timeout=timeout_ms)
+
     def close(self) -> None:
         self.page.close()
 
@@ -114,7 +118,8 @@ def page(browser, sweep_dir):
 
 
 def test_opens_offline_without_errors(page):
-    page.page.wait_for_timeout(500)
+    page.page.wait_for_load_state("load")
+    page.page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0", timeout=15000)
     assert page.requests and all(u.startswith("file:") for u in page.requests), page.requests
     errors = [m for m in page.console if m[0] in ("error", "pageerror")]
     assert not errors, errors
@@ -136,7 +141,7 @@ def test_click_shows_the_design_as_simulate_computes_it(page, sweep_dir):
     data = load_sweep(sweep_dir)
     x, y, point = page.point_pixel("sim1:points:nsga2", 0)
     page.page.mouse.click(x, y)
-    page.page.wait_for_timeout(300)
+    page.wait_for("Bokeh.documents[0].get_model_by_name('sim1:selection').data.point.length > 0")
     table = page.model_data("sim1:selection")
     assert table["point"] == [point]
     path = page.model_data("sim1:path")
@@ -185,10 +190,9 @@ def test_slider_and_play_move_the_rovers(page):
            r.top + r.height / 2]; }"""
     )
     page.page.mouse.click(*button)
-    page.page.wait_for_timeout(700)
-    value = page.js("() => Bokeh.documents[0].get_model_by_name('sim1:slider').value")
+    # playing moves the slider on by itself (bounded wait, no fixed sleep)
+    page.wait_for("Bokeh.documents[0].get_model_by_name('sim1:slider').value > 7")
     page.page.mouse.click(*button)  # pause
-    assert value > 7
     rovers = page.model_data("sim1:rovers")
     t = page.js("() => Bokeh.documents[0].get_model_by_name('sim1:slider').value")
     np.testing.assert_array_equal(rovers["x"], [xs[t] for xs in path["xs"]])
@@ -206,7 +210,7 @@ def test_legend_click_hides_a_method(page):
     visible = "() => Bokeh.documents[0].get_model_by_name('sim1:points:nsga2').visible"
     assert page.js(visible) is True
     page.page.mouse.click(*where)
-    page.page.wait_for_timeout(200)
+    page.wait_for("!Bokeh.documents[0].get_model_by_name('sim1:points:nsga2').visible")
     assert page.js(visible) is False
 
 
@@ -224,7 +228,7 @@ def test_download_gives_the_selected_rows(page, tmp_path, sweep_dir):
     page.page.mouse.move((box[0] + box[2]) / 2, (box[1] + box[3]) / 2, steps=5)
     page.page.mouse.move(box[2], box[3], steps=5)
     page.page.mouse.up()
-    page.page.wait_for_timeout(300)
+    page.wait_for("Bokeh.documents[0].get_model_by_name('sim1:selection').data.point.length > 0")
     button = page.js(
         """() => { const v = Bokeh.index.find_one(
              Bokeh.documents[0].get_model_by_name('sim1:download'));
@@ -253,10 +257,13 @@ def test_generic_problem_shows_design_bars(page):
     page.js(
         """() => { const t = Bokeh.documents[0].get_model_by_name('scenarios'); t.active = 1; }"""
     )
-    page.page.wait_for_timeout(300)
+    page.wait_for(
+        "Bokeh.index.find_one(Bokeh.documents[0].get_model_by_name('zdt1:front'))"
+        ".canvas_view.el.getBoundingClientRect().width > 0"
+    )
     x, y, point = page.point_pixel("zdt1:points:nsga2", 0)
     page.page.mouse.click(x, y)
-    page.page.wait_for_timeout(300)
+    page.wait_for("Bokeh.documents[0].get_model_by_name('zdt1:bars').data.top.length > 0")
     bars = page.model_data("zdt1:bars")
     assert len(bars["top"]) == 30 and min(bars["top"]) >= 0.0
 

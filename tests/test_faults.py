@@ -263,8 +263,10 @@ def test_ctrl_c_keeps_finished_tasks_and_resume_completes(work, workers, slow_re
     stored = [p for p in (work / out / "tasks").glob("*.parquet") if ".trace." not in p.name]
     assert len(stored) == finished
     assert not list((work / out).rglob("*.tmp")), "a temporary file was left"
-    if sys.platform.startswith("linux"):
-        time.sleep(0.5)
+    if sys.platform.startswith("linux"):  # the process table, polled with a bound
+        deadline = time.monotonic() + 10
+        while _session_processes(proc.pid) and time.monotonic() < deadline:
+            time.sleep(0.05)
         assert _session_processes(proc.pid) == [], "worker processes outlived the sweep"
     again = cli("sweep", "slow.toml", "--out", out, "--quiet", "--resume", cwd=work)
     assert again.returncode == 0, again.stderr

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 import reference_model as ref
+from scenario_reasons import REASONS
 
 from pareto_rovers import InputError, load_scenario, parse_scenario
 from pareto_rovers.cli import main
@@ -342,12 +343,11 @@ def assert_refused(code, out, err, path: Path, key: str | None, tmp_path: Path, 
     line = err.rstrip("\n")
     prefix = f"error: {path}: " + (f"{key}: " if key else "")
     assert line.startswith(prefix), line
-    assert len(line) > len(prefix) + 3  # a reason follows
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
 
 
 @pytest.mark.parametrize(("text", "key"), BAD)
-def test_bad_scenario_is_refused(text, key, tmp_path, capsys, monkeypatch):
+def test_bad_scenario_is_refused(text, key, tmp_path, capsys, monkeypatch, request):
     monkeypatch.chdir(tmp_path)
     path = tmp_path / "bad.toml"
     path.write_text(text, encoding="utf-8")
@@ -358,6 +358,9 @@ def test_bad_scenario_is_refused(text, key, tmp_path, capsys, monkeypatch):
         load_scenario(path)
     assert info.value.key == key and info.value.source == str(path)
     assert str(info.value) == err.rstrip("\n").removeprefix("error: ")
+    # the reason, exactly: what is wrong, and what is allowed
+    case_id = request.node.callspec.id
+    assert info.value.reason == REASONS[case_id].replace("{folder}", str(tmp_path)), case_id
 
 
 @pytest.mark.parametrize("text", MALFORMED)

@@ -15,8 +15,8 @@ from pareto_rovers.solvers import (
     solve_weighted_sum,
     weighted_sum_front,
 )
+from pareto_rovers.solvers._slsqp import BatchedProblem, slsqp_run
 from pareto_rovers.solvers.search import PymooSearchModel, RoverSearchModel
-from pareto_rovers.solvers.slsqp import BatchedProblem, slsqp_run
 from pareto_rovers.solvers.starts import make_starts
 from pareto_rovers.solvers.streams import Stream
 

@@ -15,10 +15,10 @@ from scipy.optimize import OptimizeResult
 from ..arrays import unit_spans
 from ..front import Front
 from ..model.scenario import Scenario
+from ._slsqp import multistart
 from .options import EpsilonOptions, PayoffOptions
 from .payoff import PayoffTable, payoff_table
 from .search import SearchModel, search_model
-from .slsqp import multistart
 from .starts import make_starts
 from .streams import Stream
 from .warm_start import Candidate, Walk, reach_again
@@ -72,7 +72,7 @@ def solve_epsilon(
     Returns
     -------
     scipy.optimize.OptimizeResult
-        As :func:`~pareto_rovers.solvers.slsqp.multistart`, plus ``eps``; ``extra_ok`` says
+        As :func:`~pareto_rovers.solvers._slsqp.multistart`, plus ``eps``; ``extra_ok`` says
         whether the exact f1 meets ``eps``.
     """
     return _solve(search_model(target), eps, payoff, x0, starts, seed, (Stream.EPSILON, 0))

@@ -11,9 +11,9 @@ from pymoo.core.problem import Problem
 
 from ..model.scenario import Scenario
 from ..senses import Senses
+from ._slsqp import multistart, slsqp_run
 from .options import PayoffOptions
 from .search import SearchModel, search_model
-from .slsqp import multistart, slsqp_run
 from .starts import make_starts
 from .streams import Stream
 

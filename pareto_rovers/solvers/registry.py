@@ -184,8 +184,15 @@ _ENTRIES = (
     _evolutionary("nsga3", "pymoo's NSGA-III", "NSGA-III", _PURPLE, "v"),
     _evolutionary("moead", "pymoo's MOEA/D (constraints as a penalty)", "MOEA/D", _SKY, "P"),
     _evolutionary("smsemoa", "pymoo's SMS-EMOA", "SMS-EMOA", _GREY, "X"),
-    _evolutionary("agemoea2", "pymoo's AGE-MOEA2", "AGE-MOEA2", _BLACK, "*", extra="agemoea2",
-                  requires=("numba",)),  # fmt: skip
+    _evolutionary(
+        "agemoea2",
+        "pymoo's AGE-MOEA2",
+        "AGE-MOEA2",
+        _BLACK,
+        "*",
+        extra="agemoea2",
+        requires=("numba",),
+    ),  # fmt: skip
     Method(
         name="fixed-weights",
         summary="the hybrid on the leader's path alone, the weights held at a rule's matrix",

@@ -119,7 +119,7 @@ class SearchModel:
     lower: np.ndarray
     upper: np.ndarray
     #: SLSQP is shown only the inequality constraints whose slack is below this (a working
-    #: set, grown as needed; see :func:`~pareto_rovers.solvers.slsqp.slsqp_run`); ``None``
+    #: set, grown as needed; see :func:`~pareto_rovers.solvers._slsqp.slsqp_run`); ``None``
     #: shows every constraint.
     working_margin: float | None = None
 
@@ -240,7 +240,9 @@ class RoverSearchModel(SearchModel):
     scenario : Scenario
         The mission.
     scaled : bool, optional
-        Force the scaled form on (``True``) or off (``False``); default: by size.
+        Force the scaled form on (``True``) or off (``False``); default: by size. For
+        comparing the two forms (``benchmarks/bench_scale.py`` measures the scaled form
+        against the plain one); a run needs neither.
     """
 
     senses = ROVER_SENSES

@@ -16,9 +16,9 @@ from scipy.optimize import OptimizeResult
 
 from ..arrays import evenly_spread
 from ..front import Front, nondominated_mask
+from ._slsqp import slsqp_run
 from .payoff import PayoffTable
 from .search import SearchModel
-from .slsqp import slsqp_run
 
 __all__ = ["Candidate", "Walk", "reach_again", "reach_starts"]
 

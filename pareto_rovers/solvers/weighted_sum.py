@@ -12,11 +12,11 @@ from scipy.optimize import OptimizeResult
 
 from ..front import Front
 from ..model.scenario import Scenario
+from ._slsqp import multistart
 from .options import SOLVE_DEFAULTS, PayoffOptions, WeightedSumOptions
 from .payoff import PayoffTable, payoff_table
 from .scalarize import make_scalar
 from .search import SearchModel, search_model
-from .slsqp import multistart
 from .starts import make_starts
 from .streams import Stream
 from .warm_start import Candidate, Walk

@@ -1,4 +1,6 @@
-"""SLSQP on a search model: one simulation per design, batched finite differences, multistart.
+"""The SLSQP engine the front methods share (internal: its knobs are the methods' settings).
+
+SLSQP on a search model: one simulation per design, batched finite differences, multistart.
 
 scipy's SLSQP asks for the objective, its gradient, the constraints and their Jacobians at
 the same points. :class:`BatchedProblem` answers all of them from one batch evaluation per
