@@ -412,7 +412,7 @@ def test_a_method_whose_extra_is_missing_is_refused_before_anything_runs(
     assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [
-        f'{spec}: sweep.methods: agemoea2 needs numba: pip install "pareto-rovers[agemoea2]"'
+        f'error: {spec}: sweep.methods: agemoea2 needs numba: pip install "pareto-rovers[agemoea2]"'
     ]
     assert not out.exists()
     # with numba there, the same file plans
