@@ -68,7 +68,7 @@ def test_senses_flip_by_hand():
         "min",
     ]
     assert ROVER_SENSES.label(0) == "maximize" and ROVER_SENSES.label(1) == "minimize"
-    assert Senses.parse(["min", "min"]) is not None and Senses.parse(("max", "min")).f1 == "max"
+    assert Senses.parse(["min", "min"]) == MIN_SENSES and Senses.parse(("max", "min")).f1 == "max"
     for bad in (["max", "max"], ["min"], "max", None, ["up", "down"]):
         with pytest.raises(ValueError, match="bad senses"):
             Senses.parse(bad)
@@ -296,7 +296,7 @@ def test_front_is_frozen_and_built_once():
 
 def test_evolutionary_front_is_built_with_its_traces(sim1):
     front = evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
-    assert front.trace is not None and len(front.trace) == 2
+    assert front.trace["generation"].tolist() == [1, 2]
     assert front.meta["options"] == {"algorithm": "nsga2", "pop_size": 8, "n_gen": 2}
 
 

@@ -1,4 +1,4 @@
-"""The front-quality changes (#10): smooth path closing, epsilon walking down from the f1 optimum,
+"""What decides front quality: smooth path closing, epsilon walking down from the f1 optimum,
 and the best-known front tooling of benchmarks/."""
 
 from __future__ import annotations

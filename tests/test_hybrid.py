@@ -287,6 +287,14 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
     # the one stage rule, recorded: the first started from its sweep's stored stages
     assert a.stages_from(task) == ["zdt3__weighted-sum__seed0", "zdt3__epsilon-constraint__seed0"]
     assert b.stages_from(task) == []
+    # its seconds count those stages' seconds too, in compare as in the record
+    own = a.runs.set_index("task_id")["seconds"]
+    assert a.seconds(task) == own[task] + sum(own[s] for s in a.stages_from(task))
+    assert b.seconds(task) == b.runs.set_index("task_id")["seconds"][task]
+    from pareto_rovers.analysis.compare import compare_sweep
+
+    rows = compare_sweep(a).runs
+    assert rows.loc[rows["method"] == "hybrid", "seconds"].tolist() == [a.seconds(task)]
 
 
 def test_the_focused_stage_searches_the_largest_areas(by_itself):

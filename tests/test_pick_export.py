@@ -60,7 +60,9 @@ def test_knee_pins_the_sign_of_f1(data):
     """Read as if f1 were minimized, the same numbers have no knee at (9, 1)."""
     mirrored = [(10 - f1, f2) for f1, f2 in KNEE]  # the same shape with f1 maximized
     c = choose_point(hand_made(data, mirrored), "sim1", rule=Rule.parse("knee"))
-    assert (c.f1, c.f2) != (1, 1)  # the mirror image of (9, 1) is dominated
+    # the mirror image of (9, 1) is dominated: no knee stands out, and the point nearest the
+    # ideal is taken
+    assert (c.f1, c.f2) == (10, 0)
 
 
 def test_reference_point_on_a_hand_made_front(data):

@@ -14,6 +14,7 @@ import pyarrow.parquet as pq
 import pytest
 from conftest import CONFIGS_DIR
 
+import pareto_rovers
 from pareto_rovers import load_scenario
 from pareto_rovers.front import KEY_COLUMNS, KEY_DTYPES, MIN_SENSES, ROVER_SENSES, Front
 from pareto_rovers.solvers.evolutionary import evolve_front
@@ -124,7 +125,7 @@ def test_round_trip_metadata(tmp_path, real_front, sim1):
     assert meta["scenario_toml"] == toml_text  # comments and all, verbatim
     assert meta["versions"]["pymoo"] == pymoo.__version__
     assert meta["versions"]["numpy"] == np.__version__
-    assert meta["versions"]["pareto_rovers"]
+    assert meta["versions"]["pareto_rovers"] == pareto_rovers.__version__
     # the metadata is plain JSON under one key of the parquet schema
     raw = pq.read_schema(path).metadata[b"pareto_rovers"]
     assert json.loads(raw) == meta

@@ -31,6 +31,7 @@ COMPARE_COLUMNS = [
     "hv_ratio",
     "igd_plus",
     "spacing",
+    "seconds",
     "message",
 ]
 _NAN = float("nan")
@@ -44,8 +45,10 @@ class Comparison:
     ----------
     runs : pandas.DataFrame
         One row per task, every task: ``scenario, method, seed, status, n_points, hv,
-        hv_ratio`` (hypervolume over the reference front's), ``igd_plus, spacing, message``;
-        indicators are NaN for a failed task.
+        hv_ratio`` (hypervolume over the reference front's), ``igd_plus, spacing``,
+        ``seconds`` (the run's wall time, its stages included:
+        :meth:`~pareto_rovers.sweep.results.SweepData.seconds`), ``message``; indicators are
+        NaN for a failed task.
     summary : pandas.DataFrame
         Per scenario and method: ``tasks``, ``seeds`` (tasks that ran), ``failed``,
         ``empty``, then mean, standard deviation, min and max over the seeds that ran.
@@ -106,6 +109,7 @@ def compare_sweep(data: SweepData) -> Comparison:
                 "hv_ratio": _NAN,
                 "igd_plus": _NAN,
                 "spacing": _NAN,
+                "seconds": data.seconds(t),
                 "message": data.message(t),
             }
             if row["status"] != "failed" and len(union):

@@ -50,6 +50,13 @@ _RUNS_SHOWN = [
 _e = html.escape
 
 
+def _runs_shown(data: SweepData) -> pd.DataFrame:
+    """The runs table, each run's seconds with its stages included (as compare counts them)."""
+    shown = data.runs[_RUNS_SHOWN].copy()
+    shown["seconds"] = [data.seconds(t) for t in data.runs["task_id"]]
+    return shown
+
+
 def build_report(
     data: SweepData,
     cmp: Comparison,
@@ -84,7 +91,7 @@ def build_report(
         + ", ".join(f"{_e(k)} {_e(v)}" for k, v in versions.items())
         + ".</p>",
         "<h2>Runs</h2>",
-        _table(data.runs[_RUNS_SHOWN], floats="{:.1f}"),
+        _table(_runs_shown(data), floats="{:.1f}"),
         _comparison_section(data, cmp),
         _payoff_section(data),
         _weights_section(data, chosen),

@@ -70,6 +70,17 @@ class SweepData:
         """
         return list(self.tasks[task_id].get("stages_from", []))
 
+    def seconds(self, task_id: str) -> float:
+        """A run's wall time, its stages included.
+
+        Its own seconds (a copy's are its source's), plus those of the stage tasks it started
+        from (:meth:`stages_from`): what the run cost, whether its stages ran in it or before.
+        """
+        runs = self.runs.set_index("task_id")["seconds"]
+        timed = self.tasks[task_id].get("reused_from", task_id)
+        own = float(runs.get(timed if timed in runs.index else task_id, float("nan")))
+        return own + sum(self.seconds(s) for s in self.stages_from(task_id) if s in runs.index)
+
     def methods(self, scenario: str) -> list[str]:
         """Methods of a scenario's tasks, in sweep order."""
         return list(dict.fromkeys(self.method(t) for t in self.task_ids(scenario)))

@@ -1,4 +1,4 @@
-"""Regressions found in review: each test names the failure it pins."""
+"""Edge cases a user meets: each test names the case and what the toolkit does in it."""
 
 import numpy as np
 from conftest import CONFIGS_DIR
@@ -96,11 +96,14 @@ def test_malformed_scheduler_address_is_one_line(tmp_path, capsys):
     assert not out.exists()
 
 
-def test_resume_accepts_the_same_spec_spelled_differently(tmp_path, monkeypatch):
+def test_resume_accepts_the_same_spec_spelled_differently(tmp_path, monkeypatch, capsys):
     body = f'[sweep]\nscenarios = ["{SIM1}"]\nmethods = ["nsga2"]\n' + TINY
     spec, out = run_sweep_cli(tmp_path, body)
     monkeypatch.chdir(tmp_path)
+    capsys.readouterr()
     assert main(["sweep", f"./{spec.name}", "--out", str(out), "--quiet", "--resume"]) == 0
+    # the same sweep: nothing is run again
+    assert "(0 run now, 1 already finished, 0 failed)" in capsys.readouterr().out
 
 
 def test_paper_scalarization_with_zero_f2_star_is_a_flag_error(tmp_path, capsys, monkeypatch):
@@ -131,7 +134,7 @@ def test_close_leader_path_leaves_paths_on_target_alone():
 
 
 def test_a_rover_only_sweep_without_any_feasible_point_reads_back(tmp_path, capsys):
-    """Review: empty fronts lost their design columns, and compare/plot/report crashed."""
+    """Empty fronts keep their design columns, and compare, plot and report handle them."""
     bad = tmp_path / "tight.toml"
     bad.write_text(
         'name = "tight"\nsteps = 20\ntarget = [-3.0, 11.0]\nmin_spacing = 0.1\nmax_spacing = 0.5\n'
@@ -149,7 +152,7 @@ def test_a_rover_only_sweep_without_any_feasible_point_reads_back(tmp_path, caps
 
 
 def test_a_pymoo_problem_named_otherwise_keeps_its_label(tmp_path):
-    """Review: pymoo:welded_beam's fronts were stored as 'weldedbeam' and then not found."""
+    """pymoo:welded_beam's fronts are stored and found under that label (not its class's)."""
     body = '[sweep]\nscenarios = ["pymoo:welded_beam"]\nmethods = ["nsga2"]\n' + TINY
     _, out = run_sweep_cli(tmp_path, body)
     data = load_sweep(out)
@@ -159,7 +162,7 @@ def test_a_pymoo_problem_named_otherwise_keeps_its_label(tmp_path):
 
 
 def test_resume_accepts_an_option_spelled_out_at_its_default(tmp_path, capsys):
-    """Review: --resume compared options as written, so a default spelled out was refused."""
+    """--resume compares resolved options: a default spelled out is the same sweep."""
     body = f'[sweep]\nscenarios = ["{SIM1}"]\nmethods = ["weighted-sum"]\n'
     body += "[payoff]\nstarts = 1\n[methods.weighted-sum]\nn_weights = 2\n"
     spec, out = run_sweep_cli(tmp_path, body)
