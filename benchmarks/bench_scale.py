@@ -1,4 +1,4 @@
-"""How the cost grows with the swarm and the horizon (issue #9's goals, in one run).
+"""How the cost grows with the swarm and the horizon, against the scale goals, in one run.
 
 Prints, on this machine:
 

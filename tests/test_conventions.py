@@ -359,3 +359,29 @@ def test_computation_writes_no_file(sim1, tmp_path, monkeypatch):
     evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
     evaluate_designs(sim1, RoverSearchModel(sim1).random_starts(4, np.random.default_rng(0)))
     assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------------------------------
+# the registry of methods
+# ---------------------------------------------------------------------------------------
+
+
+def test_every_method_is_one_complete_registry_entry():
+    """Names, labels, colours and markers are distinct; every marker has its Bokeh glyph;
+    every evolutionary algorithm is a method; stage methods exist and fill options fields."""
+    from pareto_rovers.plots.style import BOKEH_MARKERS, method_style
+    from pareto_rovers.solvers import ALGORITHMS, METHODS
+
+    entries = list(METHODS.values())
+    for attr in ("name", "label", "color", "marker"):
+        values = [getattr(m, attr) for m in entries]
+        assert len(set(values)) == len(values), attr
+    assert set(ALGORITHMS) <= set(METHODS)
+    for m in entries:
+        assert re.fullmatch(r"#[0-9A-F]{6}", m.color) and m.marker in BOKEH_MARKERS
+        assert method_style(m.name) == {"color": m.color, "marker": m.marker, "label": m.label}
+        fields = {f.name for f in dataclasses.fields(m.options)}
+        for field, stage in m.stages.items():
+            assert field in fields and stage in METHODS, (m.name, field)
+        assert not m.reuses_stages or m.stages, m.name
+        assert m.summary and (m.extra is None) == (not m.requires)

@@ -47,7 +47,7 @@ def test_the_readme_opens_with_the_two_commands_and_stays_short():
 
 #: Words of a development history: they belong in CHANGELOG.md and docs/experiments.md only.
 HISTORY = re.compile(
-    r"this round|the round before|rounds? before|before #\d|#\d+\b|\bcommit [0-9a-f]{7}\b"
+    r"this round|the round before|rounds? before|before #\d|#\d{1,3}\b|\bcommit [0-9a-f]{7}\b"
     r"|\b[0-9a-f]{7}\b \(|still short of",
     re.IGNORECASE,
 )
@@ -63,6 +63,32 @@ HISTORY = re.compile(
 def test_user_docs_describe_the_toolkit_as_it_is(path):
     text = (REPO_ROOT / path).read_text(encoding="utf-8")
     assert not HISTORY.findall(text), path
+
+
+#: The same in code, where "this round" is an SLSQP round and "#222" a CSS colour.
+CODE_HISTORY = re.compile(
+    r"before #\d|\(#\d{1,3}\)|issue #\d|#\d{1,3}'s|\bcommit [0-9a-f]{7}\b|the round before"
+    r"|rounds? before|measured:",
+    re.IGNORECASE,
+)
+
+
+def test_code_comments_and_configs_carry_no_history():
+    """Comments and docstrings describe the code as it is: no episodes, issues or commits."""
+    paths = [
+        *(REPO_ROOT / "pareto_rovers").rglob("*.py"),
+        *(REPO_ROOT / "benchmarks").glob("*.py"),
+        *(REPO_ROOT / "configs").glob("*.toml"),
+        *(REPO_ROOT / "tests").glob("*.py"),
+    ]
+    found = []
+    for path in paths:
+        if path.name == "test_docs.py":
+            continue
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if CODE_HISTORY.search(line):
+                found.append(f"{path.relative_to(REPO_ROOT)}:{n}: {line.strip()}")
+    assert found == []
 
 
 def test_every_scenario_key_is_in_the_generated_table():

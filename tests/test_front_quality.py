@@ -50,8 +50,8 @@ def test_smooth_closing_keeps_a_smooth_path_smooth():
     own = np.abs(np.diff(X[:, 12:], axis=1)).max(axis=1)
     smooth = np.abs(np.diff(close_leader_path(SIM1, X, smooth=True)[:, 12:], axis=1)).max(1)
     plain = np.abs(np.diff(close_leader_path(SIM1, X)[:, 12:], axis=1)).max(axis=1)
-    assert np.median(smooth) < 2 * np.median(own)  # measured: 0.36 against 0.21
-    assert np.median(plain) > 5 * np.median(smooth)  # measured: 4.45
+    assert np.median(smooth) < 2 * np.median(own)
+    assert np.median(plain) > 5 * np.median(smooth)
 
 
 def test_bend_is_a_rotation_plus_a_uniform_bend():

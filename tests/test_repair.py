@@ -135,11 +135,9 @@ def test_projection_hand_examples():
 @pytest.mark.parametrize(
     ("V", "lo", "hi"),
     [
-        # Found while writing these tests (package bug, pareto_rovers/repair.py): when the
-        # solution sits on a corner of the box the "residual spread" adds the rounding
-        # residue to entries that are within rounding of a bound and pushes them past it.
-        # k * hi == 1: the only feasible row is (1/3, 1/3, 1/3); one entry comes out
-        # 1/3 + 5.6e-17.
+        # A solution on a corner of the box: the residual spread must not add the rounding
+        # residue to entries within rounding of a bound and push them past it.
+        # k * hi == 1: the only feasible row is (1/3, 1/3, 1/3), not 1/3 + 5.6e-17.
         ([-1.0, -1.0, 0.0], 0.0, 1.0 / 3.0),
         # k * lo == 1 (0.2 * 5): one entry comes out 0.2 - 5.6e-17.
         ([-2.0, -2.0, 3.0, 0.0, 0.0], 0.2, 1.0),

@@ -58,7 +58,7 @@ class Comparison:
         Per scenario with stored points: ``ideal``, ``nadir`` (natural units),
         ``reference_hv``, ``reference_points``, ``reference``.
     scenarios : list of str
-        Every scenario of the sweep, in plan order (with or without points).
+        Every scenario of the sweep, in sweep order (with or without points).
     """
 
     runs: pd.DataFrame

@@ -109,7 +109,7 @@ def _seconds(data, runs, t, evals, offset, total_e, total_s) -> np.ndarray:
     stages = [s for s in data.stages_from(t) if s in runs.index]
     if not (offset and stages):
         return total_s * evals / max(total_e, 1.0)
-    start = float(runs.loc[stages, "seconds"].sum())
+    start = float(sum(data.seconds(s) for s in stages))
     return start + total_s * (evals - offset) / max(total_e - offset, 1.0)
 
 

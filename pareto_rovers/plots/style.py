@@ -14,6 +14,7 @@ from typing import Any
 import matplotlib as mpl
 from matplotlib.figure import Figure
 
+from ..palette import OKABE_ITO
 from ..solvers.registry import METHODS
 
 __all__ = [
@@ -33,17 +34,7 @@ DPI = 200
 #: Width of one column of a two-column paper, inches.
 COLUMN_WIDTH = 3.5
 
-_OKABE_ITO = {
-    "black": "#000000",
-    "orange": "#E69F00",
-    "sky": "#56B4E9",
-    "green": "#009E73",
-    "yellow": "#F0E442",
-    "blue": "#0072B2",
-    "vermillion": "#D55E00",
-    "purple": "#CC79A7",
-    "grey": "#999999",
-}
+_OKABE_ITO = OKABE_ITO
 AGENT_COLORS = [_OKABE_ITO[k] for k in ("blue", "orange", "green", "purple", "sky", "grey")]
 LEADER_COLOR = _OKABE_ITO["vermillion"]
 RC = {

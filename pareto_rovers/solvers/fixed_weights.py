@@ -97,6 +97,13 @@ def fixed_scenario(scenario: Scenario, rule: str | Any) -> Scenario:
 def check_fixed_weights(scenario: Scenario, options: FixedWeightsOptions) -> None:
     """Refuse, before anything runs, a scenario the options' weight rule cannot fix.
 
+    Parameters
+    ----------
+    scenario : Scenario
+        A rover scenario.
+    options : FixedWeightsOptions
+        The method's resolved options.
+
     Raises
     ------
     OptionError

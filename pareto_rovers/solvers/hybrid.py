@@ -45,8 +45,9 @@ __all__ = ["FOCUS_SHARE", "STAGE_GENERATIONS", "hybrid_front"]
 FOCUS_SHARE = 0.15
 
 #: Generations of the focused run and the push, as shares of the NSGA-II run's ``n_gen``
-#: (each at half its population): of the hybrid's evolutionary evaluations NSGA-II spends
-#: 16/23, the focused run 4/23 and the push 3/23.
+#: (each at half its population, rounded to the nearest integer, halves to even, at least
+#: 1): of the hybrid's evolutionary evaluations NSGA-II spends 16/23, the focused run 4/23
+#: and the push 3/23.
 STAGE_GENERATIONS = {"focus": 1 / 2, "push": 3 / 8}
 
 
@@ -107,7 +108,8 @@ def hybrid_front(
     OptionError
         An unknown option or a bad value.
     ValueError
-        ``stages`` computed with other options than the stage options.
+        ``stages`` computed with other options than the stage options, or from a payoff
+        table with other starts than ``payoff_starts``.
     """
     t0 = time.perf_counter()
     opts = HybridOptions.from_mapping(options)

@@ -286,6 +286,16 @@ def option_rows(cls: type[MethodOptions]) -> list[tuple[str, Any, str]]:
 
     The documentation's option tables are made from these rows, so a default is written in
     one place only.
+
+    Parameters
+    ----------
+    cls : type of MethodOptions
+        An options class.
+
+    Returns
+    -------
+    list of (str, object, str)
+        In declaration order.
     """
     return [
         (f.name, f.default, f.metadata["doc"])

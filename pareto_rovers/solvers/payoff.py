@@ -36,8 +36,8 @@ class PayoffTable:
         Whether each optimum is feasible.
     nfev : int
         Designs simulated.
-    starts : int
-        SLSQP starts per objective it was computed with.
+    starts : int or None
+        SLSQP starts per objective it was computed with (``None``: not known).
     seconds : float
         Wall time.
     senses : Senses
@@ -52,7 +52,7 @@ class PayoffTable:
     nfev: int
     seconds: float
     senses: Senses
-    starts: int = PayoffOptions.starts
+    starts: int | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary (without the designs)."""

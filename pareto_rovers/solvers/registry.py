@@ -17,6 +17,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from ..front import Front
+from ..palette import OKABE_ITO
 from .epsilon import epsilon_constraint_front
 from .evolutionary import evolve_front
 from .fixed_weights import check_fixed_weights, fixed_weights_front
@@ -34,10 +35,9 @@ from .weighted_sum import weighted_sum_front
 
 __all__ = ["Method", "METHODS", "METHOD_NAMES", "DEFAULT_METHODS", "method"]
 
-# The Okabe-Ito palette (safe for the common colour-vision deficiencies); each method also
-# has its own marker, so figures survive grey-scale printing.
-_BLUE, _ORANGE, _GREEN, _VERMILLION = "#0072B2", "#E69F00", "#009E73", "#D55E00"
-_PURPLE, _SKY, _GREY, _BLACK, _YELLOW = "#CC79A7", "#56B4E9", "#999999", "#000000", "#F0E442"
+# Colours from the Okabe-Ito palette; each method also has its own marker, so figures survive
+# grey-scale printing.
+_C = OKABE_ITO
 
 
 @dataclasses.dataclass(frozen=True)
@@ -148,7 +148,7 @@ _ENTRIES = (
         options=WeightedSumOptions,
         front=weighted_sum_front,
         label="weighted sum",
-        color=_BLUE,
+        color=_C["blue"],
         marker="o",
         payoff=True,
         cost=1,
@@ -159,21 +159,25 @@ _ENTRIES = (
         options=EpsilonOptions,
         front=epsilon_constraint_front,
         label="ε-constraint",
-        color=_ORANGE,
+        color=_C["orange"],
         marker="s",
         payoff=True,
         cost=2,
     ),
     _evolutionary(
-        "nsga2", "pymoo's NSGA-II with the rover repair and path crossover", "NSGA-II", _GREEN, "^"
-    ),  # fmt: skip
+        "nsga2",
+        "pymoo's NSGA-II with the rover repair and path crossover",
+        "NSGA-II",
+        _C["green"],
+        "^",
+    ),
     Method(
         name="hybrid",
         summary="NSGA-II seeded with both SLSQP fronts, a focused run and a push",
         options=HybridOptions,
         front=hybrid_front,
         label="hybrid",
-        color=_VERMILLION,
+        color=_C["vermillion"],
         marker="D",
         stages={"weighted_sum": "weighted-sum", "epsilon": "epsilon-constraint"},
         reuses_stages=True,
@@ -181,25 +185,25 @@ _ENTRIES = (
         evolutionary=True,
         cost=3,
     ),
-    _evolutionary("nsga3", "pymoo's NSGA-III", "NSGA-III", _PURPLE, "v"),
-    _evolutionary("moead", "pymoo's MOEA/D (constraints as a penalty)", "MOEA/D", _SKY, "P"),
-    _evolutionary("smsemoa", "pymoo's SMS-EMOA", "SMS-EMOA", _GREY, "X"),
+    _evolutionary("nsga3", "pymoo's NSGA-III", "NSGA-III", _C["purple"], "v"),
+    _evolutionary("moead", "pymoo's MOEA/D (constraints as a penalty)", "MOEA/D", _C["sky"], "P"),
+    _evolutionary("smsemoa", "pymoo's SMS-EMOA", "SMS-EMOA", _C["grey"], "X"),
     _evolutionary(
         "agemoea2",
         "pymoo's AGE-MOEA2",
         "AGE-MOEA2",
-        _BLACK,
+        _C["black"],
         "*",
         extra="agemoea2",
         requires=("numba",),
-    ),  # fmt: skip
+    ),
     Method(
         name="fixed-weights",
         summary="the hybrid on the leader's path alone, the weights held at a rule's matrix",
         options=FixedWeightsOptions,
         front=fixed_weights_front,
         label="fixed weights",
-        color=_YELLOW,
+        color=_C["yellow"],
         marker="p",
         stages={"hybrid": "hybrid"},
         payoff=True,

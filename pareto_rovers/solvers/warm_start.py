@@ -37,6 +37,22 @@ class Walk:
     Starts with the payoff table's two optima (at their exact objectives as the table
     knows them: ``x_f1`` at (ideal f1, nadir f2), ``x_f2`` at (nadir f1, ideal f2)) and its
     evaluations.
+
+    Parameters
+    ----------
+    model : SearchModel
+        The problem.
+    payoff : PayoffTable
+        The payoff table the method started from.
+
+    Attributes
+    ----------
+    X : list of numpy.ndarray
+        Every design met, in the order met (front candidates).
+    candidates : list of Candidate
+        The same designs with their exact minimized objectives and feasibility.
+    nfev : int
+        Designs simulated so far, the payoff table's included.
     """
 
     def __init__(self, model: SearchModel, payoff: PayoffTable) -> None:
@@ -77,8 +93,22 @@ class Walk:
 def reach_again(walk: Walk, payoff: PayoffTable, n: int) -> dict[str, float | None]:
     """Optimize f1 alone again (SLSQP, one start each) from ``n`` of the front's designs.
 
-    The starts are :func:`reach_starts`; the answers become candidates. Deterministic: no
-    random stream. Returns the best f1 (natural units) before and after.
+    The starts are :func:`reach_starts`; the answers become candidates of ``walk``.
+    Deterministic: no random stream.
+
+    Parameters
+    ----------
+    walk : Walk
+        What the method met so far; the answers join it.
+    payoff : PayoffTable
+        Scales f1 (by its ideal).
+    n : int
+        At most this many solves.
+
+    Returns
+    -------
+    dict
+        ``before`` and ``after``: the best feasible f1 (natural units), ``None`` without one.
     """
     before = walk.best_f1()
     scale = max(1.0, abs(float(payoff.ideal[0])))

@@ -23,6 +23,9 @@ from .warm_start import Candidate, Walk
 
 __all__ = ["solve_weighted_sum", "weighted_sum_front"]
 
+#: The scalarization of a weighted-sum front (the paper's is for ``solve`` alone).
+FRONT_SCALARIZATION = "normalized"
+
 
 def solve_weighted_sum(
     target: Scenario | Problem | SearchModel,
@@ -158,8 +161,8 @@ def weighted_sum_front(
     def solve(k: int, x0: np.ndarray | None, starts: int) -> OptimizeResult:
         a1 = float(weights[k])
         stream = (Stream.WEIGHTED_SUM, k)
-        return _solve(model, a1, payoff.ideal, payoff.nadir, x0, starts, seed, "normalized",
-                      stream)  # fmt: skip
+        return _solve(model, a1, payoff.ideal, payoff.nadir, x0, starts, seed,
+                      FRONT_SCALARIZATION, stream)  # fmt: skip
 
     answers, prev = [], None
     for k in range(len(weights)):
@@ -185,7 +188,7 @@ def weighted_sum_front(
 
 
 def _scalar(model: SearchModel, payoff: PayoffTable, a1: float):
-    return make_scalar("normalized", a1, payoff.ideal, payoff.nadir, model.senses)
+    return make_scalar(FRONT_SCALARIZATION, a1, payoff.ideal, payoff.nadir, model.senses)
 
 
 def _better_design(walk: Walk, own: Candidate, scalar) -> np.ndarray | None:

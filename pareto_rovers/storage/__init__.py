@@ -3,7 +3,7 @@
 - :mod:`.files`: atomic writes, output folders, locks;
 - :mod:`.tables`: parquet with JSON metadata, JSON, CSV, package versions;
 - :mod:`.fronts`: front files (schema, metadata, validated reading);
-- :mod:`.sweep_folder`: a sweep's output folder (plan, task files, assembled tables);
+- :mod:`.sweep_folder`: a sweep's output folder (its spec, task files, assembled tables);
 - :mod:`.solution`: the files of a single solve;
 - :mod:`.plan`: a chosen plan (plan.json and one waypoint CSV per rover).
 

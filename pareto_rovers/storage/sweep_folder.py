@@ -2,7 +2,7 @@
 
 Layout::
 
-    sweep.json                    the resolved tasks (compared on --resume)
+    sweep.json                   the resolved tasks (compared on --resume)
     tasks/<task>.parquet         one finished task: its front and provenance (written last)
     tasks/<task>.trace.parquet   evolutionary tasks: per-generation trace and archive points
     csv/<task>.csv               one front per task

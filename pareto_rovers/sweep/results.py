@@ -75,6 +75,8 @@ class SweepData:
 
         Its own seconds (a copy's are its source's), plus those of the stage tasks it started
         from (:meth:`stages_from`): what the run cost, whether its stages ran in it or before.
+        Each stage task computed its own payoff table, so a hybrid that started from two of
+        them counts that table's time twice, where one computing its stages pays for it once.
         """
         runs = self.runs.set_index("task_id")["seconds"]
         timed = self.tasks[task_id].get("reused_from", task_id)

@@ -228,6 +228,18 @@ def stage_tables(method: str, tables: Mapping[str, Mapping[str, Any]]) -> dict[s
     Each stage field takes its stage method's table, with that method's own stage options
     inside it (the fixed-weights method's hybrid takes the hybrid's table and the hybrid's
     stages).
+
+    Parameters
+    ----------
+    method : str
+        A registered method.
+    tables : mapping
+        The sweep's method tables, by method name.
+
+    Returns
+    -------
+    dict
+        Stage field -> options (as given, defaults left out); empty without stages.
     """
     return {
         field: {**tables.get(stage, {}), **stage_tables(stage, tables)}
@@ -242,6 +254,18 @@ def stage_tasks(tasks: Sequence[TaskSpec], task: TaskSpec) -> tuple[TaskSpec, ..
     for each of its stages, the first task of the same scenario, seed and stage method whose
     resolved options are that stage's options and whose payoff settings are its own; when
     any stage has no such task it computes its stages itself (``None``).
+
+    Parameters
+    ----------
+    tasks : sequence of TaskSpec
+        The sweep's tasks, in sweep order.
+    task : TaskSpec
+        The task whose stages are looked for.
+
+    Returns
+    -------
+    tuple of TaskSpec or None
+        One task per stage, in the order of the method's stages.
     """
     entry = METHODS[task.method]
     if not entry.reuses_stages:

@@ -82,7 +82,7 @@ def run_task(task: TaskSpec, stages: dict[str, Front] | None = None) -> TaskOutc
         detail = traceback.format_exception_only(type(e), e)[-1].strip()
         return TaskOutcome.failure(task, detail, time.perf_counter() - t0)
     if stages is not None:
-        front.meta["stages_from"] = list(stages)
+        front = dataclasses.replace(front, meta={**front.meta, "stages_from": list(stages)})
     return TaskOutcome(
         task=task,
         status="ok" if len(front) else "empty",
