@@ -34,9 +34,8 @@ DPI = 200
 #: Width of one column of a two-column paper, inches.
 COLUMN_WIDTH = 3.5
 
-_OKABE_ITO = OKABE_ITO
-AGENT_COLORS = [_OKABE_ITO[k] for k in ("blue", "orange", "green", "purple", "sky", "grey")]
-LEADER_COLOR = _OKABE_ITO["vermillion"]
+AGENT_COLORS = [OKABE_ITO[k] for k in ("blue", "orange", "green", "purple", "sky", "grey")]
+LEADER_COLOR = OKABE_ITO["vermillion"]
 RC = {
     "font.size": 8,
     "axes.titlesize": 9,
@@ -75,7 +74,7 @@ def method_style(method: str) -> dict[str, Any]:
     """Colour, marker and legend label of a method (grey circle for unknown names)."""
     entry = METHODS.get(method)
     if entry is None:
-        return {"color": _OKABE_ITO["grey"], "marker": "o", "label": method}
+        return {"color": OKABE_ITO["grey"], "marker": "o", "label": method}
     return {"color": entry.color, "marker": entry.marker, "label": entry.label}
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -70,6 +71,11 @@ class SweepData:
         """
         return list(self.tasks[task_id].get("stages_from", []))
 
+    @functools.cached_property
+    def _run_seconds(self) -> pd.Series:
+        """``runs.parquet``'s seconds by task id (read once)."""
+        return self.runs.set_index("task_id")["seconds"]
+
     def seconds(self, task_id: str) -> float:
         """A run's wall time, its stages included.
 
@@ -78,7 +84,7 @@ class SweepData:
         Each stage task computed its own payoff table, so a hybrid that started from two of
         them counts that table's time twice, where one computing its stages pays for it once.
         """
-        runs = self.runs.set_index("task_id")["seconds"]
+        runs = self._run_seconds
         timed = self.tasks[task_id].get("reused_from", task_id)
         own = float(runs.get(timed if timed in runs.index else task_id, float("nan")))
         return own + sum(self.seconds(s) for s in self.stages_from(task_id) if s in runs.index)
