@@ -2,15 +2,21 @@
 
 Every bad input (a flag, a scenario file, a spec, an output folder that cannot be written)
 ends the same way: one line on stderr naming the source, the key and the reason, exit code 2,
-nothing written. Ctrl-C ends any command with one line and exit code 130 (a sweep keeps every
-finished task).
+nothing written. Every other way a command can end early also ends in one line, from one
+place (:func:`main`): Ctrl-C (exit code 130), SIGTERM or SIGHUP (128 + the signal: what a
+batch system, systemd or ``docker stop`` send), a lost Dask scheduler or a write that failed,
+a full disk say (exit code 1). A sweep keeps every finished task and says how many there
+are; no command leaves a partial file under a final name or a temporary file behind.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
 
 from .commands import (
     animate,
@@ -24,10 +30,24 @@ from .commands import (
     solve,
     sweep,
 )
-from .errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, InputError
+from .errors import (
+    EXIT_BAD_INPUT,
+    EXIT_INTERRUPTED,
+    ExecutorLost,
+    InputError,
+    SweepInterrupted,
+    Terminated,
+    describe,
+    exit_code,
+)
 
 __all__ = ["main", "build_parser", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED"]
 
+
+#: Signals that stop a command the way Ctrl-C does (where the platform has them).
+STOP_SIGNALS = tuple(
+    getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name)
+)
 
 #: The subcommands, in help order.
 COMMANDS = (check, solve, sweep, compare, pick, export, explore, plot, animate, report)
@@ -59,15 +79,42 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv : sequence of str, optional
         Arguments without the program name; defaults to ``sys.argv[1:]``.
     """
+    with _stop_signals_raise():
+        try:
+            args = build_parser().parse_args(argv)
+            return args.run(args)
+        except SweepInterrupted as e:
+            print(f"{e}; run again with --resume", file=sys.stderr)
+            return exit_code(e.cause)
+        except (InputError, KeyboardInterrupt, Terminated, ExecutorLost, OSError) as e:
+            print(describe(e), file=sys.stderr)
+            return exit_code(e)
+
+
+@contextlib.contextmanager
+def _stop_signals_raise() -> Iterator[None]:
+    """While the block runs, SIGTERM and SIGHUP raise :class:`Terminated` where it is.
+
+    The first such signal raises; later ones are ignored, so that the clean-up it starts
+    (stopping worker processes, removing temporary files) runs to its end. The handlers in
+    place before are restored afterwards. Off the main thread (where Python cannot set
+    handlers) the block runs as it is.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum: int, frame: object) -> None:
+        for s in STOP_SIGNALS:
+            signal.signal(s, signal.SIG_IGN)
+        raise Terminated(signum)
+
+    before = {s: signal.signal(s, stop) for s in STOP_SIGNALS}
     try:
-        args = build_parser().parse_args(argv)
-        return args.run(args)
-    except InputError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        yield
+    finally:
+        for s, handler in before.items():
+            signal.signal(s, handler)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -60,6 +60,21 @@ n_gen = 6
 """
 
 
+def session_processes(sid: int) -> list[int]:
+    """Live processes of a session (Linux ``/proc``), zombies excluded."""
+    found = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":
+            found.append(int(d.name))
+    return found
+
+
 def tiny_sweep(root: Path) -> Path:
     """Run :data:`TINY_SPEC` into ``root / "tiny"`` the way a user does; its folder."""
     from pareto_rovers.cli import main

@@ -2,8 +2,10 @@
 
 Each fault ends in one line on stderr, an exit code, no traceback, and nothing half-written:
 an output folder that cannot be written (a parent is a file, no permission) for every
-command that writes; Ctrl-C during a sweep; a truncated task file; two sweeps on one folder;
-a damaged fronts table; solve run twice in two processes.
+command that writes; Ctrl-C, SIGTERM and SIGHUP during a sweep (to the sweep alone or to its
+whole process group, as a terminal, SLURM or systemd send them); a folder made read-only
+while a sweep writes; a truncated task file; two sweeps on one folder; a damaged fronts
+table; solve run twice in two processes. A full disk: ``test_full_disk.py``.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT
+from conftest import CONFIGS_DIR, REPO_ROOT, session_processes
 
 SPEC = """\
 [sweep]
@@ -192,31 +194,21 @@ def test_report_with_figures_blocked_by_a_file_is_refused(work, tmp_path):
 
 
 # ---------------------------------------------------------------------------------------
-# Ctrl-C during a sweep
+# Ctrl-C and stop signals during a sweep
 # ---------------------------------------------------------------------------------------
 
 
-def _session_processes(sid: int) -> list[int]:
-    """Live processes of a session (Linux /proc), zombies excluded."""
-    found = []
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit():
-            continue
-        try:
-            fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if int(fields[3]) == sid and fields[0] != "Z":
-            found.append(int(d.name))
-    return found
-
-
-def _interrupt_sweep(work: Path, out: str, *flags: str) -> tuple[subprocess.Popen, str, str]:
-    """Start the slow sweep in its own session, Ctrl-C it (the whole group, as a terminal
-    does) once a task has finished, and return the process and what it printed."""
+def _start_slow_sweep(work: Path, out: Path | str, *flags: str, preexec=None) -> subprocess.Popen:
+    """Start the slow sweep in its own session and wait until a task has finished."""
     env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), MPLCONFIGDIR=str(work / ".mpl"))
-    cmd = [sys.executable, "-m", "pareto_rovers.cli", "sweep", "slow.toml", "--out", out,
+    cmd = [sys.executable, "-m", "pareto_rovers.cli", "sweep", "slow.toml", "--out", str(out),
            "--quiet", *flags]  # fmt: skip
+
+    def child() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)  # a background shell ignores Ctrl-C
+        if preexec is not None:
+            preexec()
+
     proc = subprocess.Popen(
         cmd,
         stdout=subprocess.PIPE,
@@ -225,18 +217,38 @@ def _interrupt_sweep(work: Path, out: str, *flags: str) -> tuple[subprocess.Pope
         env=env,
         cwd=work,
         start_new_session=True,
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+        preexec_fn=child,
     )
     deadline = time.monotonic() + 300
-    tasks = work / out / "tasks"
     while time.monotonic() < deadline and proc.poll() is None:
-        if tasks.is_dir() and [p for p in tasks.glob("*.parquet") if ".trace." not in p.name]:
+        if _stored_tasks(work / out):
             break
         time.sleep(0.02)
-    assert proc.poll() is None, "the sweep ended before Ctrl-C; give it more work"
-    os.killpg(proc.pid, signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=120)
-    return proc, stdout, stderr
+    assert proc.poll() is None, "the sweep ended before the fault; give it more work"
+    return proc
+
+
+def _stored_tasks(out: Path) -> list[Path]:
+    tasks = out / "tasks"
+    return [p for p in tasks.glob("*.parquet") if ".trace." not in p.name] if tasks.is_dir() else []
+
+
+def _no_process_left(sid: int) -> None:
+    """The sweep's session holds no process any more (the process table, polled with a bound)."""
+    if not sys.platform.startswith("linux"):
+        return
+    deadline = time.monotonic() + 10
+    while session_processes(sid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert session_processes(sid) == [], "worker processes outlived the sweep"
+
+
+def _resume_gives_the_reference(work: Path, out: Path, finished: int, reference: Path) -> None:
+    again = cli("sweep", "slow.toml", "--out", str(out), "--quiet", "--resume", cwd=work)
+    assert again.returncode == 0, again.stderr
+    assert f"({8 - finished} run now, {finished} already finished, 0 failed)" in again.stdout
+    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"):
+        assert (out / name).read_bytes() == (reference / name).read_bytes(), name
 
 
 @pytest.fixture(scope="module")
@@ -247,32 +259,63 @@ def slow_reference(work) -> Path:
     return work / "undisturbed"
 
 
-@pytest.mark.parametrize("workers", ["1", "2"])
-def test_ctrl_c_keeps_finished_tasks_and_resume_completes(work, workers, slow_reference):
-    out = f"interrupted{workers}"
-    proc, stdout, stderr = _interrupt_sweep(work, out, "--workers", workers)
-    assert proc.returncode == 130, stderr
+STOPS = {
+    # name: signal, to the whole group?, workers, the line's first words, exit code
+    "ctrl-c serial": (signal.SIGINT, True, "1", "interrupted", 130),
+    "ctrl-c 2 workers": (signal.SIGINT, True, "2", "interrupted", 130),
+    "kill 2 workers": (signal.SIGTERM, False, "2", "terminated", 143),
+    "batch system 2 workers": (signal.SIGTERM, True, "2", "terminated", 143),
+    "hangup serial": (signal.SIGHUP, False, "1", "hung up", 129),
+}
+
+
+@pytest.mark.parametrize("stop", list(STOPS))
+def test_a_stopped_sweep_keeps_finished_tasks_and_resume_completes(work, stop, slow_reference):
+    sig, group, workers, words, code = STOPS[stop]
+    out = work / ("stopped-" + stop.replace(" ", "-"))
+    proc = _start_slow_sweep(work, out, "--workers", workers)
+    if group:  # a terminal, SLURM, systemd: every process of the job
+        os.killpg(proc.pid, sig)
+    else:  # kill, docker stop: the sweep alone
+        proc.send_signal(sig)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == code, stderr
     assert "Traceback" not in stderr and stdout == ""
     lines = stderr.strip().splitlines()
     assert len(lines) == 1, stderr
-    finished, total = map(int, lines[0].split(": ", 1)[1].split(" tasks")[0].split(" of "))
-    assert lines[0] == (
-        f"interrupted: {finished} of {total} tasks finished; run again with --resume"
-    )
-    assert total == 8 and 1 <= finished < 8
-    stored = [p for p in (work / out / "tasks").glob("*.parquet") if ".trace." not in p.name]
-    assert len(stored) == finished
-    assert not list((work / out).rglob("*.tmp")), "a temporary file was left"
-    if sys.platform.startswith("linux"):  # the process table, polled with a bound
-        deadline = time.monotonic() + 10
-        while _session_processes(proc.pid) and time.monotonic() < deadline:
-            time.sleep(0.05)
-        assert _session_processes(proc.pid) == [], "worker processes outlived the sweep"
-    again = cli("sweep", "slow.toml", "--out", out, "--quiet", "--resume", cwd=work)
-    assert again.returncode == 0, again.stderr
-    assert f"({8 - finished} run now, {finished} already finished, 0 failed)" in again.stdout
-    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"):
-        assert (work / out / name).read_bytes() == (slow_reference / name).read_bytes(), name
+    finished = len(_stored_tasks(out))
+    assert lines[0] == f"{words}: {finished} of 8 tasks finished; run again with --resume"
+    assert 1 <= finished < 8
+    assert not list(out.rglob("*.tmp")), "a temporary file was left"
+    _no_process_left(proc.pid)
+    _resume_gives_the_reference(work, out, finished, slow_reference)
+
+
+def test_a_folder_made_read_only_mid_sweep_ends_in_one_line(work, slow_reference):
+    preexec = unprivileged()
+    out = work / "made-read-only"
+    proc = _start_slow_sweep(work, out, "--workers", "2", preexec=preexec)
+    blocked = [out / "tasks", out / "csv"]
+    try:
+        for sub in blocked:
+            sub.chmod(0o555)
+        stdout, stderr = proc.communicate(timeout=300)
+    finally:
+        for sub in blocked:
+            sub.chmod(0o755)
+    assert proc.returncode == 1, stderr
+    assert "Traceback" not in stderr and stdout == ""
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1, stderr
+    finished = len(_stored_tasks(out))
+    assert lines[0].startswith(f"error: cannot write {out}/"), lines[0]
+    assert lines[0].endswith(
+        f" (permission denied): {finished} of 8 tasks finished; run again with --resume"
+    ), lines[0]
+    assert 1 <= finished < 8
+    assert not list(out.rglob("*.tmp")), "a temporary file was left"
+    _no_process_left(proc.pid)
+    _resume_gives_the_reference(work, out, finished, slow_reference)
 
 
 # ---------------------------------------------------------------------------------------

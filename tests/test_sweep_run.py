@@ -2,8 +2,10 @@
 
 One spec runs a few times (module-scoped fixtures): an uninterrupted serial run is the
 reference; a run SIGKILLed mid-way and resumed, a run on two local processes and a run on a
-real Dask ``LocalCluster`` must leave the same bytes. The reference run's stored rover points
-are then re-checked by the plain-loop reference model.
+real Dask ``LocalCluster`` (also with one of its workers killed mid-task) must leave the same
+bytes; a cluster whose scheduler goes away ends the sweep in one line, and a resume on a new
+cluster completes it. The reference run's stored rover points are then re-checked by the
+plain-loop reference model.
 """
 
 from __future__ import annotations
@@ -332,15 +334,98 @@ def test_two_local_processes_give_identical_files(spec, reference_run):
 
 
 def test_dask_local_cluster_gives_identical_files(spec, reference_run):
-    distributed = pytest.importorskip("distributed")
     out = spec.parent / "dask"
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as cluster:
+    with _local_cluster() as cluster:
         address = cluster.scheduler_address
         proc = run_cli(spec, out, "--scheduler", address)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert f"on Dask scheduler {address}" in proc.stdout
+    assert_same_sweep_files(reference_run, out)
+
+
+def _local_cluster():
+    distributed = pytest.importorskip("distributed")
+    return distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+
+
+def _start_sweep(spec: Path, out: Path, *extra: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        sweep_cmd(spec, out, *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True, env=cli_env(), cwd=spec.parent,
+    )  # fmt: skip
+
+
+def _wait(proc: subprocess.Popen, condition, what: str) -> None:
+    """Poll ``condition`` (bounded); fail if the sweep ends first or it never holds."""
+    deadline = time.monotonic() + 300
+    while not condition():
+        assert proc.poll() is None, f"the sweep ended before {what}"
+        assert time.monotonic() < deadline, f"gave up waiting for {what}"
+        time.sleep(0.02)
+
+
+def test_a_dask_worker_killed_mid_task_changes_no_front(spec, reference_run):
+    out = spec.parent / "dask-worker-killed"
+    with _local_cluster() as cluster:
+        proc = _start_sweep(spec, out, "--scheduler", cluster.scheduler_address)
+        try:
+            busy: list = []
+
+            def a_worker_is_busy() -> bool:
+                if not task_files(out):
+                    return False
+                for ws in list(cluster.scheduler.workers.values()):
+                    if ws.processing:
+                        busy[:] = [ws.address, len(task_files(out))]
+                        return True
+                return False
+
+            _wait(proc, a_worker_is_busy, "a task had finished and another was running")
+            nanny = next(n for n in cluster.workers.values() if n.worker_address == busy[0])
+            os.kill(nanny.pid, signal.SIGKILL)  # its nanny starts a new one
+            stdout, stderr = proc.communicate(timeout=600)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+    assert busy[1] < N_TASKS, "every task had finished before the kill"
+    assert proc.returncode == 0, stderr[-3000:]
+    assert f"({N_TASKS} run now, 0 already finished, 0 failed)" in stdout
+    assert_same_sweep_files(reference_run, out)
+
+
+def test_a_lost_scheduler_ends_in_one_line_and_resume_on_a_new_cluster_completes(
+    spec, reference_run
+):
+    out = spec.parent / "dask-scheduler-lost"
+    cluster = _local_cluster()
+    try:
+        address = cluster.scheduler_address
+        proc = _start_sweep(spec, out, "--scheduler", address)
+        try:
+            _wait(proc, lambda: task_files(out), "a task had finished")
+        finally:
+            cluster.close()
+        stdout, stderr = proc.communicate(timeout=120)
+    finally:
+        cluster.close()
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 1, stderr[-3000:]
+    assert "Traceback" not in stderr and stdout == ""
+    line = one_error_line(stderr)
+    finished = len(task_files(out))
+    assert line == (
+        f"error: lost the Dask scheduler {address}: {finished} of {N_TASKS} tasks finished; "
+        "run again with --resume"
+    )
+    assert 1 <= finished < N_TASKS
+    assert not list(out.rglob("*.tmp"))
+    with _local_cluster() as again:
+        resumed = run_cli(spec, out, "--resume", "--scheduler", again.scheduler_address)
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    assert f"{N_TASKS - finished} run now, {finished} already finished, 0 failed" in resumed.stdout
     assert_same_sweep_files(reference_run, out)
 
 

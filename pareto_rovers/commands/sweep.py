@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 from pathlib import Path
 
@@ -26,13 +27,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Validate everything, connect, run, report; exit 1 if a task failed, 130 on Ctrl-C."""
+    """Validate everything, connect, run, report; exit 1 if a task failed.
+
+    A sweep stopped early (Ctrl-C, a stop signal, a lost scheduler, a failed write) raises
+    :class:`~pareto_rovers.errors.SweepInterrupted`, which the CLI reports in one line.
+    """
     from tqdm import tqdm
 
-    from ..errors import EXIT_INTERRUPTED
     from ..storage import check_writable_dir, prepare_output_dir
     from ..sweep.executors import make_executor
-    from ..sweep.runner import SweepInterrupted, check_output_dir, run_sweep
+    from ..sweep.runner import check_output_dir, run_sweep
     from ..sweep.spec import load_spec
 
     spec = load_spec(args.spec, methods=args.methods, seeds=args.seeds)
@@ -40,6 +44,9 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir(out, spec, args.resume)
     check_writable_dir(out)
     executor = make_executor(args.workers, args.scheduler)
+    if args.scheduler:  # (distributed sets its loggers' levels when it is imported)
+        # the client's own log of a lost connection would repeat the one line said here
+        logging.getLogger("distributed.client").setLevel(logging.CRITICAL)
     bar = tqdm(
         total=len(spec.tasks),
         unit="task",
@@ -62,13 +69,6 @@ def run(args: argparse.Namespace) -> int:
     try:
         prepare_output_dir(out)
         result = run_sweep(spec, out, executor, on_start=started, on_done=done, on_wait=waiting)
-    except SweepInterrupted as e:
-        bar.close()
-        print(
-            f"interrupted: {e.finished} of {e.total} tasks finished; run again with --resume",
-            file=sys.stderr,
-        )
-        return EXIT_INTERRUPTED
     finally:
         bar.close()
         executor.close()

@@ -8,7 +8,6 @@ leaves either the old file or the new one, never half of one.
 from __future__ import annotations
 
 import contextlib
-import errno
 import io
 import os
 import secrets
@@ -16,7 +15,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
+from ..errors import InputError, OutputError, os_reason
 
 __all__ = [
     "atomic_write_bytes",
@@ -37,22 +36,39 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
 
     The folder is created if needed. The file gets the permissions of any new file
     (``0o666`` minus the umask); the process umask is left alone.
+
+    Raises
+    ------
+    OutputError
+        The write failed (a full disk, no permission, ...); the temporary file is removed and
+        ``path`` holds what it held before.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}{TMP_SUFFIX}"
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)
+        try:
+            _write(fd, data)
+            os.fsync(fd)
+        finally:
+            os.close(fd)
         os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
+    except BaseException as e:
+        with contextlib.suppress(OSError):
+            tmp.unlink(missing_ok=True)
+        if isinstance(e, OSError) and not isinstance(e, OutputError):
+            raise OutputError(str(path), e) from e
         raise
     _fsync_folder(path.parent)
     return path
+
+
+def _write(fd: int, data: bytes) -> None:
+    """Write all of ``data`` to the file descriptor (the one place bytes reach a file)."""
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view) :]
 
 
 def _fsync_folder(folder: Path) -> None:
@@ -99,7 +115,7 @@ def check_writable_dir(path: str | Path) -> Path:
     try:
         existing = next((p for p in (path, *path.parents) if p.exists()), None)
     except OSError as e:  # a parent that cannot be entered
-        raise InputError(str(path), None, f"cannot reach the folder ({_reason(e)})") from None
+        raise InputError(str(path), None, f"cannot reach the folder ({os_reason(e)})") from None
     if existing is None:
         return path
     if not existing.is_dir():
@@ -136,20 +152,9 @@ def prepare_output_dir(path: str | Path) -> Path:
         probe.unlink(missing_ok=True)
     except OSError as e:  # what the checks above cannot see (a full disk, say)
         raise InputError(
-            str(path), None, f"cannot create or write the folder ({_reason(e)})"
+            str(path), None, f"cannot create or write the folder ({os_reason(e)})"
         ) from None
     return path
-
-
-def _reason(e: OSError) -> str:
-    """A few words for an OS error."""
-    why = {
-        errno.EACCES: "permission denied",
-        errno.EPERM: "operation not permitted",
-        errno.ENOSPC: "no space left on the device",
-        errno.EROFS: "read-only file system",
-    }
-    return why.get(e.errno or 0, e.strerror or str(e))
 
 
 @contextlib.contextmanager

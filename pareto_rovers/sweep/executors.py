@@ -8,6 +8,7 @@ worker processes are terminated, Dask futures cancelled.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import multiprocessing
 import signal
@@ -16,7 +17,7 @@ from collections.abc import Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 
-from ..errors import InputError
+from ..errors import ExecutorLost, InputError
 from ..front import Front
 from .spec import TaskSpec
 from .tasks import TaskOutcome, run_task
@@ -45,7 +46,9 @@ class ProcessExecutor:
     """Run tasks on ``workers`` local processes (spawned: no state leaks from this one).
 
     The workers ignore Ctrl-C (SIGINT reaches the whole process group from a terminal): the
-    parent handles it, and terminates them.
+    parent handles it, and terminates them; it does the same when a stop signal (SIGTERM,
+    SIGHUP) raises :class:`~pareto_rovers.errors.Terminated` in it. A stop signal sent to
+    the whole group (as SLURM and systemd do) also ends the workers directly.
 
     Parameters
     ----------
@@ -63,13 +66,14 @@ class ProcessExecutor:
             return
         ctx = multiprocessing.get_context("spawn")
         pool = ProcessPoolExecutor(
-            max_workers=self.workers, mp_context=ctx, initializer=_ignore_sigint
+            max_workers=self.workers, mp_context=ctx, initializer=_worker_signals
         )
         futures: dict[Future, TaskSpec] = {}
         try:
-            # workers are spawned by submit: with SIGINT blocked here they start blocked,
-            # and a Ctrl-C meanwhile is delivered (to this process only) right after
-            with _sigint_blocked():
+            # workers are spawned by submit: with the stop signals blocked here they start
+            # blocked (the initializer unblocks what they obey), and a signal meanwhile is
+            # delivered (to this process only) right after
+            with _stop_signals_blocked():
                 futures = {pool.submit(run_task, t, st): t for t, st in jobs}
             for fut in as_completed(futures):
                 try:
@@ -116,10 +120,17 @@ class DaskExecutor:
             self.client = Client(address, timeout=f"{timeout}s", set_as_default=False)
         except (OSError, TimeoutError, ValueError) as e:
             raise InputError("--scheduler", None, f"cannot reach {address!r} ({e})") from None
+        self.address, self.timeout, self._lost = address, timeout, False
         self.description = f"Dask scheduler {address}"
 
     def run(self, jobs: Sequence[Job]) -> Iterator[TaskOutcome]:
-        """Submit every task, yield outcomes as they complete."""
+        """Submit every task, yield outcomes as they complete.
+
+        Raises
+        ------
+        ExecutorLost
+            The client lost its scheduler: the cluster dropped every task it held.
+        """
         from distributed import as_completed as dask_completed
 
         if not jobs:
@@ -131,33 +142,54 @@ class DaskExecutor:
             # the client is not the process default (no global state): give its loop
             for fut in dask_completed(list(futures), loop=self.client.loop):
                 try:
-                    yield fut.result()
-                except Exception as e:  # the cluster lost the task (a worker died, ...)
-                    yield TaskOutcome.failure(futures[fut], f"the cluster lost the task ({e})")
+                    outcome = fut.result()
+                except (Exception, asyncio.CancelledError) as e:
+                    # distributed cancels every future when the scheduler goes away
+                    if getattr(e, "reason", None) == "scheduler-connection-lost" or (
+                        self.client.status not in ("running", "newly-created")
+                    ):
+                        self._lost = True
+                        raise ExecutorLost(f"lost the Dask scheduler {self.address}") from None
+                    # a task lost otherwise (its worker died too often, ...)
+                    outcome = TaskOutcome.failure(futures[fut], f"the cluster lost the task ({e})")
+                yield outcome
         except BaseException:
-            self.client.cancel(list(futures))
+            with contextlib.suppress(Exception):
+                self.client.cancel(list(futures))
             raise
 
     def close(self) -> None:
-        """Disconnect from the scheduler."""
-        self.client.close()
+        """Disconnect from the scheduler (at once if it is gone)."""
+        with contextlib.suppress(Exception):
+            self.client.close(timeout=0.5 if self._lost else self.timeout)
 
 
-def _ignore_sigint() -> None:
-    """Worker initializer: Ctrl-C is the parent's to handle."""
+#: Signals blocked while workers are spawned: Ctrl-C and the stop signals.
+_SPAWN_BLOCKED = {
+    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
+}
+
+
+def _worker_signals() -> None:
+    """Worker initializer: Ctrl-C is the parent's to handle; a stop signal ends the worker."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, _SPAWN_BLOCKED - {signal.SIGINT})
 
 
 @contextlib.contextmanager
-def _sigint_blocked() -> Iterator[None]:
-    """Block SIGINT in this thread for the block (children spawned meanwhile inherit it)."""
+def _stop_signals_blocked() -> Iterator[None]:
+    """Block Ctrl-C and the stop signals in this thread for the block.
+
+    Children spawned meanwhile inherit the mask.
+    """
     usable = (
         hasattr(signal, "pthread_sigmask") and threading.current_thread() is threading.main_thread()
     )
     if not usable:
         yield
         return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, _SPAWN_BLOCKED)
     try:
         yield
     finally:

@@ -18,7 +18,7 @@ from typing import Any
 
 import pandas as pd
 
-from ..errors import InputError
+from ..errors import ExecutorLost, InputError, SweepInterrupted, Terminated
 from ..front import Front
 from ..solvers.registry import METHODS
 from ..storage import SweepFolder, TaskRecord, to_jsonable
@@ -41,21 +41,6 @@ class SweepResult:
     def failed(self) -> int:
         """Tasks that raised."""
         return int((self.runs["status"] == "failed").sum())
-
-
-class SweepInterrupted(Exception):
-    """The sweep was interrupted (Ctrl-C); every task that had finished is stored.
-
-    Attributes
-    ----------
-    finished, total : int
-        Tasks stored in the folder, tasks in the spec.
-    """
-
-    def __init__(self, finished: int, total: int) -> None:
-        self.finished = finished
-        self.total = total
-        super().__init__(f"interrupted: {finished} of {total} tasks finished")
 
 
 def check_output_dir(out: Path, spec: SweepSpec, resume: bool) -> None:
@@ -152,8 +137,10 @@ def run_sweep(
     Raises
     ------
     SweepInterrupted
-        On Ctrl-C (``KeyboardInterrupt``), once the executor has stopped; what had finished
-        is stored.
+        On Ctrl-C, a stop signal (:class:`~pareto_rovers.errors.Terminated`), a lost cluster
+        (:class:`~pareto_rovers.errors.ExecutorLost`) or a write that failed (an
+        :class:`OSError`: a full disk, say), once the executor has stopped; every task that
+        had finished is stored, and its ``cause`` says what stopped the sweep.
     InputError
         The folder came to hold another sweep while this one waited for it.
     """
@@ -191,8 +178,8 @@ def run_sweep(
                 for t in spec.tasks
             ]
             runs = folder.write_tables(spec.name, records)
-        except KeyboardInterrupt:
-            raise SweepInterrupted(len(done), len(spec.tasks)) from None
+        except (KeyboardInterrupt, Terminated, ExecutorLost, OSError) as e:
+            raise SweepInterrupted(len(done), len(spec.tasks), e) from e
     return SweepResult(out=out, runs=runs, ran=len(pending), skipped=len(spec.tasks) - len(pending))
 
 
