@@ -8,7 +8,10 @@ A page writes a marker on a line of its own and the build puts the table there:
 - ``<!-- options: NAME -->``: the options a user sets for method ``NAME`` (or ``payoff``,
   ``solve``), from its options class.
 
-``tests/test_docs.py`` checks that every key and option appears.
+It also turns the Sphinx roles of the numpydoc docstrings (``:class:`~a.b.C```), which
+mkdocstrings leaves as they are, into code, linked where the page documents the object.
+
+``tests/test_docs.py`` checks that every key and option appears, and how roles become code.
 """
 
 from __future__ import annotations
@@ -108,3 +111,24 @@ def render(markdown: str) -> str:
 
 def on_page_markdown(markdown: str, **kwargs: Any) -> str:  # noqa: D103 - the MkDocs hook
     return render(markdown)
+
+
+#: A Sphinx role as it reaches the HTML: ``:class:<code>~a.b.C</code>``.
+ROLE = re.compile(r":(?:class|func|meth|attr|mod|data|exc|obj):<code>(~?)([\w.]+)</code>")
+
+
+def resolve_roles(html: str) -> str:
+    """Sphinx roles as code (``~`` keeps the last name), linked to the object's anchor."""
+
+    def code(m: re.Match) -> str:
+        tilde, target = m.groups()
+        shown = target.rsplit(".", 1)[-1] if tilde else target
+        if f'id="{target}"' in html:
+            return f'<a href="#{target}"><code>{shown}</code></a>'
+        return f"<code>{shown}</code>"
+
+    return ROLE.sub(code, html)
+
+
+def on_page_content(html: str, **kwargs: Any) -> str:  # noqa: D103 - the MkDocs hook
+    return resolve_roles(html)

@@ -125,3 +125,17 @@ def test_no_default_is_restated_in_prose():
             for option, default, _ in option_rows(m.options):
                 spelled = re.compile(rf"``?{option}``? \(`?{re.escape(repr(default))}`?[),;:]")
                 assert not spelled.search(text), (where, option)
+
+
+def test_sphinx_roles_become_code_linked_where_the_page_documents_the_object():
+    resolve = _hooks().resolve_roles
+    page = (
+        '<h2 id="pareto_rovers.errors.Terminated">Terminated</h2>'
+        "<p>raises :class:<code>~pareto_rovers.errors.Terminated</code>, "
+        ":func:<code>parse_scenario</code> and :mod:<code>pareto_rovers.model</code></p>"
+    )
+    assert resolve(page) == (
+        '<h2 id="pareto_rovers.errors.Terminated">Terminated</h2>'
+        '<p>raises <a href="#pareto_rovers.errors.Terminated"><code>Terminated</code></a>, '
+        "<code>parse_scenario</code> and <code>pareto_rovers.model</code></p>"
+    )
