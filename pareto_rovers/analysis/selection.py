@@ -7,7 +7,8 @@ pymoo's achievement scalarizing function ``ASF``), ``point=N`` (entry N of the p
 ``--point N`` is the same). pymoo's decision making minimizes: every rule works on the
 minimized objectives normalized by the pooled front's ideal and nadir (0 ideal, 1 nadir).
 
-The ``a1`` choice is the weighted-sum point that minimizes the scenario's normalized weighted sum
+The ``a1`` choice is the weighted-sum point (of a method whose registry entry is
+``scalarized``) that minimizes the scenario's normalized weighted sum
 at its ``a1``, each point scalarized with the payoff table (ideal and nadir) of its own run,
 the normalization that run's SLSQP solves used; over several seeds the smallest such value
 wins. Without a weighted-sum front (or payoff table), it is the point of all stored fronts
@@ -28,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from ..front import KEY_COLUMNS, nondominated_mask
+from ..solvers.registry import METHODS
 from ..solvers.scalarize import normalized
 from ..sweep.results import SweepData
 from .indicators import bounds_of, normalize
@@ -198,7 +200,11 @@ def _by_a1(data: SweepData, scenario: str, a1: float | None) -> Chosen:
     """The weighted-sum choice at ``a1`` (``None``: the scenario's)."""
     if a1 is None:
         a1 = data.scenario(scenario).a1 if data.is_rover(scenario) else 0.5
-    ws = [t for t in data.task_ids(scenario, "weighted-sum") if data.payoff(t) is not None]
+    ws = [
+        t
+        for t in data.task_ids(scenario)
+        if METHODS[data.tasks[t]["task"]["method"]].scalarized and data.payoff(t) is not None
+    ]
     best: tuple[float, pd.Series] | None = None
     for t in ws:  # each run's points on that run's own payoff normalization
         rows = data.front(t).data

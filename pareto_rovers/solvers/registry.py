@@ -63,6 +63,10 @@ class Method:
         options and payoff table) instead of letting it compute them.
     payoff : bool
         It computes a payoff table (a sweep's ``[payoff]`` settings apply).
+    scalarized : bool
+        Each of its points minimizes the weighted sum at some ``a1`` on its run's payoff
+        normalization: the ``a1`` choice rule (:mod:`pareto_rovers.analysis.selection`)
+        picks among its points.
     evolutionary : bool
         It records a per-generation trace (convergence curves).
     rovers_only : bool
@@ -90,6 +94,7 @@ class Method:
     stages: Mapping[str, str] = dataclasses.field(default_factory=dict)
     reuses_stages: bool = False
     payoff: bool = False
+    scalarized: bool = False
     evolutionary: bool = False
     rovers_only: bool = False
     cost: int = 0
@@ -151,6 +156,7 @@ _ENTRIES = (
         color=_C["blue"],
         marker="o",
         payoff=True,
+        scalarized=True,
         cost=1,
     ),
     Method(
