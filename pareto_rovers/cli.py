@@ -44,9 +44,9 @@ from .errors import (
 __all__ = ["main", "build_parser", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED"]
 
 
-#: Signals that stop a command the way Ctrl-C does (where the platform has them).
+#: Signals that stop a command: Ctrl-C and the stop signals (where the platform has them).
 STOP_SIGNALS = tuple(
-    getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name)
+    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
 )
 
 #: The subcommands, in help order.
@@ -84,32 +84,44 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = build_parser().parse_args(argv)
             return args.run(args)
         except SweepInterrupted as e:
-            print(f"{e}; run again with --resume", file=sys.stderr)
+            _say(f"{e}; run again with --resume")
             return exit_code(e.cause)
         except (InputError, KeyboardInterrupt, Terminated, ExecutorLost, OSError) as e:
-            print(describe(e), file=sys.stderr)
+            _say(describe(e))
             return exit_code(e)
+
+
+def _say(line: str) -> None:
+    """The one line on stderr (gone with the terminal after a hangup: the exit code stays)."""
+    with contextlib.suppress(OSError):
+        print(line, file=sys.stderr)
 
 
 @contextlib.contextmanager
 def _stop_signals_raise() -> Iterator[None]:
-    """While the block runs, SIGTERM and SIGHUP raise :class:`Terminated` where it is.
+    """While the block runs, a stop signal raises where the program is.
 
-    The first such signal raises; later ones are ignored, so that the clean-up it starts
-    (stopping worker processes, removing temporary files) runs to its end. The handlers in
-    place before are restored afterwards. Off the main thread (where Python cannot set
-    handlers) the block runs as it is.
+    Ctrl-C raises :class:`KeyboardInterrupt`, SIGTERM and SIGHUP :class:`Terminated`. The
+    first such signal raises; later ones, of any kind, are ignored, so that the clean-up it
+    starts (stopping worker processes, removing temporary files) runs to its end. A signal
+    the process was started ignoring stays ignored (``nohup`` ignores SIGHUP, a shell's
+    background job Ctrl-C). The handlers in place before are restored afterwards. Off the
+    main thread (where Python cannot set handlers) the block runs as it is.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
+    default = (signal.SIG_DFL, signal.default_int_handler)
+    watched = [s for s in STOP_SIGNALS if signal.getsignal(s) in default]
 
     def stop(signum: int, frame: object) -> None:
-        for s in STOP_SIGNALS:
+        for s in watched:
             signal.signal(s, signal.SIG_IGN)
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
         raise Terminated(signum)
 
-    before = {s: signal.signal(s, stop) for s in STOP_SIGNALS}
+    before = {s: signal.signal(s, stop) for s in watched}
     try:
         yield
     finally:

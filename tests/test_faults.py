@@ -266,6 +266,7 @@ STOPS = {
     "kill 2 workers": (signal.SIGTERM, False, "2", "terminated", 143),
     "batch system 2 workers": (signal.SIGTERM, True, "2", "terminated", 143),
     "hangup serial": (signal.SIGHUP, False, "1", "hung up", 129),
+    "hangup 2 workers": (signal.SIGHUP, True, "2", "hung up", 129),
 }
 
 
@@ -289,6 +290,19 @@ def test_a_stopped_sweep_keeps_finished_tasks_and_resume_completes(work, stop, s
     assert not list(out.rglob("*.tmp")), "a temporary file was left"
     _no_process_left(proc.pid)
     _resume_gives_the_reference(work, out, finished, slow_reference)
+
+
+def test_a_sweep_started_with_nohup_survives_the_hangup(work, slow_reference):
+    out = work / "nohup"
+    proc = _start_slow_sweep(
+        work, out, "--workers", "2", preexec=lambda: signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    )
+    os.killpg(proc.pid, signal.SIGHUP)  # the terminal closes
+    stdout, stderr = proc.communicate(timeout=300)
+    assert proc.returncode == 0, stderr
+    assert stderr == "" and "(8 run now, 0 already finished, 0 failed)" in stdout
+    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"):
+        assert (out / name).read_bytes() == (slow_reference / name).read_bytes(), name
 
 
 def test_a_folder_made_read_only_mid_sweep_ends_in_one_line(work, slow_reference):

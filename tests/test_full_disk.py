@@ -150,6 +150,24 @@ def test_a_failed_write_ends_in_one_line_and_leaves_nothing_partial(
         assert sum(len(left[k]) for k in new) <= room
 
 
+def test_a_full_disk_when_the_output_folder_is_made_ends_in_one_line(
+    sweep_dir, tmp_path, monkeypatch, capsys
+):
+    out = tmp_path / "compare"
+    mkdir = Path.mkdir
+
+    def full(self, *args, **kwargs):
+        if self == out:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(self))
+        return mkdir(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "mkdir", full)
+    assert main(["compare", str(sweep_dir), "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert err == f"error: cannot write {out} (no space left on the device)\n", err
+    assert list(tmp_path.iterdir()) == []
+
+
 def _stored(out: Path) -> list[Path]:
     return [p for p in (out / "tasks").glob("*.parquet") if ".trace." not in p.name]
 

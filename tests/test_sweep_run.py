@@ -2,7 +2,7 @@
 
 One spec runs a few times (module-scoped fixtures): an uninterrupted serial run is the
 reference; a run SIGKILLed mid-way and resumed, a run on two local processes and a run on a
-real Dask ``LocalCluster`` (also with one of its workers killed mid-task) must leave the same
+real Dask ``LocalCluster`` (also with a busy worker killed mid-sweep) must leave the same
 bytes; a cluster whose scheduler goes away ends the sweep in one line, and a resume on a new
 cluster completes it. The reference run's stored rover points are then re-checked by the
 plain-loop reference model.
@@ -366,7 +366,7 @@ def _wait(proc: subprocess.Popen, condition, what: str) -> None:
         time.sleep(0.02)
 
 
-def test_a_dask_worker_killed_mid_task_changes_no_front(spec, reference_run):
+def test_a_dask_worker_killed_mid_sweep_changes_no_front(spec, reference_run):
     out = spec.parent / "dask-worker-killed"
     with _local_cluster() as cluster:
         proc = _start_sweep(spec, out, "--scheduler", cluster.scheduler_address)
@@ -376,7 +376,11 @@ def test_a_dask_worker_killed_mid_task_changes_no_front(spec, reference_run):
             def a_worker_is_busy() -> bool:
                 if not task_files(out):
                     return False
-                for ws in list(cluster.scheduler.workers.values()):
+                try:  # the scheduler's own thread changes its tables meanwhile
+                    workers = list(cluster.scheduler.workers.values())
+                except RuntimeError:
+                    return False
+                for ws in workers:
                     if ws.processing:
                         busy[:] = [ws.address, len(task_files(out))]
                         return True

@@ -8,6 +8,7 @@ leaves either the old file or the new one, never half of one.
 from __future__ import annotations
 
 import contextlib
+import errno
 import io
 import os
 import secrets
@@ -142,7 +143,10 @@ def prepare_output_dir(path: str | Path) -> Path:
     Raises
     ------
     InputError
-        The folder cannot be created or written, naming it and why.
+        The folder cannot be created or written for want of permission (or on a read-only
+        file system), naming it and why.
+    OutputError
+        It cannot be created for another reason: a full disk, say (not bad input).
     """
     path = check_writable_dir(path)
     try:
@@ -150,10 +154,12 @@ def prepare_output_dir(path: str | Path) -> Path:
         probe = path / f".write-probe.{secrets.token_hex(6)}"
         os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
         probe.unlink(missing_ok=True)
-    except OSError as e:  # what the checks above cannot see (a full disk, say)
-        raise InputError(
-            str(path), None, f"cannot create or write the folder ({os_reason(e)})"
-        ) from None
+    except OSError as e:  # what the checks above cannot see
+        if e.errno in (errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOTDIR):
+            raise InputError(
+                str(path), None, f"cannot create or write the folder ({os_reason(e)})"
+            ) from None
+        raise OutputError(str(path), e) from e
     return path
 
 

@@ -8,7 +8,6 @@ worker processes are terminated, Dask futures cancelled.
 
 from __future__ import annotations
 
-import asyncio
 import contextlib
 import multiprocessing
 import signal
@@ -65,14 +64,17 @@ class ProcessExecutor:
         if not jobs:
             return
         ctx = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(
-            max_workers=self.workers, mp_context=ctx, initializer=_worker_signals
-        )
         futures: dict[Future, TaskSpec] = {}
+        # The pool starts multiprocessing's resource tracker, and submit spawns the workers:
+        # with the stop signals blocked here they start blocked (the initializer unblocks
+        # what a worker obeys; the tracker, which ignores Ctrl-C and SIGTERM itself, keeps
+        # SIGHUP blocked), and a signal meanwhile is delivered, to this process only, right
+        # after.
+        with _stop_signals_blocked():
+            pool = ProcessPoolExecutor(
+                max_workers=self.workers, mp_context=ctx, initializer=_worker_signals
+            )
         try:
-            # workers are spawned by submit: with the stop signals blocked here they start
-            # blocked (the initializer unblocks what they obey), and a signal meanwhile is
-            # delivered (to this process only) right after
             with _stop_signals_blocked():
                 futures = {pool.submit(run_task, t, st): t for t, st in jobs}
             for fut in as_completed(futures):
@@ -143,7 +145,7 @@ class DaskExecutor:
             for fut in dask_completed(list(futures), loop=self.client.loop):
                 try:
                     outcome = fut.result()
-                except (Exception, asyncio.CancelledError) as e:
+                except Exception as e:  # (distributed's FutureCancelledError is one)
                     # distributed cancels every future when the scheduler goes away
                     if getattr(e, "reason", None) == "scheduler-connection-lost" or (
                         self.client.status not in ("running", "newly-created")
