@@ -205,7 +205,9 @@ def _start_slow_sweep(work: Path, out: Path | str, *flags: str, preexec=None) ->
            "--quiet", *flags]  # fmt: skip
 
     def child() -> None:
-        signal.signal(signal.SIGINT, signal.SIG_DFL)  # a background shell ignores Ctrl-C
+        # as started from a terminal: a background shell ignores Ctrl-C, nohup the hangup
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+            signal.signal(sig, signal.SIG_DFL)
         if preexec is not None:
             preexec()
 
