@@ -245,6 +245,22 @@ def _no_process_left(sid: int) -> None:
     assert session_processes(sid) == [], "worker processes outlived the sweep"
 
 
+def _stopped_in_one_line(proc, stdout: str, stderr: str, out: Path, code: int) -> tuple[str, int]:
+    """What every stop leaves: its exit code, one line, some tasks kept, nothing else.
+
+    Returns the line and the number of stored tasks.
+    """
+    assert proc.returncode == code, stderr
+    assert "Traceback" not in stderr and stdout == ""
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1, stderr
+    finished = len(_stored_tasks(out))
+    assert 1 <= finished < 8
+    assert not list(out.rglob("*.tmp")), "a temporary file was left"
+    _no_process_left(proc.pid)
+    return lines[0], finished
+
+
 def _resume_gives_the_reference(work: Path, out: Path, finished: int, reference: Path) -> None:
     again = cli("sweep", "slow.toml", "--out", str(out), "--quiet", "--resume", cwd=work)
     assert again.returncode == 0, again.stderr
@@ -282,15 +298,8 @@ def test_a_stopped_sweep_keeps_finished_tasks_and_resume_completes(work, stop, s
     else:  # kill, docker stop: the sweep alone
         proc.send_signal(sig)
     stdout, stderr = proc.communicate(timeout=120)
-    assert proc.returncode == code, stderr
-    assert "Traceback" not in stderr and stdout == ""
-    lines = stderr.strip().splitlines()
-    assert len(lines) == 1, stderr
-    finished = len(_stored_tasks(out))
-    assert lines[0] == f"{words}: {finished} of 8 tasks finished; run again with --resume"
-    assert 1 <= finished < 8
-    assert not list(out.rglob("*.tmp")), "a temporary file was left"
-    _no_process_left(proc.pid)
+    line, finished = _stopped_in_one_line(proc, stdout, stderr, out, code)
+    assert line == f"{words}: {finished} of 8 tasks finished; run again with --resume"
     _resume_gives_the_reference(work, out, finished, slow_reference)
 
 
@@ -319,18 +328,11 @@ def test_a_folder_made_read_only_mid_sweep_ends_in_one_line(work, slow_reference
     finally:
         for sub in blocked:
             sub.chmod(0o755)
-    assert proc.returncode == 1, stderr
-    assert "Traceback" not in stderr and stdout == ""
-    lines = stderr.strip().splitlines()
-    assert len(lines) == 1, stderr
-    finished = len(_stored_tasks(out))
-    assert lines[0].startswith(f"error: cannot write {out}/"), lines[0]
-    assert lines[0].endswith(
+    line, finished = _stopped_in_one_line(proc, stdout, stderr, out, 1)
+    assert line.startswith(f"error: cannot write {out}/"), line
+    assert line.endswith(
         f" (permission denied): {finished} of 8 tasks finished; run again with --resume"
-    ), lines[0]
-    assert 1 <= finished < 8
-    assert not list(out.rglob("*.tmp")), "a temporary file was left"
-    _no_process_left(proc.pid)
+    ), line
     _resume_gives_the_reference(work, out, finished, slow_reference)
 
 
