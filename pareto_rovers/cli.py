@@ -33,6 +33,7 @@ from .commands import (
 from .errors import (
     EXIT_BAD_INPUT,
     EXIT_INTERRUPTED,
+    STOP_SIGNALS,
     ExecutorLost,
     InputError,
     SweepInterrupted,
@@ -43,11 +44,6 @@ from .errors import (
 
 __all__ = ["main", "build_parser", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED"]
 
-
-#: Signals that stop a command: Ctrl-C and the stop signals (where the platform has them).
-STOP_SIGNALS = tuple(
-    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
-)
 
 #: The subcommands, in help order.
 COMMANDS = (check, solve, sweep, compare, pick, export, explore, plot, animate, report)

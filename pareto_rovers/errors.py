@@ -10,6 +10,7 @@ import errno
 import signal
 
 __all__ = [
+    "STOP_SIGNALS",
     "InputError",
     "OutputError",
     "Terminated",
@@ -22,6 +23,11 @@ __all__ = [
     "EXIT_BAD_INPUT",
     "EXIT_INTERRUPTED",
 ]
+
+#: Signals that stop a command: Ctrl-C and the stop signals (where the platform has them).
+STOP_SIGNALS = tuple(
+    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
+)
 
 #: Exit code of a command that failed while it ran (a task, a write, a lost cluster).
 EXIT_FAILED = 1

@@ -60,6 +60,11 @@ n_gen = 6
 """
 
 
+def task_files(out: Path) -> list[Path]:
+    """The stored (finished) task files of a sweep folder, sorted; none if there are none."""
+    return sorted(p for p in (out / "tasks").glob("*.parquet") if ".trace." not in p.name)
+
+
 def session_processes(sid: int) -> list[int]:
     """Live processes of a session (Linux ``/proc``), zombies excluded."""
     found = []

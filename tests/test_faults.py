@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT, session_processes
+from conftest import CONFIGS_DIR, REPO_ROOT, session_processes, task_files
 
 SPEC = """\
 [sweep]
@@ -223,16 +223,11 @@ def _start_slow_sweep(work: Path, out: Path | str, *flags: str, preexec=None) ->
     )
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and proc.poll() is None:
-        if _stored_tasks(work / out):
+        if task_files(work / out):
             break
         time.sleep(0.02)
     assert proc.poll() is None, "the sweep ended before the fault; give it more work"
     return proc
-
-
-def _stored_tasks(out: Path) -> list[Path]:
-    tasks = out / "tasks"
-    return [p for p in tasks.glob("*.parquet") if ".trace." not in p.name] if tasks.is_dir() else []
 
 
 def _no_process_left(sid: int) -> None:
@@ -254,7 +249,7 @@ def _stopped_in_one_line(proc, stdout: str, stderr: str, out: Path, code: int) -
     assert "Traceback" not in stderr and stdout == ""
     lines = stderr.strip().splitlines()
     assert len(lines) == 1, stderr
-    finished = len(_stored_tasks(out))
+    finished = len(task_files(out))
     assert 1 <= finished < 8
     assert not list(out.rglob("*.tmp")), "a temporary file was left"
     _no_process_left(proc.pid)

@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT, TINY_SPEC, tiny_sweep
+from conftest import CONFIGS_DIR, REPO_ROOT, TINY_SPEC, task_files, tiny_sweep
 
 from pareto_rovers.cli import main
 from pareto_rovers.storage import files
@@ -168,10 +168,6 @@ def test_a_full_disk_when_the_output_folder_is_made_ends_in_one_line(
     assert list(tmp_path.iterdir()) == []
 
 
-def _stored(out: Path) -> list[Path]:
-    return [p for p in (out / "tasks").glob("*.parquet") if ".trace." not in p.name]
-
-
 def _size(folder: Path) -> int:
     return sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
 
@@ -189,7 +185,7 @@ def test_a_sweep_on_a_full_disk_keeps_finished_tasks_and_resumes(
     assert exit_code == 1 and captured.out == "", captured.err
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1, captured.err
-    finished = len(_stored(out))
+    finished = len(task_files(out))
     m = re.fullmatch(
         rf"error: cannot write (.+) \(no space left on the device\): {finished} of 8 tasks "
         r"finished; run again with --resume",
@@ -248,10 +244,10 @@ def test_a_sweep_on_a_real_full_disk_resumes_once_there_is_room(sweep_dir, small
     assert len(lines) == 1, proc.stderr
     assert re.fullmatch(
         rf"error: cannot write {re.escape(str(out))}/.+ \(no space left on the device\): "
-        rf"{len(_stored(out))} of 8 tasks finished; run again with --resume",
+        rf"{len(task_files(out))} of 8 tasks finished; run again with --resume",
         lines[0],
     ), lines[0]
-    assert 1 <= len(_stored(out)) < 8
+    assert 1 <= len(task_files(out)) < 8
     assert not list(out.rglob("*.tmp")), "a temporary file was left"
     assert _mount("-o", "remount,size=64m", str(small_tmpfs)), "could not grow the tmpfs"
     again = sweep(out, "--resume")

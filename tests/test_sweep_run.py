@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT
+from conftest import CONFIGS_DIR, REPO_ROOT, task_files
 from reference_model import reference_evaluate, reference_recheck
 
 from pareto_rovers import evaluate_designs, load_scenario
@@ -81,10 +81,6 @@ def run_cli(spec: Path, out: Path, *extra: str) -> subprocess.CompletedProcess:
         sweep_cmd(spec, out, *extra), capture_output=True, text=True, env=cli_env(),
         cwd=spec.parent, timeout=600,
     )  # fmt: skip
-
-
-def task_files(out: Path) -> list[Path]:
-    return sorted(p for p in (out / "tasks").glob("*.parquet") if ".trace." not in p.name)
 
 
 def snapshot(folder: Path) -> dict[str, tuple[int, str]]:

@@ -16,7 +16,7 @@ from collections.abc import Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 
-from ..errors import ExecutorLost, InputError
+from ..errors import STOP_SIGNALS, ExecutorLost, InputError
 from ..front import Front
 from .spec import TaskSpec
 from .tasks import TaskOutcome, run_task
@@ -167,9 +167,7 @@ class DaskExecutor:
 
 
 #: Signals blocked while workers are spawned: Ctrl-C and the stop signals.
-_SPAWN_BLOCKED = {
-    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
-}
+_SPAWN_BLOCKED = set(STOP_SIGNALS)
 
 
 def _worker_signals() -> None:

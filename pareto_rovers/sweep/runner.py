@@ -146,7 +146,7 @@ def run_sweep(
     """
     folder = SweepFolder(out)
     done: set[str] = set()
-    writing: dict[str, TaskSpec] = {}
+    writing: list[TaskSpec] = []  # the task whose files are being written
     with folder.lock(on_busy=on_wait):
         try:
             _check_same_spec(folder, spec, missing_ok=True)
@@ -166,7 +166,7 @@ def run_sweep(
                 if outcome.status == "failed":
                     failures[outcome.task.task_id] = outcome
                 else:
-                    writing[outcome.task.task_id] = outcome.task
+                    writing[:] = [outcome.task]
                     folder.write_task(_record(outcome))
                     done.add(outcome.task.task_id)
                 if on_done:
@@ -182,9 +182,9 @@ def run_sweep(
             runs = folder.write_tables(spec.name, records)
         except (KeyboardInterrupt, Terminated, ExecutorLost, OSError) as e:
             # a task stopped between its file's rename and the return of write_task is stored
-            for task_id, task in writing.items():
-                if task_id not in done and folder.read_task(task.to_dict(), _same_task):
-                    done.add(task_id)
+            for task in writing:
+                if task.task_id not in done and folder.read_task(task.to_dict(), _same_task):
+                    done.add(task.task_id)
             raise SweepInterrupted(len(done), len(spec.tasks), e) from e
     return SweepResult(out=out, runs=runs, ran=len(pending), skipped=len(spec.tasks) - len(pending))
 
