@@ -1,10 +1,10 @@
-"""Two small array helpers the model, the solvers and the analysis share."""
+"""Small array helpers the model, the solvers and the analysis share."""
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["unit_spans", "evenly_spread"]
+__all__ = ["unit_spans", "evenly_spread", "halfway"]
 
 
 def unit_spans(span: np.ndarray) -> np.ndarray:
@@ -23,3 +23,13 @@ def evenly_spread(n: int, k: int) -> np.ndarray:
     For ``k > n`` some indices repeat; callers that need distinct ones take ``np.unique``.
     """
     return np.linspace(0, n - 1, k).round().astype(int)
+
+
+def halfway(values, *, descending: bool = False) -> list[float]:
+    """The points halfway between consecutive values of ``values`` once sorted.
+
+    Ascending (or ``descending``); a budgeted SLSQP front solves these in its next round.
+    """
+    v = np.sort(np.asarray(values, float))
+    mid = 0.5 * (v[1:] + v[:-1])
+    return [float(x) for x in (mid[::-1] if descending else mid)]

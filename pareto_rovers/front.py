@@ -68,16 +68,17 @@ class Front:
     trace : pandas.DataFrame, optional
         Evolutionary runs: one row per generation (``generation``, ``evaluations``, ``hv``,
         ``n_points``).
-    trace_points : pandas.DataFrame, optional
-        Evolutionary runs: the archive's points per generation (``generation``,
-        ``evaluations``, ``f1``, ``f2``), for convergence figures on any normalization.
+    progress : pandas.DataFrame, optional
+        The run's front as it stood at fixed fractions of its budget (``checkpoint``,
+        ``seconds``, ``evaluations``, ``f1``, ``f2``; see
+        :mod:`pareto_rovers.solvers.budget`), for figures and scores at any cost.
     """
 
     data: pd.DataFrame
     senses: Senses = ROVER_SENSES
     meta: dict[str, Any] = dataclasses.field(default_factory=dict)
     trace: pd.DataFrame | None = None
-    trace_points: pd.DataFrame | None = None
+    progress: pd.DataFrame | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "senses", Senses.parse(self.senses))
@@ -97,7 +98,7 @@ class Front:
         senses: Senses = ROVER_SENSES,
         meta: dict[str, Any] | None = None,
         trace: pd.DataFrame | None = None,
-        trace_points: pd.DataFrame | None = None,
+        progress: pd.DataFrame | None = None,
     ) -> Front:
         """Build a front from candidate points, keeping the feasible non-dominated ones.
 
@@ -120,8 +121,8 @@ class Front:
         meta : dict, optional
             Provenance. Its ``message`` defaults to how many points were kept (or that none
             was feasible).
-        trace, trace_points : pandas.DataFrame, optional
-            Evolutionary traces (see the class attributes).
+        trace, progress : pandas.DataFrame, optional
+            The evolutionary trace and the run's progress (see the class attributes).
         """
         senses = Senses.parse(senses)
         X = np.asarray(X, dtype=float).reshape(len(f1), len(names))
@@ -145,7 +146,7 @@ class Front:
         data = pd.concat([head, df], axis=1)
         meta = dict(meta or {})
         meta.setdefault("message", _count_message(len(idx)))
-        return cls(data=data, senses=senses, meta=meta, trace=trace, trace_points=trace_points)
+        return cls(data=data, senses=senses, meta=meta, trace=trace, progress=progress)
 
     def __len__(self) -> int:
         return len(self.data)

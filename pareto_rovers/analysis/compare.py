@@ -2,9 +2,12 @@
 
 For each scenario the union of every method's and seed's front gives the ideal and nadir
 (minimized units) that normalize all indicators, and its non-dominated set is the reference
-front for IGD+. Every task appears with its status: a failed task has no indicators (NaN),
-means are over the tasks that ran and say over how many, and a scenario whose every task
-failed is still listed. Pure computation: it reads a :class:`SweepData` and returns tables.
+front for IGD+. At a budget (``compare --budget 30s``) each run is scored by the front it
+held when it had spent that much (its stored progress), on the same normalization, so scores
+at several budgets share one scale. Every task appears with its status: a failed task has
+no indicators (NaN), means are over the tasks that ran and say over how many, and a scenario
+whose every task failed is still listed. Pure computation: it reads a :class:`SweepData`
+and returns tables.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from ..front import nondominated_mask
+from ..solvers.budget import Budget, progress_front
 from ..sweep.results import SweepData
 from .indicators import REFERENCE, bounds_of, coverage, hypervolume, igd_plus, spacing
 
@@ -59,6 +63,8 @@ class Comparison:
         ``reference_hv``, ``reference_points``, ``reference``.
     scenarios : list of str
         Every scenario of the sweep, in sweep order (with or without points).
+    budget : Budget or None
+        The budget the runs were scored at (``None``: their whole run).
     """
 
     runs: pd.DataFrame
@@ -66,6 +72,7 @@ class Comparison:
     coverage: pd.DataFrame
     bounds: dict[str, dict]
     scenarios: list[str]
+    budget: Budget | None = None
 
     def failures(self, scenario: str) -> pd.DataFrame:
         """The failed tasks of a scenario: ``method, seed, message``."""
@@ -75,18 +82,28 @@ class Comparison:
         ]
 
 
-def compare_sweep(data: SweepData) -> Comparison:
+def compare_sweep(data: SweepData, budget: Budget | None = None) -> Comparison:
     """Hypervolume, IGD+, coverage, points and spacing for every scenario, method and seed.
 
     Hypervolume uses pymoo's HV on objectives normalized by the union's ideal and nadir, with
     reference point 1.1 on each normalized axis; IGD+ is against the union's non-dominated set.
+
+    Parameters
+    ----------
+    data : SweepData
+        A stored sweep.
+    budget : Budget, optional
+        Score each run by its front at this budget (the last checkpoint of its progress
+        within it, :func:`~pareto_rovers.solvers.budget.progress_front`); the normalization
+        and the reference front stay those of the whole runs.
     """
     runs, cover, bounds = [], [], {}
     for scenario in data.scenarios:
         ids = data.task_ids(scenario)
         senses = data.senses(scenario)
-        F = {t: data.minimized(scenario, data.front(t).data) for t in ids}
-        union = np.vstack(list(F.values()))
+        whole = {t: data.minimized(scenario, data.front(t).data) for t in ids}
+        F = whole if budget is None else {t: _at(data, scenario, t, budget) for t in ids}
+        union = np.vstack(list(whole.values()))
         if len(union):
             ideal, nadir = bounds_of(union)
             ref = union[nondominated_mask(union)]
@@ -132,7 +149,15 @@ def compare_sweep(data: SweepData) -> Comparison:
         coverage=pd.DataFrame(cover, columns=["scenario", "a", "b", "coverage"]),
         bounds=bounds,
         scenarios=data.scenarios,
+        budget=budget,
     )
+
+
+def _at(data: SweepData, scenario: str, task_id: str, budget: Budget) -> np.ndarray:
+    """A task's front (minimized) as it stood at ``budget``."""
+    p = data.progress
+    rows = progress_front(p[p["task_id"] == task_id], budget)
+    return data.minimized(scenario, rows)
 
 
 def _coverage_rows(data: SweepData, scenario: str, F: dict[str, np.ndarray]) -> list[dict]:
@@ -190,6 +215,12 @@ def summary_markdown(cmp: Comparison, title: str) -> str:
     which counts with HV 0), and failed tasks are listed with their messages.
     """
     lines = [f"# Comparison: {title}", ""]
+    if cmp.budget is not None:
+        lines += [
+            f"Every run scored by the front it held at {cmp.budget} (the last checkpoint of "
+            "its progress within it), on the normalization of the whole runs.",
+            "",
+        ]
     lines.append(
         "Hypervolume (HV) on objectives normalized by each scenario's union ideal and nadir, "
         "reference point 1.1 per axis (pymoo HV); HV ratio = HV / HV of the union's "

@@ -14,6 +14,7 @@ __all__ = [
     "seed_list",
     "name_list",
     "rule",
+    "budget_arg",
     "add_choice_arguments",
 ]
 
@@ -33,6 +34,19 @@ def _int(text: str) -> int:
         return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+
+
+def budget_arg(text: str):
+    """A budget: seconds (``"90s"``, ``"2min"``) or evaluations (an integer)."""
+    from ..solvers.budget import Budget
+
+    value: str | int = text
+    if text.strip().isdigit():
+        value = int(text)
+    try:
+        return Budget.parse(value)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def unit_interval(text: str) -> float:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .args import budget_arg
+
 NAME = "compare"
 HELP = "hypervolume, IGD+, coverage, points and spacing of a stored sweep; front overlays"
 
@@ -17,6 +19,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=Path,
         help="output folder of the tables and the front figures (default: DIR/compare for "
         "the tables, DIR/figures for the figures)",
+    )
+    p.add_argument(
+        "--budget",
+        type=budget_arg,
+        metavar="B",
+        help='score every run by the front it held at B: seconds ("30s", "2min") or '
+        "evaluations (an integer), read off its stored progress",
     )
 
 
@@ -32,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     chosen = chosen_points(data, data.scenarios, None)
     out = prepare_output_dir(args.out if args.out is not None else args.dir / "compare")
     figures = out if args.out is not None else prepare_output_dir(args.dir / "figures")
-    cmp = compare_sweep(data)
+    cmp = compare_sweep(data, args.budget)
     atomic_write_text(out / "compare.csv", csv_text(cmp.runs))
     atomic_write_text(out / "coverage.csv", csv_text(cmp.coverage))
     md = summary_markdown(cmp, data.path.name)

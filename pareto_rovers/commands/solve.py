@@ -15,7 +15,7 @@ from ..model.scenario import Scenario, load_scenario
 from ..solvers.options import SOLVE_DEFAULTS
 from ..solvers.scalarize import SCALARIZATIONS, make_scalar
 from ..storage import check_writable_dir, prepare_output_dir, save_plan, save_solution
-from .args import positive_int, seed, unit_interval
+from .args import budget_arg, positive_int, seed, unit_interval
 
 NAME = "solve"
 HELP = "solve one weighted sum with multistart SLSQP (the paper's method) and save it"
@@ -33,6 +33,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--seed", type=seed, default=0, help="seed (default 0)")
     p.add_argument(
+        "--budget",
+        type=budget_arg,
+        metavar="B",
+        help='seconds ("30s", "2min") or evaluations (an integer) the solve may spend, '
+        "payoff table included (default: no limit)",
+    )
+    p.add_argument(
         "--scalarization",
         choices=SCALARIZATIONS,
         default=SOLVE_DEFAULTS.scalarization,
@@ -43,12 +50,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, solve, print the report, write solution.json, solution.parquet, the plan."""
+    from ..model.design import DesignLayout
     from ..solvers import payoff_table, solve_weighted_sum
+    from ..solvers.budget import Clock
 
     scenario = load_scenario(args.scenario)
     out = args.out if args.out is not None else Path("results") / "solve" / scenario.name
     check_writable_dir(out)
-    payoff = payoff_table(scenario, starts=args.starts, seed=args.seed)
+    clock = Clock(args.budget, DesignLayout(scenario).n_var)
+    payoff = payoff_table(scenario, starts=args.starts, seed=args.seed, clock=clock)
     try:  # the scalarization's own checks, before the solve
         make_scalar(args.scalarization, 0.5, payoff.ideal, payoff.nadir, payoff.senses)
     except ValueError as e:
@@ -62,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
         starts=args.starts,
         seed=args.seed,
         scalarization=args.scalarization,
+        clock=clock,
     )
     print(report(scenario, res, payoff))
     row, record = solution_records(scenario, res, args)
@@ -104,6 +115,7 @@ def solution_records(scenario: Scenario, res, args) -> tuple[pd.DataFrame, dict]
             "starts": args.starts,
             "scalarization": args.scalarization,
             "a1": float(res.a1),
+            "budget": None if args.budget is None else args.budget.canonical(),
         },
         "fun": res.fun,
         "success": res.success,

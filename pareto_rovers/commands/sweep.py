@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from ..solvers.registry import METHOD_NAMES
-from .args import name_list, positive_int, seed_list
+from .args import budget_arg, name_list, positive_int, seed_list
 
 NAME = "sweep"
 HELP = "run every method and seed on every problem of a sweep (or scenario) file"
@@ -20,6 +20,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, help="output folder (default results/<spec name>)")
     p.add_argument("--methods", type=name_list(METHOD_NAMES), help="comma-separated methods")
     p.add_argument("--seeds", type=seed_list, help="comma-separated seeds, e.g. 0,1,2")
+    p.add_argument(
+        "--budget",
+        type=budget_arg,
+        metavar="B",
+        help='every method\'s budget per run: seconds ("30s", "2min") or evaluations (an '
+        "integer); over the file's",
+    )
     p.add_argument("--workers", type=positive_int, default=1, help="local processes (default 1)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler")
     p.add_argument("--resume", action="store_true", help="skip finished tasks in --out")
@@ -39,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     from ..sweep.runner import check_output_dir, run_sweep
     from ..sweep.spec import load_spec
 
-    spec = load_spec(args.spec, methods=args.methods, seeds=args.seeds)
+    budget = None if args.budget is None else args.budget.canonical()
+    spec = load_spec(args.spec, methods=args.methods, seeds=args.seeds, budget=budget)
     out = args.out if args.out is not None else Path("results") / spec.name
     check_output_dir(out, spec, args.resume)
     check_writable_dir(out)

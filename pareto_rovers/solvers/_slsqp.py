@@ -18,6 +18,7 @@ import numpy as np
 from scipy.optimize import OptimizeResult, minimize
 from threadpoolctl import threadpool_limits
 
+from .budget import Clock
 from .search import SearchDerivatives, SearchModel, SearchValues
 
 __all__ = ["BatchedProblem", "slsqp_run", "multistart", "SLSQP_OPTIONS"]
@@ -181,6 +182,7 @@ def slsqp_run(
     options: dict | None = None,
     max_rounds: int = 4,
     extra_check: Extra | None = None,
+    clock: Clock | None = None,
 ) -> OptimizeResult:
     """SLSQP from ``x0`` in rounds, each answer polished and evaluated exactly.
 
@@ -189,7 +191,9 @@ def slsqp_run(
     next round starts from the polished answer, until the anchor repeats or ``max_rounds``.
     Models without an anchor run one round. The best round on the exact objectives wins.
     ``extra_check`` (default ``extra``) judges the exact answer against the extra constraints;
-    a search may use a tighter ``extra`` than the one it is judged by.
+    a search may use a tighter ``extra`` than the one it is judged by. With a ``clock``
+    whose budget runs out, SLSQP stops at its current iterate, which is polished and judged
+    as any answer, and no further round starts; the evaluations are spent on the clock.
 
     Returns
     -------
@@ -210,7 +214,7 @@ def slsqp_run(
     for _ in range(max_rounds):
         anchor = model.anchor(x)
         seen.append(anchor)
-        res, used = _working_set_solve(model, x, scalar, extra, anchor, bounds, opts)
+        res, used = _working_set_solve(model, x, scalar, extra, anchor, bounds, opts, clock, nfev)
         x = model.polish(res.x)
         f1, f2, ok = model.exact(x[None])
         F = model.senses.minimized_columns(f1, f2)
@@ -233,9 +237,11 @@ def slsqp_run(
         nbatch += used.n_batches + 1
         if best is None or _rank(cand) < _rank(best):
             best = cand
-        if anchor is None or model.anchor(x) in seen:
+        if anchor is None or model.anchor(x) in seen or (clock and clock.exhausted()):
             break
     best.update(nit=nit, nfev=nfev, nbatch=nbatch, rounds=len(seen))
+    if clock is not None:
+        clock.spend(nfev)
     best.seconds = time.perf_counter() - t0
     return best
 
@@ -250,7 +256,15 @@ class _Used(NamedTuple):
 
 
 def _working_set_solve(
-    model: SearchModel, x: np.ndarray, scalar: Scalar, extra, anchor, bounds, opts
+    model: SearchModel,
+    x: np.ndarray,
+    scalar: Scalar,
+    extra,
+    anchor,
+    bounds,
+    opts,
+    clock: Clock | None = None,
+    paid: int = 0,
 ) -> tuple[OptimizeResult, _Used]:
     """SLSQP on a working set of the model's inequalities, grown until nothing is left out.
 
@@ -261,7 +275,9 @@ def _working_set_solve(
     constraint). The solves share the round's ``maxiter``: a round costs at most that many
     iterations, with or without a working set. Models without a
     :attr:`~SearchModel.working_margin` show every constraint at once. The exact feasibility
-    check of the polished answer, on every constraint, follows in the caller.
+    check of the polished answer, on every constraint, follows in the caller. With a
+    ``clock``, every iteration checks the budget (counting ``paid`` and this solve's designs
+    as spent) and a spent budget ends the solve at its current iterate.
     """
     margin = model.working_margin
     active = None if margin is None else model.working_set(_slack(model, x, anchor))
@@ -269,6 +285,7 @@ def _working_set_solve(
     nit = n_designs = n_batches = solves = 0
     while True:
         bp = BatchedProblem(model, scalar, extra, anchor, active)
+        callback = None if clock is None else _budget_callback(clock, bp, paid + n_designs)
         # SLSQP's subproblems call BLAS; threaded BLAS both thrashes on these tiny matrices
         # and changes the summation order, so results would depend on the thread count.
         with threadpool_limits(limits=1, user_api="blas"):
@@ -280,12 +297,13 @@ def _working_set_solve(
                 bounds=bounds,
                 constraints=bp.constraints(x),
                 options={**opts, "maxiter": budget - nit},
+                callback=callback,
             )
         solves += 1
         nit += int(res.nit)
         n_designs += bp.n_designs + (active is not None)
         n_batches += bp.n_batches + (active is not None)
-        if active is None or nit >= budget:
+        if active is None or nit >= budget or (clock is not None and clock.exhausted()):
             break
         joining = np.setdiff1d(model.working_set(_slack(model, res.x, anchor)), active)
         if not len(joining):
@@ -295,6 +313,17 @@ def _working_set_solve(
         last = solves + 1 >= MAX_WORKING_SOLVES
         active = None if last else np.union1d(active, joining)
     return res, _Used(nit, n_designs, n_batches, solves)
+
+
+def _budget_callback(clock: Clock, bp: BatchedProblem, paid: int):
+    """An SLSQP callback that stops the solve when ``clock``'s budget is spent."""
+
+    def callback(intermediate_result):  # scipy's new-style callback
+        clock.in_flight(paid + bp.n_designs)
+        if clock.exhausted():
+            raise StopIteration  # scipy ends the solve at this iterate
+
+    return callback
 
 
 def _slack(model: SearchModel, x: np.ndarray, anchor) -> np.ndarray:
@@ -320,12 +349,14 @@ def multistart(
     options: dict | None = None,
     max_rounds: int = 4,
     extra_check: Extra | None = None,
+    clock: Clock | None = None,
 ) -> OptimizeResult:
     """Run :func:`slsqp_run` from every start and keep the best.
 
     The best is the feasible run meeting the extra constraints with the lowest exact scalar;
     failing that, the feasible run that misses them least; failing that, the infeasible run
     ranked the same way. Ties go to the earlier start, so the choice is deterministic.
+    With a ``clock``, no start begins once its budget is spent (the first always does).
 
     Returns
     -------
@@ -334,20 +365,24 @@ def multistart(
         ``seconds`` summed over all runs, and added: ``nit_total`` (iterations summed over
         all runs), ``runs`` (every run) and ``best_start`` (its index).
     """
-    runs = [
-        slsqp_run(
-            model,
-            x0,
-            scalar,
-            extra,
-            options=options,
-            max_rounds=max_rounds,
-            extra_check=extra_check,
-        )
-        for x0 in starts
-    ]
-    if not runs:
+    if not len(starts):
         raise ValueError("multistart needs at least one start")
+    runs = []
+    for x0 in starts:
+        if runs and clock is not None and clock.exhausted():
+            break
+        runs.append(
+            slsqp_run(
+                model,
+                x0,
+                scalar,
+                extra,
+                options=options,
+                max_rounds=max_rounds,
+                extra_check=extra_check,
+                clock=clock,
+            )
+        )
 
     best = min(range(len(runs)), key=lambda i: (*_rank(runs[i]), i))
     out = OptimizeResult(runs[best])

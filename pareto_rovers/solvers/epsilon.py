@@ -12,12 +12,13 @@ import numpy as np
 from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
 
-from ..arrays import unit_spans
+from ..arrays import halfway, unit_spans
 from ..front import Front
 from ..model.scenario import Scenario
 from ._slsqp import multistart
+from .budget import Clock
 from .options import EpsilonOptions, PayoffOptions
-from .payoff import PayoffTable, payoff_table
+from .payoff import PAYOFF_SHARE, PayoffTable, payoff_table
 from .search import SearchModel, search_model
 from .starts import make_starts
 from .streams import Stream
@@ -78,7 +79,7 @@ def solve_epsilon(
     return _solve(search_model(target), eps, payoff, x0, starts, seed, (Stream.EPSILON, 0))
 
 
-def _solve(model: SearchModel, eps, payoff, x0, starts, seed, stream) -> OptimizeResult:
+def _solve(model: SearchModel, eps, payoff, x0, starts, seed, stream, clock=None) -> OptimizeResult:
     """One epsilon solve by multistart SLSQP, its starts drawn from ``stream``."""
     bound = model.senses.signs[0] * eps  # minimized units: F1 <= bound
     span = unit_spans(np.abs(np.asarray(payoff.nadir, float) - np.asarray(payoff.ideal, float)))
@@ -95,8 +96,9 @@ def _solve(model: SearchModel, eps, payoff, x0, starts, seed, stream) -> Optimiz
         return ((bound - F[:, 0]) / span[0])[:, None]
 
     res = multistart(
-        model, xs, scalar, aim, options=EPS_OPTIONS, max_rounds=EPS_ROUNDS, extra_check=check
-    )
+        model, xs, scalar, aim, options=EPS_OPTIONS, max_rounds=EPS_ROUNDS, extra_check=check,
+        clock=clock,
+    )  # fmt: skip
     res.eps = float(eps)
     return res
 
@@ -107,6 +109,7 @@ def epsilon_constraint_front(
     seed: int = 0,
     payoff: PayoffTable | None = None,
     payoff_starts: int = PayoffOptions.starts,
+    clock: Clock | None = None,
     **options: Any,
 ) -> Front:
     """A front from epsilon-constraint solves with ``eps`` over the payoff table's f1 range.
@@ -122,6 +125,10 @@ def epsilon_constraint_front(
     form of large swarms): the payoff table's random starts often stop at a smaller area
     than a start the walk found.
 
+    With a ``budget`` the run stops when it is spent, and while it lasts it goes on in
+    rounds: each round solves the bounds halfway between those solved so far, warm-started
+    as above, with ``starts - 1`` random starts more.
+
     Parameters
     ----------
     target : Scenario, pymoo Problem or SearchModel
@@ -132,15 +139,18 @@ def epsilon_constraint_front(
         A payoff table to reuse (else computed with ``payoff_starts`` starts and ``seed``).
     payoff_starts : int
         SLSQP starts per objective of the payoff table computed when none is given.
+    clock : Clock, optional
+        The clock of the run this front is a stage of (the hybrid's); its share of that run's
+        budget replaces ``budget``.
     **options
         :class:`~pareto_rovers.solvers.options.EpsilonOptions`.
 
     Returns
     -------
     Front
-        Feasible non-dominated points; ``meta`` records options, the payoff table, every
-        ``eps``, evaluations, seconds and, where f1 was solved again, ``reach`` (the best
-        f1 before and after).
+        Feasible non-dominated points and the run's progress; ``meta`` records options, the
+        payoff table, every ``eps``, evaluations, seconds and, where f1 was solved again,
+        ``reach`` (the best f1 before and after).
 
     Raises
     ------
@@ -150,22 +160,39 @@ def epsilon_constraint_front(
     t0 = time.perf_counter()
     opts = EpsilonOptions.from_mapping(options)
     model = search_model(target)
+    clock = Clock(opts.spend, model.n_var) if clock is None else clock
     if payoff is None:
-        payoff = payoff_table(model, starts=payoff_starts, seed=seed)
-    bounds = np.linspace(payoff.ideal[0], payoff.nadir[0], opts.n_points)
-    walk = Walk(model, payoff)
-    prev = payoff.x_f1
-    for k, eps in enumerate(bounds):
-        x0 = _meeting_the_bound(walk.candidates, model.senses.signs[0] * float(eps), prev)
-        res = _solve(model, float(eps), payoff, x0, opts.starts, seed, (Stream.EPSILON, k))
+        with clock.stage(PAYOFF_SHARE):
+            payoff = payoff_table(model, starts=payoff_starts, seed=seed, clock=clock)
+    bounds = [float(v) for v in np.linspace(payoff.ideal[0], payoff.nadir[0], opts.n_points)]
+    walk = Walk(model, payoff, clock)
+    solved: list[float] = []
+
+    def solve(eps: float, prev: np.ndarray | None) -> OptimizeResult:
+        x0 = _meeting_the_bound(walk.candidates, model.senses.signs[0] * eps, prev)
+        stream = (Stream.EPSILON, len(solved))
+        res = _solve(model, eps, payoff, x0, opts.starts, seed, stream, clock)
+        solved.append(eps)
         walk.meet(res)
+        return res
+
+    prev = payoff.x_f1
+    for eps in bounds:
+        if clock.exhausted():
+            break
+        res = solve(eps, prev)
         prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
     n_reach = 0 if model.scaled else REACH_STARTS
-    reach = reach_again(walk, payoff, n_reach) if n_reach else None
+    reach = reach_again(walk, payoff, n_reach) if n_reach and not clock.exhausted() else None
+    while clock.budget is not None and not clock.exhausted():  # rounds of halfway bounds
+        for eps in halfway(solved, descending=True):
+            if clock.exhausted():
+                break
+            solve(eps, None)
     meta = {
         "options": opts.to_dict(),
         "payoff": payoff.to_dict(),
-        "eps": [float(v) for v in bounds],
+        "eps": solved,
         "evaluations": int(walk.nfev),
         "seconds": time.perf_counter() - t0,
     }

@@ -24,6 +24,7 @@ from pymoo.algorithms.moo.sms import SMSEMOA
 from pymoo.core.callback import Callback
 from pymoo.core.population import Population
 from pymoo.core.problem import Problem
+from pymoo.core.termination import Termination
 from pymoo.optimize import minimize
 from pymoo.util.ref_dirs import get_reference_directions
 
@@ -32,6 +33,7 @@ from ..front import Front, nondominated_mask
 from ..model.problem import RoverProblem
 from ..model.repair import RoverRepair
 from ..model.scenario import Scenario
+from .budget import Clock
 from .operators import PathBlend
 from .options import EvolutionaryOptions
 from .search import RoverSearchModel, SearchModel, search_model
@@ -73,15 +75,16 @@ def evolve_front(
         known to be good (as the hybrid does); the rest is sampled (rovers: random weights
         and a random-walk leader path closed on the target).
     **options
-        :class:`~pareto_rovers.solvers.options.EvolutionaryOptions`.
+        :class:`~pareto_rovers.solvers.options.EvolutionaryOptions`. With a ``budget`` the
+        run goes generation after generation until it is spent (``n_gen`` is not used).
 
     Returns
     -------
     Front
-        With ``meta`` (options, evaluations, seconds, message) and ``trace``: one row per
-        generation with ``generation``, ``evaluations``, ``hv`` (hypervolume of the archive
-        so far, normalized by the final archive's ideal and nadir, reference 1.1),
-        ``n_points``; and ``trace_points``: the archive's points at every generation.
+        With ``meta`` (options, evaluations, seconds, message, generations), ``trace``: one
+        row per generation with ``generation``, ``evaluations``, ``hv`` (hypervolume of the
+        archive so far, normalized by the final archive's ideal and nadir, reference 1.1),
+        ``n_points``; and ``progress``: the archive at fixed fractions of the run.
 
     Raises
     ------
@@ -106,16 +109,20 @@ def _evolve(
     method: str | None = None,
     f1_floor: float | None = None,
     stream: Stream = Stream.POPULATION,
+    clock: Clock | None = None,
 ) -> Front:
     """:func:`evolve_front` with what the hybrid's stages set besides (not for users).
 
     ``method`` labels the front (default: ``algorithm``); ``f1_floor`` (natural units)
     holds selection where f1 is at least that good, one more inequality constraint, while the
     front is still every feasible non-dominated design evaluated; ``stream`` is the run's
-    random stream (a stage of another method gets its own).
+    random stream (a stage of another method gets its own); ``clock`` the clock of the run
+    it is a stage of (its share of the budget, when that has one, ends it instead of
+    ``n_gen``).
     """
     t0 = time.perf_counter()
     model = search_model(target)
+    clock = Clock(opts.spend, model.n_var) if clock is None else clock
     problem, repair = _pymoo_problem(model, target)
     if f1_floor is not None:
         problem = _Floored(problem, model.senses.signs[0] * float(f1_floor))
@@ -123,11 +130,11 @@ def _evolve(
     penalized = algorithm == "moead" and problem.has_constraints()
     run_problem = _Penalized(problem) if penalized else problem
     algo = _make_algorithm(algorithm, opts.pop_size, X0, repair, _crossover(model))
-    archive = _Archive(model)
+    archive = _Archive(model, clock)
     res = minimize(
         run_problem,
         algo,
-        ("n_gen", opts.n_gen),
+        ("n_gen", opts.n_gen) if clock.budget is None else _UntilSpent(clock),
         seed=_pymoo_seed(seed, stream),
         callback=archive,
         verbose=False,
@@ -139,6 +146,7 @@ def _evolve(
         "evaluations": n_eval,
         "seconds": time.perf_counter() - t0,
         "penalized": penalized,
+        "generations": len(archive.rows),
     }
     if initial is not None:
         meta["options"]["n_initial"] = int(len(np.atleast_2d(initial)))
@@ -146,14 +154,13 @@ def _evolve(
         meta["options"]["f1_floor"] = float(f1_floor)
     if not len(archive.X):
         meta["message"] = f"no feasible point found in {n_eval} evaluations"
-    trace, points = archive.tables(model)
     return model.front(
         archive.X,
         method=method or algorithm,
         seed=seed,
         meta=meta,
-        trace=trace,
-        trace_points=points,
+        trace=archive.trace(),
+        progress=clock.progress(model.senses),
     )
 
 
@@ -246,30 +253,51 @@ class _Penalized(Problem):
         out["F"] = F + MOEAD_PENALTY * cv[:, None] * (1.0 + np.abs(F))
 
 
-class _Archive(Callback):
-    """Every generation: fold the evaluated designs into a feasible non-dominated archive."""
+class _UntilSpent(Termination):
+    """pymoo termination: after the generation in which the clock's budget is spent."""
 
-    def __init__(self, model: SearchModel) -> None:
+    def __init__(self, clock: Clock) -> None:
+        super().__init__()
+        self.clock = clock
+
+    def _update(self, algorithm) -> float:
+        return 1.0 if self.clock.exhausted() else min(0.99, self.clock.fraction())
+
+
+class _Archive(Callback):
+    """Every generation: fold the evaluated designs into a feasible non-dominated archive.
+
+    The designs are evaluated exactly (the model's feasibility rule) and offered to the run's
+    clock too, with the generation's evaluations spent on it.
+    """
+
+    def __init__(self, model: SearchModel, clock: Clock) -> None:
         super().__init__()
         self.model = model
+        self.clock = clock
         self.X = np.zeros((0, model.n_var))
         self.F = np.zeros((0, 2))
         self.rows: list[tuple[int, int, np.ndarray]] = []
+        self._paid = 0
 
     def notify(self, algorithm) -> None:  # noqa: D102 - pymoo hook
         off = algorithm.off
         parts = [algorithm.pop] + ([off] if isinstance(off, Population) else [])
         X = np.vstack([p.get("X") for p in parts if len(p)])
         f1, f2, ok = self.model.exact(X)
-        F = self.model.senses.minimized_columns(f1, f2)[ok]
+        F_all = self.model.senses.minimized_columns(f1, f2)
+        n_eval = int(algorithm.evaluator.n_eval)
+        self.clock.spend(n_eval - self._paid)
+        self._paid = n_eval
+        self.clock.offer(X, F_all, ok)
         X = np.vstack([self.X, X[ok]])
-        F = np.vstack([self.F, F])
+        F = np.vstack([self.F, F_all[ok]])
         keep = nondominated_mask(F)
         self.X, self.F = X[keep], F[keep]
-        self.rows.append((int(algorithm.n_iter), int(algorithm.evaluator.n_eval), self.F.copy()))
+        self.rows.append((int(algorithm.n_iter), n_eval, self.F.copy()))
 
-    def tables(self, model: SearchModel) -> tuple[pd.DataFrame, pd.DataFrame]:
-        """Per-generation summary and per-generation archive points (natural units)."""
+    def trace(self) -> pd.DataFrame:
+        """One row per generation: ``generation``, ``evaluations``, ``hv``, ``n_points``."""
         gens = [g for g, _, _ in self.rows]
         evals = [e for _, e, _ in self.rows]
         sizes = [len(F) for _, _, F in self.rows]
@@ -278,11 +306,6 @@ class _Archive(Callback):
             hv = [hypervolume(F, ideal, nadir) if len(F) else 0.0 for _, _, F in self.rows]
         else:
             hv = [0.0] * len(self.rows)
-        trace = pd.DataFrame(
+        return pd.DataFrame(
             {"generation": gens, "evaluations": evals, "hv": hv, "n_points": sizes}
         ).astype({"generation": "int64", "evaluations": "int64", "n_points": "int64"})
-        pts = [(g, e, *model.senses.natural(f)) for g, e, F in self.rows for f in F]
-        points = pd.DataFrame(pts, columns=["generation", "evaluations", "f1", "f2"]).astype(
-            {"generation": "int64", "evaluations": "int64", "f1": "float64", "f2": "float64"}
-        )
-        return trace, points

@@ -133,8 +133,9 @@ def fixed_weights_front(
     payoff_starts : int
         SLSQP starts per objective of the hybrid's payoff table.
     **options
-        :class:`~pareto_rovers.solvers.options.FixedWeightsOptions`: ``weights`` and
-        ``hybrid`` (the hybrid's options, as a mapping).
+        :class:`~pareto_rovers.solvers.options.FixedWeightsOptions`: ``weights``,
+        ``hybrid`` (the hybrid's options, as a mapping) and ``budget`` (when set, the
+        hybrid's budget).
 
     Returns
     -------
@@ -155,7 +156,10 @@ def fixed_weights_front(
     if not isinstance(target, Scenario):
         raise ValueError("fixed-weights runs on rover scenarios only")
     fixed = fixed_scenario(target, opts.weights)
-    inner = hybrid_front(fixed, seed=seed, payoff_starts=payoff_starts, **opts.hybrid.to_dict())
+    hybrid = opts.hybrid.to_dict()
+    if opts.budget is not None:  # its budget is its hybrid's
+        hybrid["budget"] = opts.budget
+    inner = hybrid_front(fixed, seed=seed, payoff_starts=payoff_starts, **hybrid)
     W = np.array(fixed.fixed_weights)
     headings = inner.X  # the fixed scenario's designs are heading variables only
     X = DesignLayout(target).encode(np.broadcast_to(W, (len(headings), *W.shape)), headings)
@@ -163,5 +167,5 @@ def fixed_weights_front(
     meta.pop("message", None)
     return RoverSearchModel(target).front(
         X, method="fixed-weights", seed=seed, meta=meta, trace=inner.trace,
-        trace_points=inner.trace_points,
+        progress=inner.progress,
     )  # fmt: skip

@@ -18,6 +18,12 @@
 
 The focused run and the push use half the population and fixed shares of the NSGA-II
 run's generations (:data:`STAGE_GENERATIONS`), so a smaller ``n_gen`` shrinks every stage.
+
+With a ``budget`` the stages share it instead (:data:`BUDGET_SHARES`): each stage ends
+when its cumulative share of the budget is spent, so what a stage leaves goes to the next;
+the stages' own options keep their grids and starts, but not their budgets, and the NSGA-II
+runs go until their share is spent (``n_gen`` is not used). A budgeted hybrid computes its
+SLSQP stages itself: its seconds are its own.
 """
 
 from __future__ import annotations
@@ -31,6 +37,7 @@ from pymoo.core.problem import Problem
 from ..arrays import evenly_spread
 from ..front import Front, nondominated_mask
 from ..model.scenario import Scenario
+from .budget import Clock
 from .epsilon import epsilon_constraint_front
 from .evolutionary import _evolve
 from .options import EvolutionaryOptions, HybridOptions, PayoffOptions
@@ -39,7 +46,7 @@ from .search import SearchModel, search_model
 from .streams import Stream
 from .weighted_sum import weighted_sum_front
 
-__all__ = ["FOCUS_SHARE", "STAGE_GENERATIONS", "hybrid_front"]
+__all__ = ["FOCUS_SHARE", "STAGE_GENERATIONS", "BUDGET_SHARES", "hybrid_front"]
 
 #: The focused run searches the top share of NSGA-II's f1 range (the largest areas).
 FOCUS_SHARE = 0.15
@@ -49,6 +56,16 @@ FOCUS_SHARE = 0.15
 #: 1): of the hybrid's evolutionary evaluations NSGA-II spends 16/23, the focused run 4/23
 #: and the push 3/23.
 STAGE_GENERATIONS = {"focus": 1 / 2, "push": 3 / 8}
+
+#: With a budget: the share of it spent when each stage ends, cumulative.
+BUDGET_SHARES = {
+    "payoff": 0.08,
+    "weighted_sum": 0.20,
+    "epsilon": 0.45,
+    "nsga2": 0.80,
+    "focus": 0.90,
+    "push": 1.0,
+}
 
 
 class _Stages(NamedTuple):
@@ -109,25 +126,31 @@ def hybrid_front(
         An unknown option or a bad value.
     ValueError
         ``stages`` computed with other options than the stage options, or from a payoff
-        table with other starts than ``payoff_starts``.
+        table with other starts than ``payoff_starts``, or given with a budget.
     """
     t0 = time.perf_counter()
     opts = HybridOptions.from_mapping(options)
     model = search_model(target)
-    st = _slsqp_stages(model, opts, seed, stages, PayoffOptions(payoff_starts))
+    clock = Clock(opts.spend, model.n_var)
+    if stages is not None and clock.budget is not None:
+        raise ValueError("a budgeted hybrid computes its stages itself (its seconds are its own)")
+    st = _slsqp_stages(model, opts, seed, stages, PayoffOptions(payoff_starts), clock)
     seeds, F = _seed_designs(st.weighted_sum, st.epsilon)
-    evo = _evolve(
-        model,
-        "nsga2",
-        EvolutionaryOptions(pop_size=opts.pop_size, n_gen=opts.n_gen),
-        seed,
-        initial=_spread_seeds(seeds, F, opts.pop_size),
-        method="hybrid",
-    )
+    with clock.stage(BUDGET_SHARES["nsga2"]):
+        evo = _evolve(
+            model,
+            "nsga2",
+            EvolutionaryOptions(pop_size=opts.pop_size, n_gen=opts.n_gen),
+            seed,
+            initial=_spread_seeds(seeds, F, opts.pop_size),
+            method="hybrid",
+            clock=clock,
+        )
     focus_opts, push_opts = _side(opts, "focus"), _side(opts, "push")
-    focus = _focus(model, evo.X, evo.F, FOCUS_SHARE, focus_opts, seed, Stream.FOCUS)
+    with clock.stage(BUDGET_SHARES["focus"]):
+        focus = _focus(model, evo.X, evo.F, FOCUS_SHARE, focus_opts, seed, Stream.FOCUS, clock)
     so_far = np.vstack([evo.X, focus.X]), np.vstack([evo.F, focus.F])
-    push = _focus(model, *so_far, 0.0, push_opts, seed, Stream.PUSH)
+    push = _focus(model, *so_far, 0.0, push_opts, seed, Stream.PUSH, clock)
     evolved = int(evo.meta["evaluations"])
     meta = {
         "options": opts.to_dict(),
@@ -156,7 +179,7 @@ def hybrid_front(
         seed=seed,
         meta=meta,
         trace=evo.trace,
-        trace_points=evo.trace_points,
+        progress=clock.progress(model.senses),
     )
 
 
@@ -172,8 +195,26 @@ def _slsqp_stages(
     seed: int,
     stages: tuple[Front, Front] | None,
     payoff: PayoffOptions,
+    clock: Clock,
 ) -> _Stages:
-    """Both SLSQP fronts, computed as the pure methods do, or the stored ones checked."""
+    """Both SLSQP fronts, computed as the pure methods do, or the stored ones checked.
+
+    With a budget they run on the hybrid's clock, each within its share; without, each on
+    its own (its options' budget included, as the pure method runs), and the hybrid's clock
+    then counts their evaluations and meets their designs.
+    """
+    if stages is None and clock.budget is not None:
+        ws_opts = {**opts.weighted_sum.to_dict(), "budget": None}
+        eps_opts = {**opts.epsilon.to_dict(), "budget": None}
+        with clock.stage(BUDGET_SHARES["payoff"]):
+            table = payoff_table(model, starts=payoff.starts, seed=seed, clock=clock)
+        with clock.stage(BUDGET_SHARES["weighted_sum"]):
+            ws = weighted_sum_front(model, seed=seed, payoff=table, clock=clock, **ws_opts)
+        with clock.stage(BUDGET_SHARES["epsilon"]):
+            eps = epsilon_constraint_front(model, seed=seed, payoff=table, clock=clock,
+                                           **eps_opts)  # fmt: skip
+        shared = ws.meta["payoff"]["nfev"]
+        return _Stages(ws, eps, int(ws.meta["evaluations"] + eps.meta["evaluations"] - shared))
     if stages is None:
         table = payoff_table(model, starts=payoff.starts, seed=seed)
         ws = weighted_sum_front(model, seed=seed, payoff=table, **opts.weighted_sum.to_dict())
@@ -196,7 +237,11 @@ def _slsqp_stages(
                     f"objective, not the hybrid's {payoff.starts}"
                 )
     shared = ws.meta["payoff"]["nfev"]  # one payoff table, paid for once
-    return _Stages(ws, eps, int(ws.meta["evaluations"] + eps.meta["evaluations"] - shared))
+    st = _Stages(ws, eps, int(ws.meta["evaluations"] + eps.meta["evaluations"] - shared))
+    clock.spend(st.evaluations)
+    for front in (ws, eps):
+        clock.offer(front.X, front.F, np.ones(len(front), bool))
+    return st
 
 
 def _seed_designs(*fronts: Front) -> tuple[np.ndarray, np.ndarray]:
@@ -238,6 +283,7 @@ def _focus(
     opts: EvolutionaryOptions,
     seed: int,
     stream: Stream,
+    clock: Clock,
 ) -> _Run:
     """NSGA-II again on the top ``share`` of the f1 range of ``(X, F)``, seeded from it.
 
@@ -246,7 +292,7 @@ def _focus(
     ``X`` at or above the edge.
     """
     none = _Run(np.zeros((0, model.n_var)), np.zeros((0, 2)), None, 0)
-    if len(X) < 2:
+    if len(X) < 2 or clock.exhausted():
         return none
     F1 = F[:, 0]  # minimized: the largest areas are the smallest values
     lo, hi = float(F1.min()), float(F1.max())
@@ -256,6 +302,6 @@ def _focus(
     floor = float(model.senses.signs[0] * edge)  # natural units
     run = _evolve(
         model, "nsga2", opts, seed, initial=X[F1 <= edge], method="hybrid", f1_floor=floor,
-        stream=stream,
+        stream=stream, clock=clock,
     )  # fmt: skip
     return _Run(np.asarray(run.X), np.asarray(run.F), floor, int(run.meta["evaluations"]))

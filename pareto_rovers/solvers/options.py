@@ -15,10 +15,12 @@ import dataclasses
 from collections.abc import Callable, Mapping
 from typing import Any, TypeVar
 
+from .budget import Budget, check_budget
 from .scalarize import SCALARIZATIONS
 
 __all__ = [
     "OptionError",
+    "OptionTable",
     "MethodOptions",
     "PayoffOptions",
     "WeightedSumOptions",
@@ -33,7 +35,7 @@ __all__ = [
 ]
 
 Check = Callable[[Any], "str | None"]
-OptionsT = TypeVar("OptionsT", bound="MethodOptions")
+OptionsT = TypeVar("OptionsT", bound="OptionTable")
 
 
 class OptionError(ValueError):
@@ -61,13 +63,21 @@ def _one_of(choices: tuple[str, ...]) -> Check:
     return check
 
 
-def _option(default: Any, check: Check, doc: str) -> Any:
-    return dataclasses.field(default=default, metadata={"check": check, "doc": doc})
+def _option(default: Any, check: Check, doc: str, normalize=None) -> Any:
+    meta = {"check": check, "doc": doc}
+    if normalize is not None:
+        meta["normalize"] = normalize
+    return dataclasses.field(default=default, metadata=meta)
+
+
+def _canonical_budget(v: Any) -> Any:
+    budget = Budget.parse(v)
+    return None if budget is None else budget.canonical()
 
 
 @dataclasses.dataclass(frozen=True)
-class MethodOptions:
-    """Base of every method's options: checked on construction, built from mappings."""
+class OptionTable:
+    """Base of every option table: checked on construction, built from mappings."""
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -79,6 +89,8 @@ class MethodOptions:
             why = check(value)
             if why:
                 raise OptionError(f.name, why)
+            if "normalize" in f.metadata:
+                object.__setattr__(self, f.name, f.metadata["normalize"](value))
 
     @classmethod
     def names(cls, *, nested: bool = True) -> tuple[str, ...]:
@@ -121,13 +133,38 @@ class MethodOptions:
         return dataclasses.asdict(self)
 
 
-def _stage_class(f: dataclasses.Field) -> type[MethodOptions]:
+def _stage_class(f: dataclasses.Field) -> type[OptionTable]:
     """The options class of a stage field (its default factory)."""
     return f.default_factory  # type: ignore[return-value]
 
 
 @dataclasses.dataclass(frozen=True)
-class PayoffOptions(MethodOptions):
+class MethodOptions(OptionTable):
+    """Base of every method's options: the budget every method takes.
+
+    Attributes
+    ----------
+    budget : str, int or None
+        Seconds (``"90s"``, ``"2min"``) or evaluations (an integer) the run may spend
+        (:mod:`pareto_rovers.solvers.budget`); ``None``: the run goes as its other options
+        say.
+    """
+
+    budget: Any = _option(
+        None,
+        check_budget,
+        'seconds ("90s", "2min") or evaluations (an integer) the run may spend',
+        normalize=_canonical_budget,
+    )
+
+    @property
+    def spend(self) -> Budget | None:
+        """The budget, parsed."""
+        return Budget.parse(self.budget)
+
+
+@dataclasses.dataclass(frozen=True)
+class PayoffOptions(OptionTable):
     """The payoff table every SLSQP-based method starts from (a sweep's ``[payoff]`` table).
 
     The payoff table optimizes each objective alone; it fixes a front's two ends, the
@@ -281,7 +318,7 @@ class SolveOptions(MethodOptions):
 SOLVE_DEFAULTS = SolveOptions()
 
 
-def option_rows(cls: type[MethodOptions]) -> list[tuple[str, Any, str]]:
+def option_rows(cls: type[OptionTable]) -> list[tuple[str, Any, str]]:
     """``(name, default, meaning)`` of every option a user sets, stage options left out.
 
     The documentation's option tables are made from these rows, so a default is written in

@@ -12,12 +12,17 @@ from pymoo.core.problem import Problem
 from ..model.scenario import Scenario
 from ..senses import Senses
 from ._slsqp import multistart, slsqp_run
+from .budget import Clock
 from .options import PayoffOptions
 from .search import SearchModel, search_model
 from .starts import make_starts
 from .streams import Stream
 
-__all__ = ["PayoffTable", "payoff_table"]
+__all__ = ["PAYOFF_SHARE", "PayoffTable", "payoff_table"]
+
+#: With a budget, a front method's payoff table ends its starts when this share of the
+#: budget is spent (each objective keeps at least one start).
+PAYOFF_SHARE = 0.25
 
 
 @dataclasses.dataclass(frozen=True)
@@ -73,7 +78,11 @@ SCALED_REFINEMENT = {"options": {"maxiter": 150}, "max_rounds": 2}
 
 
 def payoff_table(
-    target: Scenario | Problem | SearchModel, *, starts: int = PayoffOptions.starts, seed: int = 0
+    target: Scenario | Problem | SearchModel,
+    *,
+    starts: int = PayoffOptions.starts,
+    seed: int = 0,
+    clock: Clock | None = None,
 ) -> PayoffTable:
     """Optimize f1 alone and f2 alone (multistart SLSQP), then refine lexicographically.
 
@@ -91,6 +100,9 @@ def payoff_table(
         Starts per objective (the first is the dithered initial guess).
     seed : int
         Seed of the random starts.
+    clock : Clock, optional
+        The run's clock: once its budget is spent each solve keeps the starts it made (at
+        least one, stopped at its current iterate).
 
     Returns
     -------
@@ -103,7 +115,7 @@ def payoff_table(
     for k in (0, 1):
         xs = make_starts(model, starts, seed, Stream.PAYOFF, k)
         scale = _scale(model, xs[0], k)
-        res = multistart(model, xs, lambda F, k=k, s=scale: F[:, k] / s)
+        res = multistart(model, xs, lambda F, k=k, s=scale: F[:, k] / s, clock=clock)
         nfev += res.nfev
         # lexicographic refinement: optimize the other objective, keep this one
         o = 1 - k
@@ -116,6 +128,7 @@ def payoff_table(
             lambda F, o=o, s=o_scale: F[:, o] / s,
             lambda F, k=k, b=F_res[k] + slack, s=scale: ((b - F[:, k]) / s)[:, None],
             **(SCALED_REFINEMENT if model.scaled else {}),
+            clock=clock,
         )
         nfev += ref.nfev
         F_ref = model.senses.minimized([ref.f1, ref.f2])

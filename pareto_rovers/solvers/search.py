@@ -189,7 +189,7 @@ class SearchModel:
         seed: int,
         meta: dict[str, Any] | None = None,
         trace: Any = None,
-        trace_points: Any = None,
+        progress: Any = None,
     ) -> Front:
         """The feasible non-dominated front of candidate designs ``X`` (see ``Front``)."""
         X = np.asarray(X, float).reshape(-1, self.n_var)
@@ -206,7 +206,7 @@ class SearchModel:
             senses=self.senses,
             meta=meta,
             trace=trace,
-            trace_points=trace_points,
+            progress=progress,
         )
 
     def describe(self, x: np.ndarray) -> dict[str, Any]:

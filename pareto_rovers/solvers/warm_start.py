@@ -17,6 +17,7 @@ from scipy.optimize import OptimizeResult
 from ..arrays import evenly_spread
 from ..front import Front, nondominated_mask
 from ._slsqp import slsqp_run
+from .budget import Clock
 from .payoff import PayoffTable
 from .search import SearchModel
 
@@ -44,6 +45,9 @@ class Walk:
         The problem.
     payoff : PayoffTable
         The payoff table the method started from.
+    clock : Clock, optional
+        The run's clock: every design met is offered to its archive (default: a clock of
+        its own, without a budget).
 
     Attributes
     ----------
@@ -55,14 +59,16 @@ class Walk:
         Designs simulated so far, the payoff table's included.
     """
 
-    def __init__(self, model: SearchModel, payoff: PayoffTable) -> None:
+    def __init__(self, model: SearchModel, payoff: PayoffTable, clock: Clock | None = None) -> None:
         self.model = model
+        self.clock = Clock(None, model.n_var) if clock is None else clock
         self.nfev = payoff.nfev
         (i1, i2), (n1, n2) = payoff.ideal, payoff.nadir
         F = model.senses.minimized_columns([i1, n1], [n2, i2])
         xs = [payoff.x_f1, payoff.x_f2]
         self.X: list[np.ndarray] = list(xs)
         self.candidates = [Candidate(x, F[k], payoff.feasible[k]) for k, x in enumerate(xs)]
+        self.clock.offer(np.array(xs), F, np.array(payoff.feasible))
 
     def answer(self, res: OptimizeResult) -> Candidate:
         """A solve's best answer as a candidate (its exact objectives, its feasibility)."""
@@ -72,9 +78,13 @@ class Walk:
     def meet(self, res: OptimizeResult) -> None:
         """Every start's answer of one solve becomes a candidate; its evaluations count."""
         self.nfev += res.nfev
-        for r in res.get("runs", [res]):
-            self.X.append(r.x)
-            self.candidates.append(self.answer(r))
+        met = [self.answer(r) for r in res.get("runs", [res])]
+        self.X += [c.x for c in met]
+        self.candidates += met
+        self.clock.offer(
+            np.array([c.x for c in met]), np.array([c.F for c in met]),
+            np.array([c.feasible for c in met]),
+        )  # fmt: skip
 
     def feasible(self) -> list[Candidate]:
         """The feasible candidates, in the order met."""
@@ -86,8 +96,11 @@ class Walk:
         return None if not F else float(self.model.senses.signs[0] * min(F))
 
     def front(self, method: str, seed: int, meta: dict) -> Front:
-        """The feasible non-dominated set of every design met."""
-        return self.model.front(np.array(self.X), method=method, seed=seed, meta=meta)
+        """The feasible non-dominated set of every design met, with the run's progress."""
+        progress = self.clock.progress(self.model.senses)
+        return self.model.front(
+            np.array(self.X), method=method, seed=seed, meta=meta, progress=progress
+        )
 
 
 def reach_again(walk: Walk, payoff: PayoffTable, n: int) -> dict[str, float | None]:
@@ -117,7 +130,9 @@ def reach_again(walk: Walk, payoff: PayoffTable, n: int) -> dict[str, float | No
         return F[:, 0] / scale
 
     for x in reach_starts(walk.candidates, n):
-        walk.meet(slsqp_run(walk.model, x, f1_alone))
+        if walk.clock.exhausted():
+            break
+        walk.meet(slsqp_run(walk.model, x, f1_alone, clock=walk.clock))
     return {"before": before, "after": walk.best_f1()}
 
 

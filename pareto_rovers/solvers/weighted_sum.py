@@ -10,11 +10,13 @@ import numpy as np
 from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
 
+from ..arrays import halfway
 from ..front import Front
 from ..model.scenario import Scenario
 from ._slsqp import multistart
-from .options import SOLVE_DEFAULTS, PayoffOptions, WeightedSumOptions
-from .payoff import PayoffTable, payoff_table
+from .budget import Clock
+from .options import SOLVE_DEFAULTS, PayoffOptions, SolveOptions, WeightedSumOptions
+from .payoff import PAYOFF_SHARE, PayoffTable, payoff_table
 from .scalarize import make_scalar
 from .search import SearchModel, search_model
 from .starts import make_starts
@@ -38,6 +40,8 @@ def solve_weighted_sum(
     seed: int = 0,
     scalarization: str = SOLVE_DEFAULTS.scalarization,
     payoff: PayoffTable | None = None,
+    budget: str | int | None = SOLVE_DEFAULTS.budget,
+    clock: Clock | None = None,
 ) -> OptimizeResult:
     """Minimize one weighted sum of the normalized objectives with multistart SLSQP.
 
@@ -62,6 +66,13 @@ def solve_weighted_sum(
         See :mod:`pareto_rovers.solvers.scalarize`; ``"paper"`` reproduces the paper's.
     payoff : PayoffTable, optional
         A payoff table to reuse.
+    budget : str or int, optional
+        Seconds (``"90s"``) or evaluations the solve may spend, payoff table included
+        (:mod:`pareto_rovers.solvers.budget`): no start begins once it is spent, and a
+        start stops at its current iterate.
+    clock : Clock, optional
+        The clock of a run this solve belongs to (one that computed ``payoff`` on it, say);
+        it replaces ``budget``.
 
     Returns
     -------
@@ -75,18 +86,20 @@ def solve_weighted_sum(
     """
     t0 = time.perf_counter()
     model = search_model(target)
+    if clock is None:
+        clock = Clock(SolveOptions(budget=budget).spend, model.n_var)
     if a1 is None:
         scenario = getattr(model, "scenario", None)
         a1 = scenario.a1 if scenario is not None else 0.5
     nfev = 0
     if ideal is None or nadir is None:
         if payoff is None:
-            payoff = payoff_table(model, starts=starts, seed=seed)
+            payoff = payoff_table(model, starts=starts, seed=seed, clock=clock)
             nfev += payoff.nfev
         ideal = payoff.ideal if ideal is None else ideal
         nadir = payoff.nadir if nadir is None else nadir
     res = _solve(model, float(a1), ideal, nadir, x0, starts, seed, scalarization,
-                 (Stream.SOLVE, 0))  # fmt: skip
+                 (Stream.SOLVE, 0), clock)  # fmt: skip
     out = OptimizeResult(res)
     out.update(model.describe(res.x))
     out.update(
@@ -100,10 +113,13 @@ def solve_weighted_sum(
     return out
 
 
-def _solve(model, a1, ideal, nadir, x0, starts, seed, scalarization, stream) -> OptimizeResult:
+def _solve(
+    model, a1, ideal, nadir, x0, starts, seed, scalarization, stream, clock=None
+) -> OptimizeResult:
     """One weighted sum by multistart SLSQP, its starts drawn from ``stream``."""
     scalar = make_scalar(scalarization, a1, ideal, nadir, model.senses)
-    return multistart(model, make_starts(model, starts, seed, *stream, x0=x0), scalar)
+    xs = make_starts(model, starts, seed, *stream, x0=x0)
+    return multistart(model, xs, scalar, clock=clock)
 
 
 def weighted_sum_front(
@@ -112,6 +128,7 @@ def weighted_sum_front(
     seed: int = 0,
     payoff: PayoffTable | None = None,
     payoff_starts: int = PayoffOptions.starts,
+    clock: Clock | None = None,
     **options: Any,
 ) -> Front:
     """A front from weighted sums with ``a1`` over ``linspace(0, 1, n_weights)``.
@@ -126,6 +143,10 @@ def weighted_sum_front(
     candidates. Weighted sums reach only the convex hull of a front; see
     :func:`~pareto_rovers.solvers.epsilon.epsilon_constraint_front`.
 
+    With a ``budget`` the run stops when it is spent, and while it lasts it goes on after
+    the second pass in rounds: each round solves the weights halfway between those solved
+    so far, from the best design met on that weighted sum, then ``starts - 1`` random starts.
+
     Parameters
     ----------
     target : Scenario, pymoo Problem or SearchModel
@@ -136,14 +157,18 @@ def weighted_sum_front(
         A payoff table to reuse (else computed with ``payoff_starts`` starts and ``seed``).
     payoff_starts : int
         SLSQP starts per objective of the payoff table computed when none is given.
+    clock : Clock, optional
+        The clock of the run this front is a stage of (the hybrid's); its share of that run's
+        budget replaces ``budget``.
     **options
         :class:`~pareto_rovers.solvers.options.WeightedSumOptions`.
 
     Returns
     -------
     Front
-        Feasible non-dominated points; ``meta`` records the options, the payoff table, the
-        ``a1`` of every solve, the ``revisited`` ones, evaluations and seconds.
+        Feasible non-dominated points and the run's progress; ``meta`` records the options,
+        the payoff table, the ``a1`` of every solve, the ``revisited`` ones, evaluations and
+        seconds.
 
     Raises
     ------
@@ -153,33 +178,46 @@ def weighted_sum_front(
     t0 = time.perf_counter()
     opts = WeightedSumOptions.from_mapping(options)
     model = search_model(target)
+    clock = Clock(opts.spend, model.n_var) if clock is None else clock
     if payoff is None:
-        payoff = payoff_table(model, starts=payoff_starts, seed=seed)
-    weights = np.linspace(0.0, 1.0, opts.n_weights)
-    walk = Walk(model, payoff)
+        with clock.stage(PAYOFF_SHARE):
+            payoff = payoff_table(model, starts=payoff_starts, seed=seed, clock=clock)
+    weights = list(np.linspace(0.0, 1.0, opts.n_weights))
+    walk = Walk(model, payoff, clock)
 
     def solve(k: int, x0: np.ndarray | None, starts: int) -> OptimizeResult:
         a1 = float(weights[k])
         stream = (Stream.WEIGHTED_SUM, k)
         return _solve(model, a1, payoff.ideal, payoff.nadir, x0, starts, seed,
-                      FRONT_SCALARIZATION, stream)  # fmt: skip
+                      FRONT_SCALARIZATION, stream, clock)  # fmt: skip
 
     answers, prev = [], None
     for k in range(len(weights)):
+        if clock.exhausted():
+            break
         res = solve(k, prev, opts.starts)
         answers.append(walk.answer(res))
         walk.meet(res)
         prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
     revisited = []
-    for k in reversed(range(len(weights))):  # the second pass: one start, the better design
+    for k in reversed(range(len(answers))):  # the second pass: one start, the better design
+        if clock.exhausted():
+            break
         better = _better_design(walk, answers[k], _scalar(model, payoff, float(weights[k])))
         if better is not None:
             walk.meet(solve(k, better, 1))
             revisited.append(float(weights[k]))
+    while clock.budget is not None and not clock.exhausted():  # rounds of halfway weights
+        for a1 in halfway(weights):
+            if clock.exhausted():
+                break
+            weights.append(a1)
+            x0 = _better_design(walk, None, _scalar(model, payoff, a1))
+            walk.meet(solve(len(weights) - 1, x0, opts.starts))
     meta = {
         "options": opts.to_dict(),
         "payoff": payoff.to_dict(),
-        "a1": [float(v) for v in weights],
+        "a1": [float(v) for v in weights[: len(answers)] + weights[opts.n_weights :]],
         "evaluations": int(walk.nfev),
         "seconds": time.perf_counter() - t0,
         "revisited": revisited,
@@ -191,16 +229,17 @@ def _scalar(model: SearchModel, payoff: PayoffTable, a1: float):
     return make_scalar(FRONT_SCALARIZATION, a1, payoff.ideal, payoff.nadir, model.senses)
 
 
-def _better_design(walk: Walk, own: Candidate, scalar) -> np.ndarray | None:
+def _better_design(walk: Walk, own: Candidate | None, scalar) -> np.ndarray | None:
     """The feasible design met so far that is best on ``scalar``, if it beats ``own``.
 
-    Ties go to the design met first, and to ``own`` when it is feasible.
+    Ties go to the design met first, and to ``own`` when it is feasible (``own = None``:
+    the best one, if any).
     """
     feasible = walk.feasible()
     if not feasible:
         return None
     scores = scalar(np.array([c.F for c in feasible]))
     best = int(np.argmin(scores))
-    if own.feasible and scores[best] >= scalar(own.F[None])[0]:
+    if own is not None and own.feasible and scores[best] >= scalar(own.F[None])[0]:
         return None
     return feasible[best].x

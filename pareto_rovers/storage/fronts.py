@@ -70,11 +70,13 @@ def save_front(path: str | Path, front: Front, meta: Mapping[str, Any] | None = 
     return write_parquet(path, front.data, front_metadata(front, meta))
 
 
-def load_front(path: str | Path, traces: tuple[pd.DataFrame, pd.DataFrame] | None = None) -> Front:
+def load_front(
+    path: str | Path, *, trace: pd.DataFrame | None = None, progress: pd.DataFrame | None = None
+) -> Front:
     """Read a front file written by :func:`save_front`, validating schema and metadata.
 
-    ``traces``: an evolutionary run's ``(trace, trace_points)``, read alongside, to build the
-    front with.
+    ``trace`` and ``progress``: the run's per-generation trace and progress, read alongside,
+    to build the front with.
 
     Raises
     ------
@@ -90,5 +92,4 @@ def load_front(path: str | Path, traces: tuple[pd.DataFrame, pd.DataFrame] | Non
         senses = Senses.parse(meta.get("senses", ()))
     except ValueError as e:
         raise ValueError(f"{path}: {e} in metadata") from None
-    trace, points = traces if traces is not None else (None, None)
-    return Front(data=df, senses=senses, meta=meta, trace=trace, trace_points=points)
+    return Front(data=df, senses=senses, meta=meta, trace=trace, progress=progress)

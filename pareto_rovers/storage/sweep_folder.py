@@ -4,19 +4,19 @@ Layout::
 
     sweep.json                   the resolved tasks (compared on --resume)
     tasks/<task>.parquet         one finished task: its front and provenance (written last)
-    tasks/<task>.trace.parquet   evolutionary tasks: per-generation trace and archive points
+    tasks/<task>.trace.parquet   one finished task's progress (and per-generation trace)
     csv/<task>.csv               one front per task
     fronts.parquet               every task's front, one table; every task's provenance
     runs.parquet                 one row per task: status, seconds, evaluations, message
-    traces.parquet               every evolutionary trace
-    trace_points.parquet         every evolutionary archive, per generation
+    traces.parquet               every evolutionary trace (one row per generation)
+    progress.parquet             every task's front at fixed fractions of its run
     .lock                        held by the sweep writing the folder
 
 A task counts as finished when ``tasks/<task>.parquet`` exists and holds that task; it is
 written atomically after the task's other files, so a run killed at any moment (even SIGKILL)
-loses only unfinished tasks. The assembled tables hold no wall-clock values except
-``runs.parquet``'s ``seconds``, so a resumed sweep ends with the same files as an
-uninterrupted one.
+loses only unfinished tasks. The assembled tables hold no wall-clock values except the
+``seconds`` of ``runs.parquet`` and ``progress.parquet``, so a resumed sweep ends with the
+same other files as an uninterrupted one (for tasks without a time budget).
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ from typing import Any
 import pandas as pd
 
 from ..front import KEY_COLUMNS, KEY_DTYPES, Front
+from ..solvers.budget import PROGRESS_COLUMNS, PROGRESS_DTYPES
 from .files import TMP_SUFFIX, atomic_write_text, exclusive_lock
 from .fronts import front_metadata, load_front, validate_front_table
 from .tables import csv_text, read_json, read_parquet_with_meta, versions, write_json, write_parquet
@@ -45,7 +46,7 @@ __all__ = [
 FRONTS_FORMAT = "pareto_rovers.fronts/1"
 RUNS_FORMAT = "pareto_rovers.runs/1"
 TRACES_FORMAT = "pareto_rovers.traces/1"
-TRACE_POINTS_FORMAT = "pareto_rovers.trace_points/1"
+PROGRESS_FORMAT = "pareto_rovers.progress/1"
 RUN_COLUMNS = [
     "task_id",
     "scenario",
@@ -58,11 +59,15 @@ RUN_COLUMNS = [
     "message",
 ]
 RUN_DTYPES = {"seed": "int64", "seconds": "float64", "evaluations": "int64", "n_points": "int64"}
-#: A trace's per-generation columns and its archive-point columns (natural units).
+#: A trace's per-generation columns.
 TRACE_COLUMNS = ["generation", "evaluations", "hv", "n_points"]
-POINT_COLUMNS = ["generation", "evaluations", "f1", "f2"]
-#: Row kinds of a task's trace file, which holds both tables in one.
-_GENERATION, _POINT = "generation", "point"
+TRACE_DTYPES = {"generation": "int64", "evaluations": "int64", "hv": "float64", "n_points": "int64"}
+#: The tables of a task's side file (its rows told apart by a ``kind`` column): the front's
+#: attribute, its columns and their types.
+_SIDE_TABLES = {
+    "trace": (TRACE_COLUMNS, TRACE_DTYPES),
+    "progress": (PROGRESS_COLUMNS, PROGRESS_DTYPES),
+}
 #: Metadata keys that hold wall-clock values (kept out of the assembled fronts).
 _TIMING_KEYS = ("seconds",)
 
@@ -76,7 +81,8 @@ class TaskRecord:
     task : dict
         The task's spec (``TaskSpec.to_dict()``); ``task["task_id"]`` names its files.
     front : Front
-        Its front (empty for a failed task), with traces for evolutionary ones.
+        Its front (empty for a failed task), with its progress and, for evolutionary ones,
+        its trace.
     status : {"ok", "empty", "failed"}
         ``"empty"``: ran and found no feasible point; ``"failed"``: raised.
     seconds : float
@@ -111,15 +117,15 @@ class SweepTables:
     tasks : dict
         Per task id, in sweep order: its provenance (spec, senses, status, message, options,
         payoff table, ...); failed tasks included.
-    runs, traces, trace_points : pandas.DataFrame
-        ``runs.parquet``, ``traces.parquet``, ``trace_points.parquet``.
+    runs, traces, progress : pandas.DataFrame
+        ``runs.parquet``, ``traces.parquet``, ``progress.parquet``.
     """
 
     fronts: pd.DataFrame
     tasks: dict[str, dict[str, Any]]
     runs: pd.DataFrame
     traces: pd.DataFrame
-    trace_points: pd.DataFrame
+    progress: pd.DataFrame
 
 
 class SweepFolder:
@@ -144,7 +150,7 @@ class SweepFolder:
         return self.path / "tasks" / f"{task_id}.parquet"
 
     def trace_file(self, task_id: str) -> Path:
-        """``tasks/<task>.trace.parquet``: a finished evolutionary task's traces."""
+        """``tasks/<task>.trace.parquet``: a finished task's progress and trace."""
         return self.path / "tasks" / f"{task_id}.trace.parquet"
 
     def csv_file(self, task_id: str) -> Path:
@@ -182,7 +188,7 @@ class SweepFolder:
     # -- one task ----------------------------------------------------------------------
 
     def write_task(self, record: TaskRecord) -> None:
-        """Write a finished task: trace, CSV, then the task file (which marks it finished)."""
+        """Write a finished task: side file, CSV, then the task file (which marks it finished)."""
         front, task_id = record.front, record.task_id
         t = record.task
         if len(front) and not (
@@ -191,12 +197,9 @@ class SweepFolder:
             and (front.data["seed"] == t["seed"]).all()
         ):
             raise ValueError(f"the front of task {task_id} is labelled for another task")
-        if front.trace is not None:
-            write_parquet(
-                self.trace_file(task_id),
-                _encode_trace(front.trace, front.trace_points),
-                {"task": task_id},
-            )
+        side = _encode_side(front)
+        if side is not None:
+            write_parquet(self.trace_file(task_id), side, {"task": task_id})
         atomic_write_text(self.csv_file(task_id), csv_text(front.data))
         extra = {
             "task": record.task,
@@ -225,10 +228,10 @@ class SweepFolder:
         if not path.exists():
             return None
         try:
-            traces = None
+            side = {}
             if trace_path.exists():
-                traces = _decode_trace(read_parquet_with_meta(trace_path)[0])
-            front = load_front(path, traces=traces)
+                side = _decode_side(read_parquet_with_meta(trace_path)[0])
+            front = load_front(path, **side)
             m = front.meta
             if not isinstance(m.get("task"), dict) or not (same or _equal)(m["task"], task):
                 return None
@@ -260,16 +263,13 @@ class SweepFolder:
         fronts = _concat_fronts([r.front.data for r in records])
         runs = pd.DataFrame([_run_row(r) for r in records], columns=RUN_COLUMNS).astype(RUN_DTYPES)
         write_parquet(self.path / "runs.parquet", runs, {"format": RUNS_FORMAT})
-        traced = [r for r in records if r.front.trace is not None]
         write_parquet(
-            self.path / "traces.parquet",
-            _stack_traces(traced, "trace", TRACE_COLUMNS),
-            {"format": TRACES_FORMAT},
+            self.path / "traces.parquet", _stack(records, "trace"), {"format": TRACES_FORMAT}
         )
         write_parquet(
-            self.path / "trace_points.parquet",
-            _stack_traces(traced, "trace_points", POINT_COLUMNS),
-            {"format": TRACE_POINTS_FORMAT},
+            self.path / "progress.parquet",
+            _stack(records, "progress"),
+            {"format": PROGRESS_FORMAT},
         )
         write_parquet(
             self.path / "fronts.parquet",
@@ -297,7 +297,7 @@ class SweepFolder:
         for name, fmt in (
             ("runs", RUNS_FORMAT),
             ("traces", TRACES_FORMAT),
-            ("trace_points", TRACE_POINTS_FORMAT),
+            ("progress", PROGRESS_FORMAT),
         ):
             path = self.path / f"{name}.parquet"
             tables[name], m = read_parquet_with_meta(path)
@@ -314,19 +314,23 @@ def _equal(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
     return a == b
 
 
-def _encode_trace(trace: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
-    """Both trace tables as one, a ``kind`` column telling their rows apart."""
-    gen = trace[TRACE_COLUMNS].assign(kind=_GENERATION, f1=float("nan"), f2=float("nan"))
-    pts = points[POINT_COLUMNS].assign(kind=_POINT, hv=float("nan"), n_points=-1)
-    return pd.concat([gen, pts[gen.columns]], ignore_index=True)
+def _encode_side(front: Front) -> pd.DataFrame | None:
+    """A front's progress and trace as one table, a ``kind`` column telling rows apart."""
+    parts = [
+        getattr(front, name)[cols].assign(kind=name)
+        for name, (cols, _) in _SIDE_TABLES.items()
+        if getattr(front, name) is not None
+    ]
+    return pd.concat(parts, ignore_index=True) if parts else None
 
 
-def _decode_trace(df: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The inverse of :func:`_encode_trace`: the trace and the archive points."""
-    gen = df[df["kind"] == _GENERATION][TRACE_COLUMNS].reset_index(drop=True)
-    pts = df[df["kind"] == _POINT][POINT_COLUMNS].reset_index(drop=True)
-    types = {"generation": "int64", "evaluations": "int64"}
-    return gen.astype({**types, "n_points": "int64"}), pts.astype(types)
+def _decode_side(df: pd.DataFrame) -> dict[str, pd.DataFrame]:
+    """The inverse of :func:`_encode_side`: the tables it holds, by attribute name."""
+    return {
+        name: df[df["kind"] == name][cols].reset_index(drop=True).astype(types)
+        for name, (cols, types) in _SIDE_TABLES.items()
+        if (df["kind"] == name).any()
+    }
 
 
 def _provenance(r: TaskRecord) -> dict[str, Any]:
@@ -379,20 +383,19 @@ def _concat_fronts(frames: list[pd.DataFrame]) -> pd.DataFrame:
     return pd.concat(parts, ignore_index=True).astype(KEY_DTYPES)
 
 
-def _stack_traces(records: list[TaskRecord], attr: str, columns: list[str]) -> pd.DataFrame:
-    """One trace table of every evolutionary task, led by the task's identity."""
+def _stack(records: Sequence[TaskRecord], name: str) -> pd.DataFrame:
+    """One table of every task's ``name`` side table, led by the task's identity."""
     lead = ["task_id", "scenario", "method", "seed"]
+    cols, types = _SIDE_TABLES[name]
     parts = []
     for r in records:
+        table = getattr(r.front, name)
+        if table is None:
+            continue
         t = r.task
         head = {"task_id": r.task_id, "scenario": t["scenario"], "method": t["method"]}
-        parts.append(getattr(r.front, attr)[columns].assign(**head, seed=t["seed"]))
+        parts.append(table[cols].assign(**head, seed=t["seed"]))
     if not parts:
-        return pd.DataFrame(columns=[*lead, *columns]).astype(
-            {"seed": "int64", "generation": "int64", "evaluations": "int64"}
-        )
-    df = pd.concat(parts, ignore_index=True)[[*lead, *columns]]
-    types = {"seed": "int64", "generation": "int64", "evaluations": "int64"}
-    if "n_points" in columns:
-        types["n_points"] = "int64"
-    return df.astype(types)
+        return pd.DataFrame(columns=[*lead, *cols]).astype({"seed": "int64", **types})
+    df = pd.concat(parts, ignore_index=True)[[*lead, *cols]]
+    return df.astype({"seed": "int64", **types})

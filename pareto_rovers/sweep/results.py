@@ -39,8 +39,11 @@ class SweepData:
         payoff table, ...).
     runs : pandas.DataFrame
         ``runs.parquet``.
-    traces, trace_points : pandas.DataFrame
-        Evolutionary traces (possibly empty).
+    traces : pandas.DataFrame
+        Evolutionary traces, one row per generation (possibly empty).
+    progress : pandas.DataFrame
+        Every task's front at fixed fractions of its run
+        (:func:`~pareto_rovers.solvers.budget.Clock.progress`).
     """
 
     path: Path
@@ -48,7 +51,7 @@ class SweepData:
     tasks: dict[str, dict[str, Any]]
     runs: pd.DataFrame
     traces: pd.DataFrame
-    trace_points: pd.DataFrame
+    progress: pd.DataFrame
 
     @property
     def scenarios(self) -> list[str]:
@@ -177,5 +180,5 @@ def load_sweep(path: str | Path) -> SweepData:
         tasks=t.tasks,
         runs=t.runs,
         traces=t.traces,
-        trace_points=t.trace_points,
+        progress=t.progress,
     )

@@ -259,7 +259,7 @@ def _copy_outcome(stored: TaskRecord, task: TaskSpec) -> TaskOutcome:
     data = front.data.assign(scenario=pd.Series([task.scenario] * len(front), dtype="string"))
     meta = {k: v for k, v in front.meta.items() if k not in ("task", "status", "seconds")}
     meta["reused_from"] = stored.task_id
-    copy = Front(data, front.senses, meta, front.trace, front.trace_points)
+    copy = Front(data, front.senses, meta, front.trace, front.progress)
     return TaskOutcome(task, stored.status, copy, 0.0, stored.evaluations, stored.message)
 
 

@@ -163,6 +163,7 @@ def load_spec(
     *,
     methods: Sequence[str] | None = None,
     seeds: Sequence[int] | None = None,
+    budget: str | int | None = None,
 ) -> SweepSpec:
     """Read a sweep file or a scenario file and expand it into tasks.
 
@@ -173,6 +174,8 @@ def load_spec(
     methods, seeds : sequence, optional
         Override the file's lists (for a scenario file they are the only source; defaults:
         :data:`DEFAULT_METHODS` and ``[0]``).
+    budget : str or int, optional
+        Every method's ``budget`` (``"30s"``, or evaluations), over the file's.
 
     Raises
     ------
@@ -195,6 +198,8 @@ def load_spec(
         name = path.stem
     use_methods = list(methods) if methods is not None else (file_methods or DEFAULT_METHODS)
     use_seeds = list(seeds) if seeds is not None else (file_seeds or [0])
+    if budget is not None:
+        method_opts = {m: {**method_opts.get(m, {}), "budget": budget} for m in METHODS}
     problems = _expand_grid(problems, grid, src)
     labels = [label for _, label, _ in problems]
     dup = {x for x in labels if labels.count(x) > 1}
@@ -271,6 +276,8 @@ def stage_tasks(tasks: Sequence[TaskSpec], task: TaskSpec) -> tuple[TaskSpec, ..
     if not entry.reuses_stages:
         return None
     opts, payoff = task.method_options(), task.payoff_options()
+    if opts.budget is not None:
+        return None
     found = []
     for field, stage in entry.stages.items():
         want = getattr(opts, field)

@@ -1,0 +1,315 @@
+"""Budgets: how much a run may spend, and the archive of everything it found on the way.
+
+A :class:`Budget` is seconds of wall time (``"90s"``, ``"2min"``, ``"1.5h"``) or a number of
+evaluations (``200000``: designs simulated, as every method counts them in its ``meta``). A
+:class:`Clock` runs one method's run against its budget (or against none): it counts the
+evaluations the run pays, says when the budget is spent, and keeps the run's
+:class:`Archive`, every feasible non-dominated design any stage met, with the moment each
+arrived. From the arrivals, :meth:`Clock.progress` gives the front as it stood at
+:data:`CHECKPOINTS` even fractions of the budget (of the evaluations spent, without a
+budget): the run's front at any cost, for figures and for scoring methods at the same
+budget.
+
+A budget in seconds is checked between generations, between SLSQP starts and at every SLSQP
+iteration, so a run ends at most one generation, or one SLSQP iteration and the exact
+evaluation of its answer, after the budget. An evaluation budget gives the same front on
+every machine; a time budget does not (a faster machine goes further).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import time
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..front import nondominated_mask
+
+__all__ = [
+    "Budget",
+    "Clock",
+    "Archive",
+    "CHECKPOINTS",
+    "PROGRESS_COLUMNS",
+    "progress_front",
+]
+
+#: Checkpoints of a run's progress: the front at k / CHECKPOINTS of its budget, k = 1..
+CHECKPOINTS = 64
+#: Columns of a progress table: one row per point of the front at each checkpoint (a
+#: checkpoint whose front is empty has one row with NaN objectives).
+PROGRESS_COLUMNS = ["checkpoint", "seconds", "evaluations", "f1", "f2"]
+PROGRESS_DTYPES = {
+    "checkpoint": "int64",
+    "seconds": "float64",
+    "evaluations": "int64",
+    "f1": "float64",
+    "f2": "float64",
+}
+
+_UNITS = {"s": 1.0, "sec": 1.0, "min": 60.0, "m": 60.0, "h": 3600.0}
+_TIME = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(s|sec|min|m|h)\s*$")
+
+
+@dataclasses.dataclass(frozen=True)
+class Budget:
+    """Seconds of wall time or a number of evaluations (exactly one of them).
+
+    Attributes
+    ----------
+    seconds : float or None
+        Wall time.
+    evaluations : int or None
+        Designs simulated.
+    """
+
+    seconds: float | None = None
+    evaluations: int | None = None
+
+    @classmethod
+    def parse(cls, value: Any) -> Budget | None:
+        """A budget from an option value: ``"90s"``, ``"2min"``, ``"1.5h"``, ``200000``.
+
+        ``None`` stays ``None`` (no budget).
+
+        Raises
+        ------
+        ValueError
+            Anything else (the message says what is accepted).
+        """
+        if value is None or isinstance(value, Budget):
+            return value
+        if isinstance(value, int) and not isinstance(value, bool):
+            if value < 1:
+                raise ValueError(f"must be at least 1 evaluation, got {value}")
+            return cls(evaluations=int(value))
+        if isinstance(value, str):
+            m = _TIME.match(value)
+            if m:
+                seconds = float(m.group(1)) * _UNITS[m.group(2)]
+                if seconds > 0 and math.isfinite(seconds):
+                    return cls(seconds=seconds)
+        raise ValueError(
+            'must be seconds ("90s", "2min", "1.5h") or a number of evaluations '
+            f"(an integer), got {value!r}"
+        )
+
+    @property
+    def unit(self) -> str:
+        """``"seconds"`` or ``"evaluations"``."""
+        return "seconds" if self.seconds is not None else "evaluations"
+
+    @property
+    def amount(self) -> float:
+        """The budget in its unit."""
+        return float(self.seconds if self.seconds is not None else self.evaluations)
+
+    def canonical(self) -> str | int:
+        """The option value that means this budget: ``"90s"`` or ``200000``."""
+        if self.seconds is not None:
+            return f"{self.seconds:g}s"
+        return int(self.evaluations)
+
+    def __str__(self) -> str:
+        if self.seconds is not None:
+            return f"{self.seconds:g} s"
+        return f"{self.evaluations} evaluations"
+
+
+def check_budget(value: Any) -> str | None:
+    """Why ``value`` is not a budget option (``None``: it is one, or no budget)."""
+    try:
+        Budget.parse(value)
+    except ValueError as e:
+        return str(e)
+    return None
+
+
+class Archive:
+    """Every feasible non-dominated design offered, each with when it arrived.
+
+    Designs come in batches with their exact minimized objectives and feasibility; a batch's
+    feasible designs join, and any design another dominates leaves (of exact duplicates the
+    one that came first stays). The front therefore never loses hypervolume. Non-dominated
+    filtering is pymoo's non-dominated sorting, one vectorized call per batch.
+
+    Parameters
+    ----------
+    n_var : int
+        Design length.
+    """
+
+    def __init__(self, n_var: int) -> None:
+        self.X = np.zeros((0, n_var))
+        self.F = np.zeros((0, 2))
+        self._arrivals: list[tuple[float, int, np.ndarray]] = []
+
+    def add(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray, seconds: float,
+            evaluations: int) -> None:  # fmt: skip
+        """Offer designs ``X`` with minimized objectives ``F`` and their feasibility."""
+        ok = np.asarray(feasible, bool) & np.isfinite(F).all(axis=1)
+        if not ok.any():
+            return
+        X = np.vstack([self.X, np.asarray(X, float)[ok]])
+        F = np.vstack([self.F, np.asarray(F, float)[ok]])
+        keep = nondominated_mask(F)
+        new = keep[len(self.F) :]
+        if new.any():
+            self._arrivals.append((seconds, evaluations, F[len(self.F) :][new]))
+        self.X, self.F = X[keep], F[keep]
+
+    def __len__(self) -> int:
+        return len(self.F)
+
+    @property
+    def arrivals(self) -> list[tuple[float, int, np.ndarray]]:
+        """``(seconds, evaluations, F)`` of each batch that brought a non-dominated point."""
+        return self._arrivals
+
+
+class Clock:
+    """One run against its budget: the time and evaluations spent, the archive it keeps.
+
+    A run's stages share one clock; :meth:`stage` caps the current stage at a fraction of
+    the budget (cumulative: a stage that ends early leaves the rest to the next).
+
+    Parameters
+    ----------
+    budget : Budget or None
+        ``None``: no limit (the run stops as its options say).
+    n_var : int
+        Design length (for the archive).
+    """
+
+    def __init__(self, budget: Budget | None, n_var: int) -> None:
+        self.budget = budget
+        self.t0 = time.perf_counter()
+        self.evaluations = 0
+        self.archive = Archive(n_var)
+        self._end = 1.0
+        self._in_flight = 0
+        self._ticks: list[tuple[int, float]] = [(0, 0.0)]
+
+    @property
+    def seconds(self) -> float:
+        """Seconds since the run started."""
+        return time.perf_counter() - self.t0
+
+    def spend(self, evaluations: int) -> None:
+        """Count evaluations the run paid (and note when)."""
+        self.evaluations += int(evaluations)
+        self._in_flight = 0
+        self._ticks.append((self.evaluations, self.seconds))
+
+    def spent(self) -> float:
+        """What has been spent, in the budget's unit (evaluations without a budget)."""
+        if self.budget is not None and self.budget.seconds is not None:
+            return self.seconds
+        return float(self.evaluations + self._in_flight)
+
+    def fraction(self) -> float:
+        """Share of the budget spent (0 without a budget)."""
+        return 0.0 if self.budget is None else self.spent() / self.budget.amount
+
+    def exhausted(self) -> bool:
+        """Whether the current stage's share of the budget (all of it by default) is spent."""
+        return self.budget is not None and self.fraction() >= self._end
+
+    def remaining(self) -> float:
+        """Share of the budget left to the current stage (``inf`` without a budget)."""
+        return math.inf if self.budget is None else max(0.0, self._end - self.fraction())
+
+    def in_flight(self, evaluations: int) -> None:
+        """Evaluations a solver has made but not yet reported (checked against the budget)."""
+        self._in_flight = int(evaluations)
+
+    def stage(self, end: float) -> _Stage:
+        """``with clock.stage(0.5):`` caps what runs inside at half the budget spent in all."""
+        return _Stage(self, end)
+
+    def offer(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray) -> None:
+        """Offer designs met (minimized objectives ``F``) to the run's archive."""
+        self.archive.add(X, F, feasible, self.seconds, self.evaluations)
+
+    def progress(self, senses) -> pd.DataFrame:
+        """The run's front at each checkpoint (see :data:`PROGRESS_COLUMNS`), natural units.
+
+        Checkpoint k holds every arrival up to k / :data:`CHECKPOINTS` of the budget (of the
+        evaluations spent in all, without a budget); its ``seconds`` and ``evaluations`` are
+        that moment's (the other unit read off the run's record of both, linearly between
+        records). The last checkpoint holds everything, at what the run spent in all.
+        """
+        timed = self.budget is not None and self.budget.seconds is not None
+        total = self.budget.amount if self.budget is not None else float(self.evaluations)
+        ticks = np.array(self._ticks + [(self.evaluations, self.seconds)], float)
+        arrivals = self.archive.arrivals
+        F = np.zeros((0, 2))
+        rows: list[tuple] = []
+        i = 0
+        for k in range(1, CHECKPOINTS + 1):
+            end = math.inf if k == CHECKPOINTS else total * k / CHECKPOINTS
+            first = i
+            while i < len(arrivals) and arrivals[i][0 if timed else 1] <= end:
+                i += 1
+            if i > first:
+                F = np.vstack([F, *(a[2] for a in arrivals[first:i])])
+                F = F[nondominated_mask(F)]
+            if k == CHECKPOINTS:
+                secs, evals = ticks[-1, 1], ticks[-1, 0]
+            elif timed:
+                secs, evals = end, np.interp(end, ticks[:, 1], ticks[:, 0])
+            else:
+                secs, evals = np.interp(end, ticks[:, 0], ticks[:, 1]), end
+            secs, evals = float(secs), int(round(evals))
+            if len(F):
+                f1, f2 = senses.natural(F).T
+                rows += [(k, secs, evals, a, b) for a, b in zip(f1, f2, strict=True)]
+            else:
+                rows.append((k, secs, evals, math.nan, math.nan))
+        return pd.DataFrame(rows, columns=PROGRESS_COLUMNS).astype(PROGRESS_DTYPES)
+
+
+class _Stage:
+    def __init__(self, clock: Clock, end: float) -> None:
+        self.clock, self.end = clock, float(end)
+
+    def __enter__(self) -> Clock:
+        self.saved = self.clock._end
+        self.clock._end = min(self.saved, self.end)
+        return self.clock
+
+    def __exit__(self, *exc) -> None:
+        self.clock._end = self.saved
+
+
+#: A checkpoint counts as within a budget up to this share beyond it (a run may finish its
+#: last generation or SLSQP iteration after its budget).
+OVERSHOOT = 0.05
+
+
+def progress_front(progress: pd.DataFrame, budget: Budget) -> pd.DataFrame:
+    """The front of the last checkpoint within ``budget`` (and :data:`OVERSHOOT`).
+
+    Parameters
+    ----------
+    progress : pandas.DataFrame
+        A run's progress table.
+    budget : Budget
+        Where to read it.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``f1``, ``f2`` of the front the run held then (empty when it held none, or when its
+        first checkpoint is already past ``budget``).
+    """
+    col = budget.unit
+    at = progress[progress[col] <= budget.amount * (1 + OVERSHOOT)]
+    if at.empty:
+        return progress.iloc[:0][["f1", "f2"]]
+    last = at[at["checkpoint"] == at["checkpoint"].max()]
+    return last[["f1", "f2"]].dropna()
