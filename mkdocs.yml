@@ -12,6 +12,7 @@ nav:
   - Getting started: index.md
   - Scenario files: scenarios.md
   - Methods: methods.md
+  - Budgets and progress: budgets.md
   - Sweeps and Dask: sweeps.md
   - Exploring and choosing: explore.md
   - The model: model.md

@@ -6,7 +6,9 @@ A page writes a marker on a line of its own and the build puts the table there:
   (``SCENARIO_KEYS`` and the ``Scenario`` docstring);
 - ``<!-- methods -->``: every method of the registry, what it does, its label and extra;
 - ``<!-- options: NAME -->``: the options a user sets for method ``NAME`` (or ``payoff``,
-  ``solve``), from its options class.
+  ``solve``), from its options class;
+- ``<!-- budget-shares -->``: how the hybrid splits a budget across its stages
+  (``hybrid.BUDGET_SHARES``).
 
 It also turns the Sphinx roles of the numpydoc docstrings (``:class:`~a.b.C```), which
 mkdocstrings leaves as they are, into code, linked where the page documents the object.
@@ -21,7 +23,9 @@ import json
 import re
 from typing import Any
 
-MARKER = re.compile(r"^<!-- (scenario-keys|methods|options: [\w-]+) -->$", re.MULTILINE)
+MARKER = re.compile(
+    r"^<!-- (scenario-keys|methods|budget-shares|options: [\w-]+) -->$", re.MULTILINE
+)
 
 
 def _value(v: Any) -> str:
@@ -95,6 +99,28 @@ def options_table(name: str) -> str:
     return "\n".join(rows)
 
 
+_STAGE_NAMES = {
+    "payoff": "the payoff table",
+    "weighted_sum": "the weighted-sum front",
+    "epsilon": "the epsilon-constraint front",
+    "nsga2": "NSGA-II seeded with both fronts",
+    "focus": "the focused run",
+    "push": "the push",
+}
+
+
+def budget_shares_table() -> str:
+    """The hybrid's stages under a budget: where each ends, its own share."""
+    from pareto_rovers.solvers.hybrid import BUDGET_SHARES
+
+    rows = ["| stage | ends when this much is spent | its own share |", "| --- | ---: | ---: |"]
+    before = 0.0
+    for stage, end in BUDGET_SHARES.items():
+        rows.append(f"| {_STAGE_NAMES[stage]} | {end:.0%} | {end - before:.0%} |")
+        before = end
+    return "\n".join(rows)
+
+
 def render(markdown: str) -> str:
     """Replace every marker with its table."""
 
@@ -104,6 +130,8 @@ def render(markdown: str) -> str:
             return scenario_key_table()
         if what == "methods":
             return methods_table()
+        if what == "budget-shares":
+            return budget_shares_table()
         return options_table(what.split(": ", 1)[1])
 
     return MARKER.sub(table, markdown)

@@ -21,7 +21,7 @@ from .model.repair import (
 from .model.scenario import Scenario, load_scenario, parse_scenario
 from .model.swarm import Trajectory, simulate
 
-__version__ = "0.4.0"
+__version__ = "0.5.0.dev0"
 
 __all__ = [
     "Constraints",

@@ -190,7 +190,7 @@ def test_hybrid_stage_defaults_are_the_pure_methods_defaults():
     h = HybridOptions()
     assert h.weighted_sum == WeightedSumOptions() and h.epsilon == EpsilonOptions()
     assert HybridOptions.from_mapping({"weighted_sum": {}}).weighted_sum == WeightedSumOptions()
-    assert HybridOptions.names(nested=False) == ("pop_size", "n_gen")
+    assert HybridOptions.names(nested=False) == ("pop_size", "n_gen", "budget")
 
 
 @pytest.mark.parametrize(
@@ -297,7 +297,12 @@ def test_front_is_frozen_and_built_once():
 def test_evolutionary_front_is_built_with_its_traces(sim1):
     front = evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
     assert front.trace["generation"].tolist() == [1, 2]
-    assert front.meta["options"] == {"algorithm": "nsga2", "pop_size": 8, "n_gen": 2}
+    assert front.meta["options"] == {
+        "algorithm": "nsga2",
+        "budget": None,
+        "pop_size": 8,
+        "n_gen": 2,
+    }
 
 
 # ---------------------------------------------------------------------------------------

@@ -15,6 +15,7 @@ from reference_model import reference_evaluate, reference_recheck
 from pareto_rovers import evaluate_designs, load_scenario
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.front import KEY_COLUMNS, nondominated_mask
+from pareto_rovers.solvers.budget import CHECKPOINTS
 from pareto_rovers.solvers.evolutionary import ALGORITHMS, evolve_front
 
 RUNNABLE = ("nsga2", "nsga3", "moead", "smsemoa")
@@ -72,11 +73,11 @@ def test_rover_front_is_exactly_feasible_by_the_reference(sim1, fronts, algorith
 
 
 @pytest.mark.parametrize("algorithm", RUNNABLE)
-def test_trace_and_trace_points(fronts, algorithm):
+def test_trace_and_progress(fronts, algorithm):
     front = fronts[algorithm]
-    tr, pts = front.trace, front.trace_points
+    tr, pts = front.trace, front.progress
     assert list(tr.columns) == ["generation", "evaluations", "hv", "n_points"]
-    assert list(pts.columns) == ["generation", "evaluations", "f1", "f2"]
+    assert list(pts.columns) == ["checkpoint", "seconds", "evaluations", "f1", "f2"]
     assert tr["generation"].tolist() == list(range(1, GEN + 1))
     assert str(tr["generation"].dtype) == "int64" and str(tr["n_points"].dtype) == "int64"
     assert np.all(np.diff(tr["evaluations"]) >= 0)
@@ -84,11 +85,13 @@ def test_trace_and_trace_points(fronts, algorithm):
     # the archive only improves: its hypervolume (final normalization) never drops
     assert np.all(np.diff(tr["hv"].to_numpy()) >= -1e-12), tr["hv"].tolist()
     assert tr["hv"].iloc[-1] > 0
-    # trace_points holds the archive of every generation; the last one is the front
-    counts = pts.groupby("generation").size().reindex(tr["generation"], fill_value=0)
-    np.testing.assert_array_equal(counts.to_numpy(), tr["n_points"].to_numpy())
+    # progress: the archive at 64 checkpoints of the evaluations; the last one is the front
+    assert pts["checkpoint"].unique().tolist() == list(range(1, CHECKPOINTS + 1))
     assert tr["n_points"].iloc[-1] == len(front)
-    last = pts[pts["generation"] == GEN].sort_values(["f1", "f2"])
+    by = pts.groupby("checkpoint")["evaluations"].first()
+    assert np.all(np.diff(by.to_numpy()) >= 0)
+    assert by.iloc[-1] == front.meta["evaluations"]
+    last = pts[pts["checkpoint"] == CHECKPOINTS].sort_values(["f1", "f2"])
     np.testing.assert_array_equal(last["f1"].to_numpy(), front.f1)
     np.testing.assert_array_equal(last["f2"].to_numpy(), front.f2)
     ideal, nadir = bounds_of(front.F)
@@ -98,7 +101,12 @@ def test_trace_and_trace_points(fronts, algorithm):
 @pytest.mark.parametrize("algorithm", RUNNABLE)
 def test_meta_records_options_and_counts(fronts, algorithm):
     meta = fronts[algorithm].meta
-    assert meta["options"] == {"algorithm": algorithm, "pop_size": POP, "n_gen": GEN}
+    assert meta["options"] == {
+        "algorithm": algorithm,
+        "budget": None,
+        "pop_size": POP,
+        "n_gen": GEN,
+    }
     # every evaluation counted: what the trace's last generation says pymoo had evaluated
     assert meta["evaluations"] == fronts[algorithm].trace["evaluations"].iloc[-1] >= GEN
     assert meta["penalized"] is (algorithm == "moead")
@@ -109,7 +117,8 @@ def test_same_seed_same_front_other_seed_other_front(sim1, fronts, algorithm):
     again = evolve_front(sim1, algorithm=algorithm, pop_size=POP, n_gen=GEN, seed=0)
     pd.testing.assert_frame_equal(again.data, fronts[algorithm].data, check_exact=True)
     pd.testing.assert_frame_equal(again.trace, fronts[algorithm].trace, check_exact=True)
-    pd.testing.assert_frame_equal(again.trace_points, fronts[algorithm].trace_points)
+    cols = ["checkpoint", "evaluations", "f1", "f2"]  # seconds are wall time
+    pd.testing.assert_frame_equal(again.progress[cols], fronts[algorithm].progress[cols])
     other = evolve_front(sim1, algorithm=algorithm, pop_size=POP, n_gen=GEN, seed=1)
     assert set(other.data["seed"]) == {1}
     a = fronts[algorithm].data[["f1", "f2", *fronts[algorithm].design_columns]].to_numpy()
@@ -153,7 +162,7 @@ def test_no_feasible_point_gives_an_empty_front_with_a_message(algorithm):
     assert front.message == f"no feasible point found in {n} evaluations"
     assert front.trace["n_points"].tolist() == [0, 0, 0]
     assert front.trace["hv"].tolist() == [0.0, 0.0, 0.0]
-    assert len(front.trace_points) == 0
+    assert front.progress["f1"].isna().all()  # every checkpoint empty
 
 
 def test_agemoea2_needs_numba(sim1):

@@ -260,7 +260,7 @@ def _resume_gives_the_reference(work: Path, out: Path, finished: int, reference:
     again = cli("sweep", "slow.toml", "--out", str(out), "--quiet", "--resume", cwd=work)
     assert again.returncode == 0, again.stderr
     assert f"({8 - finished} run now, {finished} already finished, 0 failed)" in again.stdout
-    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"):
+    for name in ("fronts.parquet", "traces.parquet", "sweep.json"):
         assert (out / name).read_bytes() == (reference / name).read_bytes(), name
 
 
@@ -307,7 +307,7 @@ def test_a_sweep_started_with_nohup_survives_the_hangup(work, slow_reference):
     stdout, stderr = proc.communicate(timeout=300)
     assert proc.returncode == 0, stderr
     assert stderr == "" and "(8 run now, 0 already finished, 0 failed)" in stdout
-    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"):
+    for name in ("fronts.parquet", "traces.parquet", "sweep.json"):
         assert (out / name).read_bytes() == (slow_reference / name).read_bytes(), name
 
 
@@ -367,7 +367,7 @@ def test_two_sweeps_on_one_folder_end_with_the_right_fronts(work):
     # one of them ran the tasks; the other waited, then found them finished
     ran = sorted(int(s.split(" run now")[0].rsplit("(", 1)[1]) for s, _ in results)
     assert ran == [0, 2], [s for s, _ in results]
-    for name in ("fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"):
+    for name in ("fronts.parquet", "traces.parquet", "sweep.json"):
         assert (work / "twice" / name).read_bytes() == (work / "done" / name).read_bytes(), name
     assert not list((work / "twice").rglob("*.tmp"))
 

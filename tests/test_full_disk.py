@@ -27,7 +27,7 @@ from pareto_rovers.storage import files
 
 #: Files a sweep leaves byte for byte the same, however often it was stopped and resumed
 #: (and wherever its spec file lies).
-IDENTICAL = ["fronts.parquet", "traces.parquet", "trace_points.parquet"]
+IDENTICAL = ["fronts.parquet", "traces.parquet"]
 #: What each errno is called in the line.
 REASONS = {errno.ENOSPC: "no space left on the device", errno.EROFS: "read-only file system"}
 

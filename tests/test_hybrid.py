@@ -22,6 +22,7 @@ from pareto_rovers.solvers import (
     evolve_front,
     weighted_sum_front,
 )
+from pareto_rovers.solvers.budget import Clock
 from pareto_rovers.solvers.hybrid import hybrid_front
 from pareto_rovers.storage import load_front, read_parquet_with_meta
 from pareto_rovers.sweep.executors import SerialExecutor
@@ -120,7 +121,8 @@ def test_stages_give_the_same_bits_as_computing_them(by_itself, staged, kind):
     pd.testing.assert_frame_equal(h.data, by_itself.data, check_exact=True)
     if kind == "called":
         pd.testing.assert_frame_equal(h.trace, by_itself.trace, check_exact=True)
-        pd.testing.assert_frame_equal(h.trace_points, by_itself.trace_points, check_exact=True)
+        cols = ["checkpoint", "evaluations", "f1", "f2"]  # seconds are wall time
+        pd.testing.assert_frame_equal(h.progress[cols], by_itself.progress[cols], check_exact=True)
     for key in ("options", "evaluations", "stages", "message"):
         assert h.meta[key] == by_itself.meta[key], key
     assert untimed(h.meta["payoff"]) == untimed(by_itself.meta["payoff"])
@@ -190,7 +192,13 @@ def test_hybrid_hypervolume_is_at_least_every_pure_methods(pure, by_itself):
 def test_meta_of_the_hybrid(by_itself, pure):
     m = by_itself.meta
     # the resolved options: every stage option spelled out
-    assert m["options"] == {**EVO, "weighted_sum": WS, "epsilon": EPS}
+    no_budget = {"budget": None}
+    assert m["options"] == {
+        **EVO,
+        **no_budget,
+        "weighted_sum": {**WS, **no_budget},
+        "epsilon": {**EPS, **no_budget},
+    }
     assert untimed(m["payoff"]) == untimed(pure["weighted-sum"].meta["payoff"])
     st = m["stages"]
     assert st["weighted_sum_points"] == len(pure["weighted-sum"])
@@ -248,10 +256,11 @@ def test_twin_in_the_same_sweep_equals_the_twin_alone(sweeps):
     pd.testing.assert_frame_equal(
         fa.drop(columns="scenario"), fs.drop(columns="scenario"), check_exact=True
     )
-    for table in ("traces", "trace_points"):
-        ta = getattr(a, table)
+    for table in ("traces", "progress"):
+        ta, tb = getattr(a, table), getattr(b, table)
         ta = ta[ta["scenario"] == "twin"].reset_index(drop=True)
-        pd.testing.assert_frame_equal(ta, getattr(b, table), check_exact=True)
+        keep = [c for c in tb.columns if c != "seconds"]  # progress seconds are wall time
+        pd.testing.assert_frame_equal(ta[keep], tb[keep], check_exact=True)
     cols = ["task_id", "scenario", "method", "seed", "status", "evaluations", "n_points",
             "message"]  # fmt: skip
     ra = a.runs[a.runs["scenario"] == "twin"][cols].reset_index(drop=True)
@@ -313,7 +322,7 @@ def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
     model = search_model(sim1)
     evo = evolve_front(model, pop_size=16, n_gen=5, seed=0)
     opts = EvolutionaryOptions(pop_size=8, n_gen=5)
-    push = _focus(model, evo.X, evo.F, 0.0, opts, 0, Stream.PUSH)
+    push = _focus(model, evo.X, evo.F, 0.0, opts, 0, Stream.PUSH, Clock(None, model.n_var))
     # share 0: the floor is the largest area in the given front, every design it keeps is
     # an evaluated feasible design, and it starts from the design(s) holding that area
     assert push.floor == evo.f1.max() and push.evaluations > 0
@@ -321,7 +330,7 @@ def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
     # its population starts with the largest-area design, so its front keeps that area
     assert model.senses.signs[0] * push.F[:, 0].min() >= push.floor
     # one design has no range to focus on: nothing runs
-    none = _focus(model, evo.X[:1], evo.F[:1], 0.0, opts, 0, Stream.PUSH)
+    none = _focus(model, evo.X[:1], evo.F[:1], 0.0, opts, 0, Stream.PUSH, Clock(None, 1))
     assert none.floor is None and len(none.X) == 0 and none.evaluations == 0
 
 

@@ -19,6 +19,7 @@ from pareto_rovers.plots.fronts import front_overlay_data
 from pareto_rovers.plots.headings import heading_data
 from pareto_rovers.plots.paths import path_data
 from pareto_rovers.plots.weights import weights_data
+from pareto_rovers.solvers.budget import CHECKPOINTS
 from pareto_rovers.solvers.scalarize import normalized
 from pareto_rovers.sweep.results import load_sweep
 
@@ -106,23 +107,21 @@ def test_front_and_convergence_data(data):
     assert d.ideal[0] == max(np.concatenate([s.f1 for s in d.series]))  # area is maximized
     assert d.ideal[1] == min(np.concatenate([s.f2 for s in d.series]))
     c = convergence_data(data, "sim1")
-    assert sorted((s.method, s.seed) for s in c.series) == [("nsga2", 0), ("nsga2", 1)]
-    for s in c.series:
-        assert len(s.hv) == 6 and np.all(np.diff(s.hv) >= -1e-12)  # archive never loses HV
-        assert np.all(np.diff(s.evaluations) > 0)
-        assert np.all(np.diff(s.seconds) > 0) and s.seconds[-1] == pytest.approx(
-            data.runs.set_index("task_id").loc[f"sim1__nsga2__seed{s.seed}", "seconds"]
-        )
-    # the SLSQP fronts: one point each, at their run's evaluations and seconds
-    assert sorted((s.method, s.seed) for s in c.finals) == [
+    assert sorted((s.method, s.seed) for s in c.series) == [
+        ("nsga2", 0),
+        ("nsga2", 1),
         ("weighted-sum", 0),
         ("weighted-sum", 1),
     ]
     runs = data.runs.set_index("task_id")
-    for s in c.finals:
-        row = runs.loc[f"sim1__weighted-sum__seed{s.seed}"]
-        assert (s.evaluations[0], s.seconds[0]) == (row["evaluations"], row["seconds"])
-        assert 0 < s.hv[0] <= 1.1**2
+    for s in c.series:
+        # one point per checkpoint; the archive never loses HV; the last is the whole run
+        assert len(s.hv) == CHECKPOINTS and np.all(np.diff(s.hv) >= -1e-12)
+        assert np.all(np.diff(s.evaluations) >= 0) and np.all(np.diff(s.seconds) >= 0)
+        row = runs.loc[f"sim1__{s.method}__seed{s.seed}"]
+        assert s.evaluations[-1] == row["evaluations"]
+        assert s.seconds[-1] <= row["seconds"]
+        assert 0 < s.hv[-1] <= 1.1**2
 
 
 def test_plot_command_writes_every_figure(sweep_dir, capsys):

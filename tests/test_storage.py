@@ -118,7 +118,7 @@ def test_round_trip_metadata(tmp_path, real_front, sim1):
     meta = load_front(path).meta
     assert meta["format"] == FORMAT == "pareto_rovers.front/1"
     assert meta["senses"] == ["max", "min"]
-    assert meta["options"] == {"algorithm": "nsga2", "pop_size": 16, "n_gen": 6}
+    assert meta["options"] == {"algorithm": "nsga2", "budget": None, "pop_size": 16, "n_gen": 6}
     assert meta["evaluations"] == real_front.meta["evaluations"] == 16 * 6
     assert meta["seconds"] == real_front.meta["seconds"]  # the float, exactly
     assert meta["message"] == real_front.meta["message"]

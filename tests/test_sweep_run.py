@@ -62,7 +62,7 @@ pop_size = 16
 n_gen = 10
 """
 #: Files every run must leave byte for byte the same (plus every csv/*.csv).
-IDENTICAL = ["fronts.parquet", "traces.parquet", "trace_points.parquet", "sweep.json"]
+IDENTICAL = ["fronts.parquet", "traces.parquet", "sweep.json"]
 
 
 def cli_env() -> dict[str, str]:

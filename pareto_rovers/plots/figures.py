@@ -6,7 +6,6 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from ..analysis.selection import Chosen
-from ..solvers.registry import METHODS
 from ..storage import save_figure
 from ..sweep.results import SweepData
 from .convergence import convergence_data, plot_convergence
@@ -65,8 +64,7 @@ def render_figures(
         figs["fronts"] = lambda s=scenario, p=pick: plot_front_overlay(
             front_overlay_data(data, s, chosen=p)
         )
-        if any(METHODS[m].evolutionary for m in data.methods(scenario) if m in METHODS):
-            figs["convergence"] = lambda s=scenario: plot_convergence(convergence_data(data, s))
+        figs["convergence"] = lambda s=scenario: plot_convergence(convergence_data(data, s))
         files = []
         for kind in FIGURE_KINDS:
             if kind in figs and kind in kinds:

@@ -134,11 +134,12 @@ def _evolve(
     res = minimize(
         run_problem,
         algo,
-        ("n_gen", opts.n_gen) if clock.budget is None else _UntilSpent(clock),
+        ("n_gen", opts.n_gen) if clock.budget is None else _UntilSpent(archive),
         seed=_pymoo_seed(seed, stream),
         callback=archive,
         verbose=False,
         copy_algorithm=False,
+        copy_termination=False,  # its clock is the run's own, not a copy
     )
     n_eval = int(res.algorithm.evaluator.n_eval)
     meta: dict[str, Any] = {
@@ -254,14 +255,19 @@ class _Penalized(Problem):
 
 
 class _UntilSpent(Termination):
-    """pymoo termination: after the generation in which the clock's budget is spent."""
+    """pymoo termination: after the generation in which the clock's budget is spent.
 
-    def __init__(self, clock: Clock) -> None:
+    pymoo updates its termination before its callback, so the generation's evaluations are
+    spent here first (:meth:`_Archive.spend` counts each evaluation once).
+    """
+
+    def __init__(self, archive: _Archive) -> None:
         super().__init__()
-        self.clock = clock
+        self.archive = archive
 
     def _update(self, algorithm) -> float:
-        return 1.0 if self.clock.exhausted() else min(0.99, self.clock.fraction())
+        clock = self.archive.spend(algorithm)
+        return 1.0 if clock.exhausted() else min(0.99, clock.fraction())
 
 
 class _Archive(Callback):
@@ -286,15 +292,20 @@ class _Archive(Callback):
         X = np.vstack([p.get("X") for p in parts if len(p)])
         f1, f2, ok = self.model.exact(X)
         F_all = self.model.senses.minimized_columns(f1, f2)
-        n_eval = int(algorithm.evaluator.n_eval)
-        self.clock.spend(n_eval - self._paid)
-        self._paid = n_eval
+        self.spend(algorithm)
         self.clock.offer(X, F_all, ok)
         X = np.vstack([self.X, X[ok]])
         F = np.vstack([self.F, F_all[ok]])
         keep = nondominated_mask(F)
         self.X, self.F = X[keep], F[keep]
-        self.rows.append((int(algorithm.n_iter), n_eval, self.F.copy()))
+        self.rows.append((int(algorithm.n_iter), self._paid, self.F.copy()))
+
+    def spend(self, algorithm) -> Clock:
+        """Spend on the clock what pymoo evaluated since the last call; the clock."""
+        n_eval = int(algorithm.evaluator.n_eval)
+        self.clock.spend(n_eval - self._paid)
+        self._paid = n_eval
+        return self.clock
 
     def trace(self) -> pd.DataFrame:
         """One row per generation: ``generation``, ``evaluations``, ``hv``, ``n_points``."""

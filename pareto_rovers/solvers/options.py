@@ -95,7 +95,7 @@ class OptionTable:
     @classmethod
     def names(cls, *, nested: bool = True) -> tuple[str, ...]:
         """Option names, in declaration order (``nested=False``: without stage options)."""
-        return tuple(f.name for f in dataclasses.fields(cls) if nested or "check" in f.metadata)
+        return tuple(f.name for f in _fields(cls) if nested or "check" in f.metadata)
 
     @classmethod
     def from_mapping(
@@ -133,12 +133,20 @@ class OptionTable:
         return dataclasses.asdict(self)
 
 
+def _fields(cls: type[OptionTable]) -> list[dataclasses.Field]:
+    """A table's fields, its own first and then those it inherits (``budget`` last)."""
+    fields = dataclasses.fields(cls)
+    owner = {f.name: next(k for k, c in enumerate(cls.__mro__) if f.name in vars(c).get(
+        "__annotations__", {})) for f in fields}  # fmt: skip
+    return sorted(fields, key=lambda f: owner[f.name])
+
+
 def _stage_class(f: dataclasses.Field) -> type[OptionTable]:
     """The options class of a stage field (its default factory)."""
     return f.default_factory  # type: ignore[return-value]
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, kw_only=True)
 class MethodOptions(OptionTable):
     """Base of every method's options: the budget every method takes.
 
@@ -187,6 +195,8 @@ class WeightedSumOptions(MethodOptions):
 
     Attributes
     ----------
+    budget : str, int or None
+        Seconds or evaluations the run may spend (:class:`MethodOptions`).
     n_weights : int
         Number of weights.
     starts : int
@@ -203,6 +213,8 @@ class EpsilonOptions(MethodOptions):
 
     Attributes
     ----------
+    budget : str, int or None
+        Seconds or evaluations the run may spend (:class:`MethodOptions`).
     n_points : int
         Number of bounds.
     starts : int
@@ -219,14 +231,16 @@ class EvolutionaryOptions(MethodOptions):
 
     Attributes
     ----------
+    budget : str, int or None
+        Seconds or evaluations the run may spend (:class:`MethodOptions`).
     pop_size : int
         Population size.
     n_gen : int
-        Generations.
+        Generations (without a budget; with one, the run goes until it is spent).
     """
 
     pop_size: int = _option(100, _int_at_least(4), "population size")
-    n_gen: int = _option(200, _int_at_least(1), "generations")
+    n_gen: int = _option(200, _int_at_least(1), "generations (without a budget)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -235,6 +249,8 @@ class HybridOptions(MethodOptions):
 
     Attributes
     ----------
+    budget : str, int or None
+        Seconds or evaluations the run may spend (:class:`MethodOptions`).
     pop_size : int
         Population of its NSGA-II run (the focused run and the push use half).
     n_gen : int
@@ -283,6 +299,8 @@ class FixedWeightsOptions(MethodOptions):
 
     Attributes
     ----------
+    budget : str, int or None
+        Seconds or evaluations the run may spend (:class:`MethodOptions`).
     weights : str or list of list of float
         ``"metropolis"``, ``"uniform"``, ``"paper"`` or an ``(m-1) x m`` matrix.
     hybrid : HybridOptions
@@ -302,6 +320,8 @@ class SolveOptions(MethodOptions):
 
     Attributes
     ----------
+    budget : str, int or None
+        Seconds or evaluations the run may spend (:class:`MethodOptions`).
     starts : int
         SLSQP starts (and starts per objective of its payoff table).
     scalarization : {"normalized", "paper"}
@@ -334,8 +354,4 @@ def option_rows(cls: type[OptionTable]) -> list[tuple[str, Any, str]]:
     list of (str, object, str)
         In declaration order.
     """
-    return [
-        (f.name, f.default, f.metadata["doc"])
-        for f in dataclasses.fields(cls)
-        if "check" in f.metadata
-    ]
+    return [(f.name, f.default, f.metadata["doc"]) for f in _fields(cls) if "check" in f.metadata]

@@ -67,8 +67,6 @@ class Method:
         Each of its points minimizes the weighted sum at some ``a1`` on its run's payoff
         normalization: the ``a1`` choice rule (:mod:`pareto_rovers.analysis.selection`)
         picks among its points.
-    evolutionary : bool
-        It records a per-generation trace (convergence curves).
     rovers_only : bool
         It runs on rover scenarios only.
     cost : int
@@ -95,7 +93,6 @@ class Method:
     reuses_stages: bool = False
     payoff: bool = False
     scalarized: bool = False
-    evolutionary: bool = False
     rovers_only: bool = False
     cost: int = 0
     extra: str | None = None
@@ -141,7 +138,6 @@ def _evolutionary(name: str, summary: str, label: str, color: str, marker: str, 
         label=label,
         color=color,
         marker=marker,
-        evolutionary=True,
         **kw,
     )
 
@@ -188,7 +184,6 @@ _ENTRIES = (
         stages={"weighted_sum": "weighted-sum", "epsilon": "epsilon-constraint"},
         reuses_stages=True,
         payoff=True,
-        evolutionary=True,
         cost=3,
     ),
     _evolutionary("nsga3", "pymoo's NSGA-III", "NSGA-III", _C["purple"], "v"),
@@ -213,7 +208,6 @@ _ENTRIES = (
         marker="p",
         stages={"hybrid": "hybrid"},
         payoff=True,
-        evolutionary=True,
         rovers_only=True,
         check=check_fixed_weights,
     ),

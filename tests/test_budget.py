@@ -1,0 +1,281 @@
+"""Budgets: parsing, every method stops within one, progress, the hybrid's shares, the CLI."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import CONFIGS_DIR
+
+from pareto_rovers import load_scenario
+from pareto_rovers.analysis.indicators import bounds_of, hypervolume
+from pareto_rovers.cli import main
+from pareto_rovers.solvers import OptionError
+from pareto_rovers.solvers.budget import CHECKPOINTS, Budget, Clock, progress_front
+from pareto_rovers.solvers.hybrid import BUDGET_SHARES, hybrid_front
+from pareto_rovers.solvers.options import EvolutionaryOptions, WeightedSumOptions
+from pareto_rovers.solvers.registry import METHODS
+from pareto_rovers.sweep.results import load_sweep
+
+#: Small stage options, so that a budget of a few thousand evaluations runs past them.
+SMALL = {
+    "weighted-sum": {"n_weights": 3, "starts": 1},
+    "epsilon-constraint": {"n_points": 3, "starts": 1},
+    "nsga2": {"pop_size": 20},
+    "hybrid": {
+        "pop_size": 20,
+        "weighted_sum": {"n_weights": 3, "starts": 1},
+        "epsilon": {"n_points": 3, "starts": 1},
+    },
+}
+
+
+@pytest.fixture(scope="module")
+def sim1():
+    return load_scenario(CONFIGS_DIR / "sim1.toml")
+
+
+def run(sim1, name, budget, seed=0, **extra):
+    m = METHODS[name]
+    opts = m.options.from_mapping({**SMALL[name], **extra, "budget": budget})
+    return m.run(sim1, opts, seed=seed, payoff=m.options and None)
+
+
+# -- parsing -------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("value", "seconds", "evaluations", "canonical"),
+    [
+        ("90s", 90.0, None, "90s"),
+        ("1.5min", 90.0, None, "90s"),
+        ("2 m", 120.0, None, "120s"),
+        ("0.5h", 1800.0, None, "1800s"),
+        (".5s", 0.5, None, "0.5s"),
+        (200000, None, 200000, 200000),
+    ],
+)
+def test_a_budget_is_seconds_or_evaluations(value, seconds, evaluations, canonical):
+    b = Budget.parse(value)
+    assert (b.seconds, b.evaluations, b.canonical()) == (seconds, evaluations, canonical)
+    assert WeightedSumOptions(budget=value).budget == canonical
+    assert Budget.parse(None) is None
+
+
+@pytest.mark.parametrize("value", ["90", "90 days", "-1s", "0s", 0, -5, 1.5, True, "s", [90]])
+def test_anything_else_is_refused_naming_the_option(value):
+    with pytest.raises(ValueError):
+        Budget.parse(value)
+    with pytest.raises(OptionError) as e:
+        EvolutionaryOptions.from_mapping({"budget": value})
+    assert e.value.option == "budget"
+
+
+def test_every_method_takes_a_budget():
+    for m in METHODS.values():
+        assert "budget" in m.options.names(), m.name
+        assert m.options().budget is None
+
+
+# -- every method stops within its budget --------------------------------------------------
+
+
+@pytest.mark.parametrize("name", list(SMALL))
+def test_an_evaluation_budget_stops_within_five_percent_and_is_used(sim1, name):
+    budget = 6000
+    front = run(sim1, name, budget)
+    spent = front.meta["evaluations"]
+    assert 0.95 * budget <= spent <= 1.05 * budget, spent
+    assert len(front) > 0
+    # the same budget, the same front, bit for bit
+    again = run(sim1, name, budget)
+    pd.testing.assert_frame_equal(front.data, again.data, check_exact=True)
+
+
+@pytest.mark.parametrize("name", list(SMALL))
+def test_a_time_budget_stops_the_run(sim1, name):
+    t0 = time.perf_counter()
+    front = run(sim1, name, "2s")
+    wall = time.perf_counter() - t0
+    last = front.progress["seconds"].max()
+    assert 1.9 <= last <= 2.0 * 1.05, last  # the run's own clock: within 5%
+    assert wall < 2.0 * 1.05 + 1.0  # and building the front after it is quick
+    assert len(front) > 0
+
+
+def test_slsqp_stops_inside_a_start_when_the_budget_is_spent(sim1):
+    # one weighted sum with many iterations' worth of budget left out: the start is cut short
+    from pareto_rovers.solvers import solve_weighted_sum
+
+    full = solve_weighted_sum(sim1, 0.5, starts=1, seed=0)
+    cut = solve_weighted_sum(sim1, 0.5, starts=1, seed=0, budget=full.nfev // 2)
+    assert cut.nfev <= 1.05 * (full.nfev // 2) < full.nfev
+
+
+def test_a_larger_budget_refines_the_slsqp_fronts(sim1):
+    for name, key in (("weighted-sum", "a1"), ("epsilon-constraint", "eps")):
+        plain = METHODS[name].run(sim1, METHODS[name].options.from_mapping(SMALL[name]), seed=0)
+        more = run(sim1, name, 4 * plain.meta["evaluations"])
+        assert len(more.meta[key]) > len(plain.meta[key])  # rounds of halfway solves
+        ideal, nadir = bounds_of(plain.F, more.F)
+        assert hypervolume(more.F, ideal, nadir) >= hypervolume(plain.F, ideal, nadir)
+
+
+# -- progress ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", list(SMALL))
+def test_progress_never_loses_a_point_and_ends_at_the_front(sim1, name):
+    front = run(sim1, name, 6000)
+    p = front.progress
+    assert p["checkpoint"].unique().tolist() == list(range(1, CHECKPOINTS + 1))
+    ideal, nadir = bounds_of(front.F)
+    hv = []
+    for _, g in p.groupby("checkpoint"):
+        g = g.dropna()
+        hv.append(hypervolume(front.senses.minimized_columns(g.f1, g.f2), ideal, nadir))
+    assert np.all(np.diff(hv) >= -1e-12), hv
+    evals = p.groupby("checkpoint")["evaluations"].first().to_numpy()
+    np.testing.assert_array_equal(evals[:-1], np.round(6000 * np.arange(1, 64) / 64))
+    last = p[p["checkpoint"] == CHECKPOINTS].sort_values(["f1", "f2"])
+    np.testing.assert_array_equal(last["f1"].to_numpy(), front.f1)
+    np.testing.assert_array_equal(last["f2"].to_numpy(), front.f2)
+
+
+def test_progress_front_reads_the_last_checkpoint_within_a_budget():
+    p = pd.DataFrame(
+        {
+            "checkpoint": [1, 2, 2, 3],
+            "seconds": [1.0, 2.0, 2.0, 3.0],
+            "evaluations": [10, 20, 20, 30],
+            "f1": [np.nan, 1.0, 2.0, 3.0],
+            "f2": [np.nan, 1.0, 0.5, 0.1],
+        }
+    )
+    assert len(progress_front(p, Budget(seconds=1.5))) == 0  # empty at checkpoint 1
+    assert progress_front(p, Budget(evaluations=20))["f1"].tolist() == [1.0, 2.0]
+    assert progress_front(p, Budget(seconds=2.09))["f1"].tolist() == [1.0, 2.0]  # 5% grace
+    assert progress_front(p, Budget(seconds=0.5)).empty
+
+
+def test_a_clock_stage_caps_what_runs_inside_it():
+    clock = Clock(Budget(evaluations=100), n_var=1)
+    with clock.stage(0.3):
+        clock.spend(29)
+        assert not clock.exhausted()
+        clock.spend(1)
+        assert clock.exhausted()
+    assert not clock.exhausted()  # the rest of the budget is the next stage's
+    clock.spend(70)
+    assert clock.exhausted()
+
+
+# -- the hybrid's shares -------------------------------------------------------------------
+
+
+def test_the_hybrid_splits_its_budget_by_its_shares(sim1):
+    budget = 20000
+    h = run(sim1, "hybrid", budget)
+    st = h.meta["stages"]
+    spent = h.meta["evaluations"]
+    assert 0.95 * budget <= spent <= 1.05 * budget
+    pop = SMALL["hybrid"]["pop_size"]
+    slsqp_end = BUDGET_SHARES["epsilon"] * budget
+    assert st["slsqp_evaluations"] <= slsqp_end * 1.02 + 50
+    assert (
+        st["slsqp_evaluations"] + st["nsga2_evaluations"] <= BUDGET_SHARES["nsga2"] * budget + pop
+    )
+    assert st["focus_evaluations"] > 0 and st["push_evaluations"] > 0
+    with pytest.raises(ValueError, match="computes its stages itself"):
+        hybrid_front(sim1, stages=(h, h), budget=budget)
+
+
+# -- the commands --------------------------------------------------------------------------
+
+
+SPEC = """\
+[sweep]
+scenarios = ["{sim1}"]
+methods = ["weighted-sum", "nsga2", "hybrid"]
+seeds = [0]
+
+[payoff]
+starts = 1
+
+[methods.weighted-sum]
+n_weights = 3
+starts = 1
+
+[methods.nsga2]
+pop_size = 20
+
+[methods.hybrid]
+pop_size = 20
+"""
+
+
+@pytest.fixture(scope="module")
+def budget_sweep(tmp_path_factory):
+    d = tmp_path_factory.mktemp("budget")
+    spec = d / "b.toml"
+    spec.write_text(SPEC.format(sim1=(CONFIGS_DIR / "sim1.toml").as_posix()))
+    out = d / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--budget", "4000", "--quiet"]) == 0
+    return out
+
+
+def test_sweep_budget_reaches_every_task_and_its_progress_is_stored(budget_sweep):
+    data = load_sweep(budget_sweep)
+    for t, meta in data.tasks.items():
+        assert meta["options"]["budget"] == 4000, t
+        assert 0.95 * 4000 <= meta["evaluations"] <= 1.05 * 4000, t
+        assert "stages_from" not in meta  # a budgeted hybrid computes its stages
+    assert set(data.progress["task_id"]) == set(data.tasks)
+    assert (budget_sweep / "progress.parquet").exists()
+    assert not (budget_sweep / "trace_points.parquet").exists()
+
+
+def test_compare_scores_every_run_at_the_same_budget(budget_sweep, capsys):
+    out = budget_sweep / "cmp"
+    assert main(["compare", str(budget_sweep), "--budget", "1000", "--out", str(out)]) == 0
+    at = pd.read_csv(out / "compare.csv")
+    assert main(["compare", str(budget_sweep), "--out", str(out)]) == 0
+    whole = pd.read_csv(out / "compare.csv")
+    assert "scored by the front it held at 1000 evaluations" in capsys.readouterr().out
+    assert (at["hv"] <= whole["hv"] + 1e-12).all()
+    assert (at["hv"] < whole["hv"]).any()
+
+
+@pytest.mark.parametrize("flag", ["5x", "0", "-3s", "1.5"])
+def test_a_bad_budget_flag_is_one_line_and_exit_2(tmp_path, capsys, flag):
+    out = tmp_path / "o"
+    args = ["solve", str(CONFIGS_DIR / "sim1.toml"), "--budget", flag, "--out", str(out)]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--budget" in err[0]
+    assert not out.exists()
+
+
+def test_a_bad_budget_in_a_sweep_file_names_the_key(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text(
+        SPEC.format(sim1=(CONFIGS_DIR / "sim1.toml").as_posix())
+        + '\n[methods.epsilon-constraint]\nbudget = "soon"\n'
+    )
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "methods.epsilon-constraint.budget" in err and str(spec) in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_solve_budget_is_recorded(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "s"
+    args = ["solve", str(CONFIGS_DIR / "sim1.toml"), "--starts", "2", "--budget", "3000"]
+    assert main([*args, "--out", str(out)]) == 0
+    rec = json.loads((out / "solution.json").read_text())
+    assert rec["options"]["budget"] == 3000
