@@ -1,8 +1,8 @@
 """The run archive against moarchiving's bi-objective archive, fed the same batches.
 
-``pip install -e ".[bench]"`` first (moarchiving is not a dependency of the toolkit). Prints both times,
-both sizes and their ratio; docs/budgets.md says why the archive stays on pymoo's
-non-dominated sorting.
+``pip install -e ".[bench]"`` first (moarchiving is not a dependency of the toolkit).
+Prints both times, both sizes and their ratio; docs/budgets.md says why the archive stays on
+pymoo's non-dominated sorting.
 
     python benchmarks/bench_archive.py [--generations 300] [--batch 400]
 """
