@@ -59,11 +59,11 @@ STAGE_GENERATIONS = {"focus": 1 / 2, "push": 3 / 8}
 
 #: With a budget: the share of it spent when each stage ends, cumulative.
 BUDGET_SHARES = {
-    "payoff": 0.08,
-    "weighted_sum": 0.20,
-    "epsilon": 0.45,
-    "nsga2": 0.80,
-    "focus": 0.90,
+    "payoff": 0.05,
+    "weighted_sum": 0.10,
+    "epsilon": 0.20,
+    "nsga2": 0.50,
+    "focus": 0.75,
     "push": 1.0,
 }
 
