@@ -51,7 +51,7 @@ def sweep(config: Path, out: Path, budget: int, methods, seeds: str) -> float:
            "--workers", "2", "--budget", f"{budget}s", "--methods", ",".join(methods),
            "--seeds", seeds, "--quiet"]  # fmt: skip
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, cwd=ROOT)  # this tree's package
     return time.perf_counter() - t0
 
 
