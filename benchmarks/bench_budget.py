@@ -195,6 +195,7 @@ def _figure(results, budgets, methods, scenarios):
             ax.plot(x, mean, color=st["color"], marker=st["marker"], label=st["label"])
         ax.set_xscale("log")
         ax.set_xticks(budgets, [f"{b}" for b in budgets])
+        ax.set_xticks([], minor=True)
         ax.set_xlabel("budget per run (s)")
         ax.set_title(s)
     axes[0].set_ylabel("HV / best-known HV")

@@ -5,7 +5,7 @@ For each scenario and seed, three runs of ``--seconds`` each (two at once on 2 c
 - **pymoo NSGA-II with its defaults**: ``NSGA2(pop_size=100)`` on ``RoverProblem`` (no
   repair, pymoo's own sampling, crossover, mutation and constraint handling), stopped by
   pymoo's time termination;
-- **optuna's NSGAIISampler** with its constraint handling (``constraints_func``: every
+- **optuna's NSGAIISampler** with its constraint handling (``Trial.set_constraint``: every
   inequality, the target's included, and ``|h| - ROW_SUM_TOL`` of every row sum, feasible at
   ``<= 0``), one trial per design,
   stopped by ``study.optimize(timeout=...)``;
@@ -89,13 +89,12 @@ def run_optuna(scenario, seed: int, seconds: float) -> dict:
                       enumerate(zip(problem.xl, problem.xu, strict=True))])  # fmt: skip
         out = problem.evaluate(x[None], return_as_dictionary=True)
         cons = list(out["G"][0]) + list(np.abs(out["H"][0]) - ROW_SUM_TOL)
-        trial.set_user_attr("constraints", [float(c) for c in cons])
+        for k, c in enumerate(cons):
+            trial.set_constraint(f"c{k}", float(c))
         xs.append(x)
         return float(-out["F"][0, 0]), float(out["F"][0, 1])
 
-    sampler = optuna.samplers.NSGAIISampler(
-        seed=seed, constraints_func=lambda t: t.user_attrs["constraints"]
-    )
+    sampler = optuna.samplers.NSGAIISampler(seed=seed)  # reads the trials' constraints
     study = optuna.create_study(directions=["maximize", "minimize"], sampler=sampler)
     study.optimize(objective, timeout=seconds)
     return _tally(scenario, np.array(xs), len(xs))
