@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR
+from conftest import CONFIGS_DIR, TINY_SPEC
 
 from pareto_rovers import load_scenario
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume
@@ -15,7 +15,7 @@ from pareto_rovers.cli import main
 from pareto_rovers.solvers import OptionError
 from pareto_rovers.solvers.budget import CHECKPOINTS, Budget, Clock, progress_front
 from pareto_rovers.solvers.hybrid import BUDGET_SHARES, hybrid_front
-from pareto_rovers.solvers.options import EvolutionaryOptions, WeightedSumOptions
+from pareto_rovers.solvers.options import EvolutionaryOptions, PayoffOptions, WeightedSumOptions
 from pareto_rovers.solvers.registry import METHODS
 from pareto_rovers.sweep.results import load_sweep
 
@@ -37,10 +37,14 @@ def sim1():
     return load_scenario(CONFIGS_DIR / "sim1.toml")
 
 
+#: The evaluation budget of the budgeted fronts most tests read.
+EVALS = 6000
+
+
 def run(sim1, name, budget, seed=0, **extra):
     m = METHODS[name]
     opts = m.options.from_mapping({**SMALL[name], **extra, "budget": budget})
-    return m.run(sim1, opts, seed=seed, payoff=m.options and None)
+    return m.run(sim1, opts, seed=seed, payoff=PayoffOptions(starts=1))
 
 
 # -- parsing -------------------------------------------------------------------------------
@@ -82,15 +86,20 @@ def test_every_method_takes_a_budget():
 # -- every method stops within its budget --------------------------------------------------
 
 
+@pytest.fixture(scope="module")
+def budgeted(sim1):
+    """Every method's front at an evaluation budget of :data:`EVALS`."""
+    return {name: run(sim1, name, EVALS) for name in SMALL}
+
+
 @pytest.mark.parametrize("name", list(SMALL))
-def test_an_evaluation_budget_stops_within_five_percent_and_is_used(sim1, name):
-    budget = 6000
-    front = run(sim1, name, budget)
+def test_an_evaluation_budget_stops_within_five_percent_and_is_used(sim1, budgeted, name):
+    front = budgeted[name]
     spent = front.meta["evaluations"]
-    assert 0.95 * budget <= spent <= 1.05 * budget, spent
+    assert 0.95 * EVALS <= spent <= 1.05 * EVALS, spent
     assert len(front) > 0
     # the same budget, the same front, bit for bit
-    again = run(sim1, name, budget)
+    again = run(sim1, name, EVALS)
     pd.testing.assert_frame_equal(front.data, again.data, check_exact=True)
 
 
@@ -116,8 +125,9 @@ def test_slsqp_stops_inside_a_start_when_the_budget_is_spent(sim1):
 
 def test_a_larger_budget_refines_the_slsqp_fronts(sim1):
     for name, key in (("weighted-sum", "a1"), ("epsilon-constraint", "eps")):
-        plain = METHODS[name].run(sim1, METHODS[name].options.from_mapping(SMALL[name]), seed=0)
-        more = run(sim1, name, 4 * plain.meta["evaluations"])
+        opts = METHODS[name].options.from_mapping(SMALL[name])
+        plain = METHODS[name].run(sim1, opts, seed=0, payoff=PayoffOptions(starts=1))
+        more = run(sim1, name, 2 * plain.meta["evaluations"])
         assert len(more.meta[key]) > len(plain.meta[key])  # rounds of halfway solves
         ideal, nadir = bounds_of(plain.F, more.F)
         assert hypervolume(more.F, ideal, nadir) >= hypervolume(plain.F, ideal, nadir)
@@ -127,8 +137,8 @@ def test_a_larger_budget_refines_the_slsqp_fronts(sim1):
 
 
 @pytest.mark.parametrize("name", list(SMALL))
-def test_progress_never_loses_a_point_and_ends_at_the_front(sim1, name):
-    front = run(sim1, name, 6000)
+def test_progress_never_loses_a_point_and_ends_at_the_front(budgeted, name):
+    front = budgeted[name]
     p = front.progress
     assert p["checkpoint"].unique().tolist() == list(range(1, CHECKPOINTS + 1))
     ideal, nadir = bounds_of(front.F)
@@ -138,7 +148,7 @@ def test_progress_never_loses_a_point_and_ends_at_the_front(sim1, name):
         hv.append(hypervolume(front.senses.minimized_columns(g.f1, g.f2), ideal, nadir))
     assert np.all(np.diff(hv) >= -1e-12), hv
     evals = p.groupby("checkpoint")["evaluations"].first().to_numpy()
-    np.testing.assert_array_equal(evals[:-1], np.round(6000 * np.arange(1, 64) / 64))
+    np.testing.assert_array_equal(evals[:-1], np.round(EVALS * np.arange(1, 64) / 64))
     last = p[p["checkpoint"] == CHECKPOINTS].sort_values(["f1", "f2"])
     np.testing.assert_array_equal(last["f1"].to_numpy(), front.f1)
     np.testing.assert_array_equal(last["f2"].to_numpy(), front.f2)
@@ -195,34 +205,14 @@ def test_the_hybrid_splits_its_budget_by_its_shares(sim1):
 # -- the commands --------------------------------------------------------------------------
 
 
-SPEC = """\
-[sweep]
-scenarios = ["{sim1}"]
-methods = ["weighted-sum", "nsga2", "hybrid"]
-seeds = [0]
-
-[payoff]
-starts = 1
-
-[methods.weighted-sum]
-n_weights = 3
-starts = 1
-
-[methods.nsga2]
-pop_size = 20
-
-[methods.hybrid]
-pop_size = 20
-"""
-
-
 @pytest.fixture(scope="module")
 def budget_sweep(tmp_path_factory):
     d = tmp_path_factory.mktemp("budget")
     spec = d / "b.toml"
-    spec.write_text(SPEC.format(sim1=(CONFIGS_DIR / "sim1.toml").as_posix()))
+    spec.write_text(TINY_SPEC)  # Simulation I and ZDT1
     out = d / "out"
-    assert main(["sweep", str(spec), "--out", str(out), "--budget", "4000", "--quiet"]) == 0
+    args = ["--methods", "weighted-sum,nsga2,hybrid", "--seeds", "0", "--budget", "4000"]
+    assert main(["sweep", str(spec), "--out", str(out), *args, "--quiet"]) == 0
     return out
 
 
@@ -260,10 +250,7 @@ def test_a_bad_budget_flag_is_one_line_and_exit_2(tmp_path, capsys, flag):
 
 def test_a_bad_budget_in_a_sweep_file_names_the_key(tmp_path, capsys):
     spec = tmp_path / "s.toml"
-    spec.write_text(
-        SPEC.format(sim1=(CONFIGS_DIR / "sim1.toml").as_posix())
-        + '\n[methods.epsilon-constraint]\nbudget = "soon"\n'
-    )
+    spec.write_text(TINY_SPEC + '\n[methods.epsilon-constraint]\nbudget = "soon"\n')
     assert main(["sweep", str(spec), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1
