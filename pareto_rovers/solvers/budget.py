@@ -219,10 +219,6 @@ class Clock:
         """Whether the current stage's share of the budget (all of it by default) is spent."""
         return self.budget is not None and self.fraction() >= self._end
 
-    def remaining(self) -> float:
-        """Share of the budget left to the current stage (``inf`` without a budget)."""
-        return math.inf if self.budget is None else max(0.0, self._end - self.fraction())
-
     def in_flight(self, evaluations: int) -> None:
         """Evaluations a solver has made but not yet reported (checked against the budget)."""
         self._in_flight = int(evaluations)

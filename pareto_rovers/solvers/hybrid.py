@@ -213,8 +213,7 @@ def _slsqp_stages(
         with clock.stage(BUDGET_SHARES["epsilon"]):
             eps = epsilon_constraint_front(model, seed=seed, payoff=table, clock=clock,
                                            **eps_opts)  # fmt: skip
-        shared = ws.meta["payoff"]["nfev"]
-        return _Stages(ws, eps, int(ws.meta["evaluations"] + eps.meta["evaluations"] - shared))
+        return _paid(ws, eps)
     if stages is None:
         table = payoff_table(model, starts=payoff.starts, seed=seed)
         ws = weighted_sum_front(model, seed=seed, payoff=table, **opts.weighted_sum.to_dict())
@@ -236,12 +235,17 @@ def _slsqp_stages(
                     f"the stored {name} stage's payoff table had {starts} starts per "
                     f"objective, not the hybrid's {payoff.starts}"
                 )
-    shared = ws.meta["payoff"]["nfev"]  # one payoff table, paid for once
-    st = _Stages(ws, eps, int(ws.meta["evaluations"] + eps.meta["evaluations"] - shared))
+    st = _paid(ws, eps)
     clock.spend(st.evaluations)
     for front in (ws, eps):
         clock.offer(front.X, front.F, np.ones(len(front), bool))
     return st
+
+
+def _paid(ws: Front, eps: Front) -> _Stages:
+    """Both SLSQP fronts and what they cost together (their one payoff table once)."""
+    shared = ws.meta["payoff"]["nfev"]
+    return _Stages(ws, eps, int(ws.meta["evaluations"] + eps.meta["evaluations"] - shared))
 
 
 def _seed_designs(*fronts: Front) -> tuple[np.ndarray, np.ndarray]:
