@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["unit_spans", "evenly_spread", "halfway"]
+__all__ = ["unit_spans", "evenly_spread", "halfway", "coarse_to_fine"]
 
 
 def unit_spans(span: np.ndarray) -> np.ndarray:
@@ -33,3 +33,20 @@ def halfway(values, *, descending: bool = False) -> list[float]:
     v = np.sort(np.asarray(values, float))
     mid = 0.5 * (v[1:] + v[:-1])
     return [float(x) for x in (mid[::-1] if descending else mid)]
+
+
+def coarse_to_fine(n: int) -> list[int]:
+    """The indices ``0 .. n-1`` coarse to fine: the middle, the gaps' middles, the ends last.
+
+    Every prefix of the order spreads over the range as evenly as its length allows, so a
+    budgeted epsilon front that stops early still spans its front. For ``n = 11``: 5, 2, 7,
+    1, 3, 6, 8, 4, 9, then 0 and 10.
+    """
+    if n <= 2:
+        return list(range(n))
+    order, gaps = [], [(0, n - 1)]
+    while gaps:
+        wider = [(lo, hi) for lo, hi in gaps if hi - lo >= 2]
+        order += [(lo + hi) // 2 for lo, hi in wider]
+        gaps = [g for lo, hi in wider for g in ((lo, (lo + hi) // 2), ((lo + hi) // 2, hi))]
+    return [*order, 0, n - 1]

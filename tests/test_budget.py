@@ -133,6 +133,27 @@ def test_a_larger_budget_refines_the_slsqp_fronts(sim1):
         assert hypervolume(more.F, ideal, nadir) >= hypervolume(plain.F, ideal, nadir)
 
 
+def test_coarse_to_fine_spans_the_range_first():
+    from pareto_rovers.arrays import coarse_to_fine
+
+    assert coarse_to_fine(11) == [5, 2, 7, 1, 3, 6, 8, 4, 9, 0, 10]  # by hand: gaps halved
+    assert coarse_to_fine(3) == [1, 0, 2]
+    assert coarse_to_fine(2) == [0, 1] and coarse_to_fine(1) == [0] and coarse_to_fine(0) == []
+    for n in range(30):
+        assert sorted(coarse_to_fine(n)) == list(range(n))
+
+
+def test_a_budgeted_epsilon_front_solves_its_bounds_coarse_to_fine(sim1, budgeted):
+    def bounds(front):
+        p = front.meta["payoff"]
+        return np.linspace(p["ideal"][0], p["nadir"][0], SMALL["epsilon-constraint"]["n_points"])
+
+    few = budgeted["epsilon-constraint"]
+    assert few.meta["eps"][0] == bounds(few)[1]  # the middle one first, the ends last
+    more = run(sim1, "epsilon-constraint", 4 * EVALS)
+    assert more.meta["eps"][:3] == list(bounds(more)[[1, 0, 2]])
+
+
 # -- progress ------------------------------------------------------------------------------
 
 

@@ -12,7 +12,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
 
-from ..arrays import halfway, unit_spans
+from ..arrays import coarse_to_fine, halfway, unit_spans
 from ..front import Front
 from ..model.scenario import Scenario
 from ._slsqp import multistart
@@ -125,9 +125,12 @@ def epsilon_constraint_front(
     form of large swarms): the payoff table's random starts often stop at a smaller area
     than a start the walk found.
 
-    With a ``budget`` the run stops when it is spent, and while it lasts it goes on in
-    rounds: each round solves the bounds halfway between those solved so far, warm-started
-    as above, with ``starts - 1`` random starts more.
+    With a ``budget`` the bounds are solved coarse to fine instead (the middle one, the
+    middles of the gaps left, the two ends last; :func:`~pareto_rovers.arrays.coarse_to_fine`),
+    so a run its budget stops early still spans the front, each warm-started as above; the
+    run stops when the budget is spent, and while it lasts it goes on in rounds: each round
+    solves the bounds halfway between those solved so far, warm-started as above, with
+    ``starts - 1`` random starts more.
 
     Parameters
     ----------
@@ -177,6 +180,8 @@ def epsilon_constraint_front(
         return res
 
     prev = payoff.x_f1
+    if clock.budget is not None:  # a run stopped early still spans its front
+        bounds = [bounds[k] for k in coarse_to_fine(len(bounds))]
     for eps in bounds:
         if clock.exhausted():
             break
