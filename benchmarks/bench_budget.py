@@ -12,9 +12,9 @@ and the goals of docs/budgets.md, and draws mean HV with its min-max band agains
 (``--figure``).
 
 ``--read-at`` runs only the largest budget for the methods that do not plan by their budget
-(the weighted sum, the epsilon-constraint method, NSGA-II: a run read at 30 s is what a 30 s
-run returns) and reads their smaller budgets off their stored progress; the hybrid, which
-splits its budget over its stages, is run at every budget.
+(NSGA-II: a run read at 30 s is what a 30 s run returns) and reads their smaller budgets off
+their stored progress; the others are run at every budget (the SLSQP fronts stop their payoff
+table's starts at a share of the budget, and the hybrid splits it over its stages).
 
     python benchmarks/bench_budget.py [--budgets 10,30,120,300] [--seeds 0,1,2,3,4]
         [--read-at] [--keep DIR] [--figure docs/budget.png]
@@ -42,7 +42,7 @@ from pareto_rovers.solvers.budget import Budget, progress_front  # noqa: E402
 from pareto_rovers.sweep.results import SweepData, load_sweep  # noqa: E402
 
 METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
-PLANNED = ("hybrid",)  # methods that split their budget by it
+PLANNED = ("weighted-sum", "epsilon-constraint", "hybrid")  # methods that plan by their budget
 
 
 def sweep(config: Path, out: Path, budget: int, methods, seeds: str) -> float:
