@@ -15,6 +15,7 @@ nav:
   - Budgets and progress: budgets.md
   - Sweeps and Dask: sweeps.md
   - Exploring and choosing: explore.md
+  - Stress (noise, lost links, lost rovers): stress.md
   - The model: model.md
   - Benchmarks: benchmarks.md
   - Experiments: experiments.md

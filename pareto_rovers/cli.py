@@ -28,6 +28,7 @@ from .commands import (
     plot,
     report,
     solve,
+    stress,
     sweep,
 )
 from .errors import (
@@ -46,7 +47,7 @@ __all__ = ["main", "build_parser", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED"]
 
 
 #: The subcommands, in help order.
-COMMANDS = (check, solve, sweep, compare, pick, export, explore, plot, animate, report)
+COMMANDS = (check, solve, sweep, compare, pick, export, stress, explore, plot, animate, report)
 
 
 class _Parser(argparse.ArgumentParser):

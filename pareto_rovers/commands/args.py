@@ -8,6 +8,8 @@ from collections.abc import Sequence
 
 __all__ = [
     "unit_interval",
+    "nonnegative_float",
+    "positive_float",
     "positive_int",
     "nonnegative_int",
     "seed",
@@ -54,6 +56,22 @@ def unit_interval(text: str) -> float:
     v = _float(text)
     if not 0.0 <= v <= 1.0:
         raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
+    return v
+
+
+def nonnegative_float(text: str) -> float:
+    """A finite number ``>= 0``."""
+    v = _float(text)
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return v
+
+
+def positive_float(text: str) -> float:
+    """A finite number ``> 0``."""
+    v = _float(text)
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
     return v
 
 

@@ -9,7 +9,7 @@ import numpy as np
 from .design import DesignLayout
 from .scenario import Scenario
 
-__all__ = ["Trajectory", "Tangents", "simulate", "tangents"]
+__all__ = ["Trajectory", "Tangents", "simulate", "tangents", "neighbour_slots"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -99,6 +99,19 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     return Trajectory(h=h, x=coords[0], y=coords[1], weights=W)
 
 
+def neighbour_slots(neighbours: np.ndarray, f: int) -> tuple[np.ndarray, np.ndarray]:
+    """The consensus sum's neighbour slots: ``(D, f)`` agent indices and whether each is used.
+
+    Slot ``k`` holds every follower's ``k``-th neighbour in agent order (its own heading
+    included); a follower with fewer than ``D`` neighbours repeats itself, unused.
+    """
+    slots = [np.flatnonzero(neighbours[i]) for i in range(f)]
+    D = max(len(sl) for sl in slots)
+    idx = np.array([[sl[k] if k < len(sl) else i for i, sl in enumerate(slots)] for k in range(D)])
+    used = np.array([[k < len(sl) for sl in slots] for k in range(D)])
+    return idx, used
+
+
 def _consensus(h: np.ndarray, W: np.ndarray, neighbours: np.ndarray) -> None:
     """Fill the followers' headings of ``h`` (``(T+1, m, n)``, leader's row given) in place.
 
@@ -111,10 +124,8 @@ def _consensus(h: np.ndarray, W: np.ndarray, neighbours: np.ndarray) -> None:
     ``W`` is ``(n, m-1, m)``.
     """
     f = W.shape[1]
-    slots = [np.flatnonzero(neighbours[i]) for i in range(f)]
-    D = max(len(sl) for sl in slots)
-    idx = np.array([[sl[k] if k < len(sl) else i for i, sl in enumerate(slots)] for k in range(D)])
-    used = np.array([[k < len(sl) for sl in slots] for k in range(D)])
+    idx, used = neighbour_slots(neighbours, f)
+    D = len(idx)
     rows = np.arange(f)
     # (D, f, n) weights per slot; a padding slot weighs 0
     w = np.where(used[:, :, None], W[:, rows[None, :], idx].transpose(1, 2, 0), 0.0)

@@ -5,7 +5,8 @@
 - :mod:`.fronts`: front files (schema, metadata, validated reading);
 - :mod:`.sweep_folder`: a sweep's output folder (its spec, task files, assembled tables);
 - :mod:`.solution`: the files of a single solve;
-- :mod:`.plan`: a chosen plan (plan.json and one waypoint CSV per rover).
+- :mod:`.plan`: a chosen plan (plan.json and one waypoint CSV per rover);
+- :mod:`.stress`: a stressed plan (stress.parquet, stress.json, its figure).
 
 Nothing else in the package opens a file for writing.
 """
@@ -20,6 +21,7 @@ from .files import (
 from .fronts import FORMAT, front_metadata, load_front, save_front, validate_front_table
 from .plan import save_plan
 from .solution import SOLUTION_FORMAT, save_solution
+from .stress import STRESS_FORMAT, save_stress
 from .sweep_folder import FRONTS_FORMAT, RUN_COLUMNS, SweepFolder, SweepTables, TaskRecord
 from .tables import (
     csv_text,
@@ -36,6 +38,7 @@ __all__ = [
     "FRONTS_FORMAT",
     "RUN_COLUMNS",
     "SOLUTION_FORMAT",
+    "STRESS_FORMAT",
     "SweepFolder",
     "SweepTables",
     "TaskRecord",
@@ -52,6 +55,7 @@ __all__ = [
     "save_front",
     "save_plan",
     "save_solution",
+    "save_stress",
     "to_jsonable",
     "validate_front_table",
     "versions",

@@ -16,6 +16,10 @@ A sweep file::
     [payoff]                    # optional: the payoff table of every SLSQP-based method
     starts = 8
 
+    [stress]                    # optional: what `pareto-rovers stress` perturbs by default
+    heading_noise = 0.02
+    trials = 1000
+
 A scenario file is a one-scenario sweep whose methods and seeds come from the command line.
 Everything is checked here, before any task runs; problems raise ``InputError``.
 """
@@ -49,7 +53,7 @@ __all__ = [
 ]
 
 #: The tables a sweep file may hold.
-SWEEP_TABLES = ("sweep", "grid", "methods", "payoff")
+SWEEP_TABLES = ("sweep", "grid", "methods", "payoff", "stress")
 
 
 def validate_options(method: str, options: Mapping[str, Any], source: str) -> dict[str, Any]:
@@ -148,13 +152,16 @@ class SweepSpec:
     name: str
     source: str
     tasks: tuple[TaskSpec, ...]
+    #: The file's ``[stress]`` table as given (validated; ``pareto-rovers stress`` reads it).
+    stress: dict = dataclasses.field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form, written as ``sweep.json`` and compared on ``--resume``."""
+        """JSON-ready form, written as ``sweep.json`` (its tasks compared on ``--resume``)."""
         return {
             "name": self.name,
             "source": self.source,
             "tasks": [t.to_dict() for t in self.tasks],
+            "stress": to_jsonable(self.stress),
         }
 
 
@@ -201,6 +208,7 @@ def load_spec(
     if budget is not None:
         method_opts = {m: {**method_opts.get(m, {}), "budget": budget} for m in METHODS}
     problems = _expand_grid(problems, grid, src)
+    stress = _stress_table(data, problems, src)
     labels = [label for _, label, _ in problems]
     dup = {x for x in labels if labels.count(x) > 1}
     if dup:
@@ -224,7 +232,32 @@ def load_spec(
                     payoff=dict(payoff) if METHODS[method].payoff else {},
                 )
             )
-    return SweepSpec(name=name, source=src, tasks=tuple(tasks))
+    return SweepSpec(name=name, source=src, tasks=tuple(tasks), stress=stress)
+
+
+def _stress_table(data: dict, problems, src: str) -> dict[str, Any]:
+    """The ``[stress]`` table, checked (rover scenarios only)."""
+    from ..analysis.stress import StressSettings
+    from ..model.perturbed import PerturbationError
+
+    if "stress" not in data:
+        return {}
+    table = data["stress"]
+    if not isinstance(table, dict):
+        raise InputError(src, "stress", "must be a table")
+    generic = [label for kind, label, _ in problems if kind != "rover"]
+    if generic:
+        raise InputError(src, "stress", f"needs rover scenarios; {generic[0]} is a generic problem")
+    try:
+        StressSettings.from_mapping(table)
+    except PerturbationError as e:
+        raise InputError(src, f"stress.{e.key}", e.why) from None
+    for _, label, scenario in problems:
+        try:
+            StressSettings.from_mapping(table).perturbation.check(scenario)
+        except PerturbationError as e:
+            raise InputError(src, f"stress.{e.key}", f"{e.why} ({label})") from None
+    return dict(table)
 
 
 def stage_tables(method: str, tables: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:

@@ -1,0 +1,103 @@
+"""Stressing a plan: seconds for 1,000 perturbed trials, and the memory of 10,000.
+
+Run from the repository root::
+
+    python benchmarks/bench_stress.py [--trials 1000] [--memory-trials 10000]
+
+For one Simulation II plan (m = 4, T = 30) and one 16-rover, 120-step plan
+(``configs/swarm16.toml``): the seconds of ``stress_design`` with heading noise 0.02 rad,
+link loss 0.1 and one lost rover (all three at once, the dearest case), against the plain
+baseline measured in the same run: the nominal ``simulate`` plus objectives and constraints of
+the same number of trajectories (``RoverProblem.evaluate`` on that many copies). Then the peak
+resident memory of a 16-rover stress of ``--memory-trials`` trials, in a fresh process
+(``resource.getrusage``). Goals: at most 0.5 s and 5 s for the 1,000 trials, under 2 GB for
+the 10,000. Median of ``--repeats`` runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+
+from pareto_rovers import RoverProblem, load_scenario  # noqa: E402
+from pareto_rovers.analysis.stress import stress_design  # noqa: E402
+from pareto_rovers.model.perturbed import Perturbation  # noqa: E402
+from pareto_rovers.solvers.search import search_model  # noqa: E402
+
+PERTURBATION = Perturbation(heading_noise=0.02, link_loss=0.1, rover_loss=1)
+GOALS = {"sim2": 0.5, "swarm16": 5.0}
+MEMORY_GOAL_GB = 2.0
+
+
+def plan(scenario):
+    """A repaired random start: the timing does not depend on which plan."""
+    return search_model(scenario).random_starts(1, np.random.default_rng(0))[0]
+
+
+def median_seconds(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def peak_memory_gb(trials: int) -> float:
+    """Peak RSS of a fresh process that stresses the 16-rover plan ``trials`` times."""
+    code = (
+        "import resource, sys; sys.path[:0] = [sys.argv[1], sys.argv[1] + '/benchmarks'];"
+        "from bench_stress import plan, PERTURBATION;"
+        "from pareto_rovers import load_scenario;"
+        "from pareto_rovers.analysis.stress import stress_design;"
+        "s = load_scenario(sys.argv[1] + '/configs/swarm16.toml');"
+        "stress_design(s, plan(s), PERTURBATION, trials=int(sys.argv[2]));"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+    )
+    out = subprocess.run([sys.executable, "-c", code, str(REPO), str(trials)], check=True,
+                         capture_output=True, text=True, cwd=REPO)  # fmt: skip
+    return int(out.stdout.split()[-1]) / 2**20  # kB -> GB
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--trials", type=int, default=1000)
+    p.add_argument("--memory-trials", type=int, default=10_000)
+    p.add_argument("--repeats", type=int, default=5)
+    args = p.parse_args(argv)
+    print(f"{args.trials} trials, {PERTURBATION}")
+    print(f"{'scenario':10s} {'stress s':>9s} {'baseline s':>11s} {'ratio':>6s} {'goal':>6s}")
+    ok = True
+    for name, goal in GOALS.items():
+        s = load_scenario(REPO / "configs" / f"{name}.toml")
+        x = plan(s)
+        problem = RoverProblem(s)
+        copies = np.repeat(x[None], args.trials, axis=0)
+        stress_design(s, x, PERTURBATION, trials=10)  # warm up
+        t = median_seconds(
+            lambda s=s, x=x: stress_design(s, x, PERTURBATION, trials=args.trials), args.repeats
+        )
+        base = median_seconds(
+            lambda p=problem, c=copies: p.evaluate(c, return_as_dictionary=True), args.repeats
+        )
+        ok &= t <= goal
+        print(f"{name:10s} {t:9.3f} {base:11.3f} {t / base:6.1f} {goal:6.1f}"
+              f"  {'met' if t <= goal else 'NOT met'}")  # fmt: skip
+    gb = peak_memory_gb(args.memory_trials)
+    ok &= gb < MEMORY_GOAL_GB
+    print(f"swarm16, {args.memory_trials} trials: peak memory {gb:.2f} GB (goal < "
+          f"{MEMORY_GOAL_GB:g} GB)  {'met' if gb < MEMORY_GOAL_GB else 'NOT met'}")  # fmt: skip
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

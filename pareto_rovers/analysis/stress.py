@@ -1,0 +1,328 @@
+"""How plans fare in the perturbed mission: per-trial measures, their quantiles, robust fronts.
+
+:func:`stress_designs` runs designs through :func:`~pareto_rovers.model.perturbed.simulate_trials`
+in chunks (memory stays bounded whatever the number of trials) and measures each trial: f1,
+f2, the leader's miss of the target, the two spacing slacks and whether the trial keeps every
+constraint. :func:`stress_design` does it for one chosen plan and returns a
+:class:`StressResult` with the nominal values beside the trials'.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..model.constraints import ROW_SUM_TOL, constraints
+from ..model.objectives import objectives
+from ..model.perturbed import Perturbation, PerturbationError, Trials, simulate_trials
+from ..model.scenario import Scenario
+
+__all__ = [
+    "STRESS_COLUMNS",
+    "STRESS_KEYS",
+    "StressSettings",
+    "MEASURES",
+    "QUANTILES",
+    "DEFAULT_TRIALS",
+    "StressResult",
+    "stress_design",
+    "stress_designs",
+    "measure",
+    "fan_positions",
+    "FAN_TRIALS",
+]
+
+#: The per-trial measures, in column order.
+MEASURES = ("f1", "f2", "target_miss", "min_spacing_slack", "max_spacing_slack")
+#: Columns of one stressed plan's table (``stress.parquet``).
+STRESS_COLUMNS = ("trial", *MEASURES, "feasible")
+#: The quantiles a stress prints and stores.
+QUANTILES = (0.05, 0.5, 0.95)
+#: Trials of one plan by default.
+DEFAULT_TRIALS = 1000
+#: Trial paths a stress figure draws.
+FAN_TRIALS = 200
+#: Trajectory columns (designs x trials) simulated at once: bounds the memory of a stress.
+CHUNK_COLUMNS = 1024
+
+
+#: The keys of a ``[stress]`` table (and of :class:`StressSettings`).
+STRESS_KEYS = (
+    "trials",
+    "seed",
+    "heading_noise",
+    "link_loss",
+    "rover_loss",
+    "leader_can_fail",
+    "target_tol",
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class StressSettings:
+    """A stress as a sweep file's ``[stress]`` table or the ``stress`` flags give it.
+
+    Parameters
+    ----------
+    trials : int
+        Trials per plan (``>= 1``).
+    seed : int
+        Seed of the trials (``>= 0``).
+    heading_noise, link_loss, rover_loss, leader_can_fail
+        The :class:`~pareto_rovers.model.perturbed.Perturbation`.
+    target_tol : float or None
+        The target tolerance a trial is judged with (``> 0``; ``None``: the scenario's).
+    """
+
+    trials: int = DEFAULT_TRIALS
+    seed: int = 0
+    heading_noise: float = 0.0
+    link_loss: float = 0.0
+    rover_loss: int = 0
+    leader_can_fail: bool = False
+    target_tol: float | None = None
+
+    def __post_init__(self) -> None:
+        def whole(v) -> bool:
+            return isinstance(v, int) and not isinstance(v, bool)
+
+        if not whole(self.trials) or self.trials < 1:
+            raise PerturbationError("trials", f"must be an integer >= 1, got {self.trials!r}")
+        if not whole(self.seed) or self.seed < 0:
+            raise PerturbationError("seed", f"must be an integer >= 0, got {self.seed!r}")
+        t = self.target_tol
+        if t is not None and (
+            isinstance(t, bool) or not isinstance(t, (int, float)) or not np.isfinite(t) or t <= 0
+        ):
+            raise PerturbationError("target_tol", f"must be a number > 0, got {t!r}")
+        self.perturbation  # noqa: B018 - checks the perturbation's own fields
+
+    @classmethod
+    def from_mapping(cls, values: dict[str, Any]) -> StressSettings:
+        """From a ``[stress]`` table; an unknown key raises ``PerturbationError`` naming it."""
+        for key in values:
+            if key not in STRESS_KEYS:
+                why = f"unknown key (allowed: {', '.join(STRESS_KEYS)})"
+                raise PerturbationError(key, why)
+        return cls(**values)
+
+    @property
+    def perturbation(self) -> Perturbation:
+        """The perturbation of these settings."""
+        return Perturbation(
+            heading_noise=self.heading_noise,
+            link_loss=self.link_loss,
+            rover_loss=self.rover_loss,
+            leader_can_fail=self.leader_can_fail,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready fields."""
+        return dataclasses.asdict(self)
+
+
+def measure(scenario: Scenario, trials: Trials, target_tol: float | None = None) -> pd.DataFrame:
+    """Each simulated trial's measures, one row per column of ``trials``.
+
+    ``target_miss``: the leader's distance from the target at ``T``. ``min_spacing_slack``:
+    the smallest ``distance - min_spacing`` of any follower to the leader over ``t = 1 .. T``
+    (below 0: too close; the per-axis form with ``spacing_norm = "axis"``).
+    ``max_spacing_slack``: the smallest ``max_spacing - |d|`` over both axes (below 0: out of
+    radio range), a lost rover left out from its stop on (and every follower, once the leader
+    is lost: the mission no longer holds them together). ``feasible``: every constraint holds
+    by the toolkit's rule (:attr:`~pareto_rovers.model.constraints.Constraints.feasible`), the
+    maximum spacing with the same lost rovers left out and the target within ``target_tol``
+    per axis (default: the scenario's own).
+    """
+    tr, s = trials.trajectory, scenario
+    ob = objectives(s, tr, margin=False)
+    c = constraints(s, tr, trials.X)
+    G, L, k = c.G, s.leader, s.steps * s.n_followers
+    n_min = k if s.spacing_norm == "euclidean" else 2 * k
+    below = G[:, 2 : 2 + n_min]  # min_spacing - distance (per axis for "axis")
+    above = G[:, 2 + n_min : 2 + n_min + 2 * k]  # |dX| - max_spacing, then |dY|
+    # (T, f, n) -> (n, k) time-major, as the constraint columns are: gone after its last move
+    stop = np.tile(trials.stop.T, trials.designs)  # (m, n)
+    t = np.arange(1, s.steps + 1)[:, None, None]
+    gone = (t > stop[None, :L]) | (t > stop[None, L : L + 1])
+    gone = gone.reshape(k, -1).T
+    above = np.where(np.tile(gone, 2), -np.inf, above)
+    ex, ey = tr.x[-1, L] - s.target[0], tr.y[-1, L] - s.target[1]
+    tol = s.target_tol if target_tol is None else float(target_tol)
+    target_ok = (np.abs(ex) <= tol) & (np.abs(ey) <= tol)
+    feasible = (
+        target_ok
+        & np.all(below <= 0, axis=1)
+        & np.all(above <= 0, axis=1)
+        & np.all(G[:, 2 + n_min + 2 * k :] <= 0, axis=1)  # symmetric diagonals, if any
+        & np.all(np.abs(c.H) <= ROW_SUM_TOL, axis=1)
+        & c.bounds_ok
+    )
+    lower, upper = -below.max(axis=1), -above.max(axis=1)
+    miss = np.hypot(ex, ey)
+    return pd.DataFrame(
+        {
+            "f1": ob.f1,
+            "f2": ob.f2,
+            "target_miss": miss,
+            "min_spacing_slack": lower,
+            "max_spacing_slack": upper,
+            "feasible": feasible,
+        }
+    )
+
+
+def stress_designs(
+    scenario: Scenario,
+    X: np.ndarray,
+    perturbation: Perturbation,
+    *,
+    trials: int = DEFAULT_TRIALS,
+    seed: int = 0,
+    target_tol: float | None = None,
+    chunk: int = CHUNK_COLUMNS,
+) -> pd.DataFrame:
+    """Every design in ``trials`` trials: columns ``design``, ``trial``, the measures, ``feasible``.
+
+    Every design meets the same trials (common random numbers); the trials are simulated
+    ``chunk`` trajectory columns at a time, so the result is the same bits for any chunk.
+    """
+    X = np.atleast_2d(np.asarray(X, float))
+    perturbation.check(scenario)
+    per = max(1, chunk // max(1, len(X)))  # trials per chunk, every design at once
+    parts = []
+    for first in range(0, trials, per):
+        n = min(per, trials - first)
+        tr = simulate_trials(scenario, X, perturbation, trials=n, seed=seed, first_trial=first)
+        part = measure(scenario, tr, target_tol)
+        part.insert(0, "trial", np.tile(np.arange(first, first + n), len(X)))
+        part.insert(0, "design", np.repeat(np.arange(len(X)), n))
+        parts.append(part)
+    out = pd.concat(parts, ignore_index=True)
+    return out.sort_values(["design", "trial"], kind="stable").reset_index(drop=True)
+
+
+@dataclasses.dataclass(frozen=True)
+class StressResult:
+    """One plan in the perturbed mission.
+
+    Attributes
+    ----------
+    scenario : str
+        The scenario's name.
+    perturbation : Perturbation
+        What went wrong.
+    trials, seed : int
+        How many trials, from which seed.
+    target_tol : float
+        The target tolerance ``feasible`` was judged with.
+    nominal : dict
+        The plan's measures in the nominal mission (the same keys as a trial's).
+    data : pandas.DataFrame
+        One row per trial, :data:`STRESS_COLUMNS`.
+    """
+
+    scenario: str
+    perturbation: Perturbation
+    trials: int
+    seed: int
+    target_tol: float
+    nominal: dict[str, Any]
+    data: pd.DataFrame
+
+    @property
+    def feasible_share(self) -> float:
+        """The share of trials that keep every constraint."""
+        return float(self.data["feasible"].mean())
+
+    def quantiles(self, q=QUANTILES) -> pd.DataFrame:
+        """Quantiles of every measure: one row per measure, one column per quantile."""
+        Q = self.data[list(MEASURES)].quantile(list(q)).T
+        Q.columns = [f"q{round(100 * v):02d}" for v in q]
+        return Q
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (``stress.json``)."""
+        return {
+            "scenario": self.scenario,
+            "perturbation": self.perturbation.to_dict(),
+            "trials": self.trials,
+            "seed": self.seed,
+            "target_tol": self.target_tol,
+            "nominal": self.nominal,
+            "feasible_share": self.feasible_share,
+            "quantiles": {
+                m: {c: float(v) for c, v in row.items()} for m, row in self.quantiles().iterrows()
+            },
+        }
+
+
+def stress_design(
+    scenario: Scenario,
+    x: np.ndarray,
+    perturbation: Perturbation,
+    *,
+    trials: int = DEFAULT_TRIALS,
+    seed: int = 0,
+    target_tol: float | None = None,
+) -> StressResult:
+    """One plan in ``trials`` perturbed trials, with its nominal measures beside them.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission.
+    x : numpy.ndarray
+        ``(n_var,)`` the plan.
+    perturbation : Perturbation
+        What goes wrong (heading noise, link loss, rover loss).
+    trials : int
+        Number of trials.
+    seed : int
+        Seed of the trials.
+    target_tol : float, optional
+        The target tolerance a trial's ``feasible`` is judged with (per axis; default the
+        scenario's ``target_tol``: under heading noise an open-loop leader almost never meets
+        it).
+
+    Returns
+    -------
+    StressResult
+    """
+    x = np.asarray(x, float).reshape(-1)
+    rows = stress_designs(
+        scenario, x[None], perturbation, trials=trials, seed=seed, target_tol=target_tol
+    )
+    nominal = simulate_trials(scenario, x[None], Perturbation(), trials=1)  # simulate's bits
+    nom = measure(scenario, nominal, target_tol).iloc[0].to_dict()
+    nom = {k: (bool(v) if k == "feasible" else float(v)) for k, v in nom.items()}
+    return StressResult(
+        scenario=scenario.name,
+        perturbation=perturbation,
+        trials=int(trials),
+        seed=int(seed),
+        target_tol=float(scenario.target_tol if target_tol is None else target_tol),
+        nominal=nom,
+        data=rows.drop(columns="design"),
+    )
+
+
+def fan_positions(
+    scenario: Scenario,
+    x: np.ndarray,
+    perturbation: Perturbation,
+    *,
+    trials: int = FAN_TRIALS,
+    seed: int = 0,
+) -> np.ndarray:
+    """The positions of one plan in its first ``trials`` trials: ``(trials, T+1, m, 2)``.
+
+    The same trials as :func:`stress_design` with the same seed (its trials ``0 ..
+    trials-1``): the paths a stress figure draws.
+    """
+    tr = simulate_trials(scenario, np.asarray(x, float)[None], perturbation, trials=trials,
+                         seed=seed).trajectory  # fmt: skip
+    return tr.positions
