@@ -2,7 +2,7 @@
 
 Run from the repository root::
 
-    python benchmarks/bench_stress.py [--trials 1000] [--memory-trials 10000]
+    python benchmarks/bench_stress.py [--trials 1000] [--memory-trials 10000] [--sweep DIR]
 
 For one Simulation II plan (m = 4, T = 30) and one 16-rover, 120-step plan
 (``configs/swarm16.toml``): the seconds of ``stress_design`` with heading noise 0.02 rad,
@@ -11,7 +11,10 @@ baseline measured in the same run: the nominal ``simulate`` plus objectives and 
 the same number of trajectories (``RoverProblem.evaluate`` on that many copies). Then the peak
 resident memory of a 16-rover stress of ``--memory-trials`` trials, in a fresh process
 (``resource.getrusage``). Goals: at most 0.5 s and 5 s for the 1,000 trials, under 2 GB for
-the 10,000. Median of ``--repeats`` runs.
+the 10,000. Median of ``--repeats`` runs. With ``--sweep DIR`` (the main job's folder,
+``results/paper``): the wall time of ``pareto-rovers stress DIR --all`` (every stored point
+of every pooled front, 200 trials each, the same perturbation; goal at most 2 minutes), into a
+temporary folder.
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from pareto_rovers.solvers.search import search_model  # noqa: E402
 
 PERTURBATION = Perturbation(heading_noise=0.02, link_loss=0.1, rover_loss=1)
 GOALS = {"sim2": 0.5, "swarm16": 5.0}
+ALL_GOAL_S = 120.0
 MEMORY_GOAL_GB = 2.0
 
 
@@ -73,6 +77,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--trials", type=int, default=1000)
     p.add_argument("--memory-trials", type=int, default=10_000)
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--sweep", type=Path, help="also time `stress --all` of this sweep folder")
     args = p.parse_args(argv)
     print(f"{args.trials} trials, {PERTURBATION}")
     print(f"{'scenario':10s} {'stress s':>9s} {'baseline s':>11s} {'ratio':>6s} {'goal':>6s}")
@@ -96,6 +101,19 @@ def main(argv: list[str] | None = None) -> int:
     ok &= gb < MEMORY_GOAL_GB
     print(f"swarm16, {args.memory_trials} trials: peak memory {gb:.2f} GB (goal < "
           f"{MEMORY_GOAL_GB:g} GB)  {'met' if gb < MEMORY_GOAL_GB else 'NOT met'}")  # fmt: skip
+    if args.sweep is not None:
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as tmp:
+            flags = ["--heading-noise", "0.02", "--link-loss", "0.1", "--rover-loss", "1"]
+            cmd = [sys.executable, "-m", "pareto_rovers", "stress", str(args.sweep), "--all",
+                   *flags, "--out", tmp]  # fmt: skip
+            t0 = time.perf_counter()
+            subprocess.run(cmd, check=True, cwd=REPO, stdout=subprocess.DEVNULL)
+            wall = time.perf_counter() - t0
+        ok &= wall <= ALL_GOAL_S
+        print(f"stress --all of {args.sweep}: {wall:.1f} s (goal <= {ALL_GOAL_S:g} s)  "
+              f"{'met' if wall <= ALL_GOAL_S else 'NOT met'}")  # fmt: skip
     return 0 if ok else 1
 
 

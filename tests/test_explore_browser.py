@@ -282,3 +282,65 @@ def test_explore_refuses_bad_flags(sweep_dir, tmp_path):
         lines = proc.stderr.strip().splitlines()
         assert len(lines) == 1 and key in lines[0]
     assert not (tmp_path / "page.txt").exists()
+
+
+@pytest.fixture(scope="module")
+def stressed_dir(tmp_path_factory):
+    """A tiny sweep whose pooled fronts were stressed (``stress --all``), then explored."""
+    out = tiny_sweep(tmp_path_factory.mktemp("explore-stressed"))
+    argv = ["stress", str(out), "--all", "--trials", "30", "--heading-noise", "0.02",
+            "--target-tol", "1"]  # fmt: skip
+    assert main(argv) == 0
+    assert main(["explore", str(out)]) == 0
+    return out
+
+
+def test_a_stressed_point_shows_its_histograms_and_the_robust_front_toggles(browser, stressed_dir):
+    page = Page(browser, stressed_dir / "explore.html")
+    try:
+        errors = [m for m in page.console if m[0] in ("error", "pageerror")]
+        assert not errors, errors
+        # a point of the pooled front (stressed: its kept_pct is a number)
+        renderer, k = page.js(
+            """() => { const doc = Bokeh.documents[0];
+               for (const m of ['weighted-sum', 'nsga2']) {
+                 const d = doc.get_model_by_name('sim1:front:' + m).data;
+                 for (let k = 0; k < d.kept_pct.length; k++)
+                   if (d.kept_pct[k] === d.kept_pct[k]) return ['sim1:points:' + m, k]; } }"""
+        )
+        x, y, point = page.point_pixel(renderer, k)
+        page.page.mouse.click(x, y)
+        page.wait_for("Bokeh.documents[0].get_model_by_name('sim1:hist0').data.left.length > 0")
+        trials = pd.read_parquet(stressed_dir / "stress" / "sim1" / "robust_trials.parquet")
+        robust = pd.read_parquet(stressed_dir / "stress" / "sim1" / "robust.parquet")
+        stored = load_sweep(stressed_dir)
+        pooled_f1 = page.js(
+            f"() => Bokeh.documents[0].get_model_by_name('sim1:store').data.f1[{point}]"
+        )
+        row = int(np.flatnonzero(robust["f1"].to_numpy() == pooled_f1)[0])
+        for j, measure in enumerate(("f1", "f2", "target_miss")):
+            want, _ = np.histogram(trials.loc[trials["point"] == row, measure], bins=20)
+            got = page.model_data(f"sim1:hist{j}")["top"]
+            np.testing.assert_array_equal(np.float32(got), np.float32(want))
+        share = robust.loc[row, "feasible_share"]
+        assert f"{100 * share:.1f}%" in page.js(
+            "() => Bokeh.documents[0].get_model_by_name('sim1:histinfo').text"
+        )
+        table = page.model_data("sim1:selection")
+        assert table["kept_pct"] == [pytest.approx(100 * share)]
+        # the robust front is drawn hidden; its legend entry shows it
+        visible = "() => Bokeh.documents[0].get_model_by_name('sim1:robust').visible"
+        assert page.js(visible) is False
+        where = page.js(
+            """() => { const fig = Bokeh.documents[0].get_model_by_name('sim1:front');
+               const lv = Bokeh.index.find_one(fig.right[0]);
+               const e = lv.entries.find(e => (e.label || (e.label_el &&
+                 e.label_el.textContent) || '').startsWith('robust front'));
+               const r = e.el.getBoundingClientRect();
+               return [r.left + 10, r.top + r.height / 2]; }"""
+        )
+        page.page.mouse.click(*where)
+        page.wait_for("Bokeh.documents[0].get_model_by_name('sim1:robust').visible")
+        assert stored.robust["sim1"][0]["robust_front"].any()
+    finally:
+        page.close()

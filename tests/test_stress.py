@@ -183,3 +183,70 @@ def test_settings_refuse_unknown_keys_and_bad_values():
     for bad in ({"seed": -1}, {"target_tol": -1.0}, {"trials": 1.5}):
         with pytest.raises(PerturbationError):
             StressSettings.from_mapping(bad)
+
+
+# -- robust fronts (stress --all) -------------------------------------------------------------
+
+
+def test_a_robust_front_takes_each_point_at_its_quantiles(sim1, sweep_dir):
+    from pareto_rovers.analysis.robust import robust_front
+    from pareto_rovers.analysis.selection import pooled_front
+    from pareto_rovers.front import nondominated_mask
+
+    data = load_sweep(sweep_dir)
+    X = pooled_front(data, "sim1")[data.design_columns("sim1")].to_numpy(float)
+    p = Perturbation(heading_noise=0.02, link_loss=0.1)
+    rf = robust_front(sim1, X, p, trials=40, seed=2, target_tol=1.0, quantile=0.2)
+    pts, trials = rf.points, rf.trials_table
+    assert len(pts) == len(X) and len(trials) == 40 * len(X)
+    for k in (0, len(X) - 1):
+        mine = trials[trials["point"] == k]
+        assert pts.loc[k, "f1_robust"] == np.quantile(mine["f1"], 0.2)
+        assert pts.loc[k, "f2_robust"] == np.quantile(mine["f2"], 0.8)
+        assert pts.loc[k, "feasible_share"] == mine["feasible"].mean()
+        # every design met the same trials: design k alone gives the same rows
+        alone = stress_design(sim1, X[k], p, trials=40, seed=2, target_tol=1.0)
+        np.testing.assert_array_equal(alone.data["f1"], mine["f1"])
+    want = nondominated_mask(np.column_stack([-pts["f1_robust"], pts["f2_robust"]]))
+    np.testing.assert_array_equal(pts["robust_front"], want)
+    np.testing.assert_array_equal(pts["f1"], evaluate_designs(sim1, X).f1)
+
+
+def test_stress_all_writes_every_rover_scenarios_robust_front(sweep_dir, capsys):
+    from pareto_rovers.plots.fronts import front_overlay_data
+
+    out = sweep_dir / "stress"
+    argv = ["stress", str(sweep_dir), "--all", "--trials", "25", "--link-loss", "0.2",
+            "--quantile", "0.25"]  # fmt: skip
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "sim1:" in text and "zdt1" not in text
+    summary = json.loads((out / "sim1" / "robust.json").read_text())
+    assert summary["trials"] == 25 and summary["quantiles"] == {"f1": 0.25, "f2": 0.75}
+    assert not (out / "zdt1").exists()
+    data = load_sweep(sweep_dir)
+    points, trials, _ = data.robust["sim1"]
+    assert {"method", "run_seed", "f1_robust", "f2_robust", "feasible_share"} <= set(points)
+    assert len(trials) == 25 * len(points)
+    overlay = front_overlay_data(data, "sim1")
+    assert overlay.robust is not None and len(overlay.robust[0]) == points["robust_front"].sum()
+    assert "q0.25/q0.75, 25 trials" in overlay.robust[2]
+
+
+@pytest.mark.parametrize(
+    ("flags", "named"),
+    [
+        (["--all", "--by", "knee"], "--by"),
+        (["--all", "--point", "0"], "--point"),
+        (["--quantile", "0.2", "--scenario", "sim1"], "--quantile"),
+        (["--all", "--quantile", "1"], "--quantile"),
+        (["--all", "--scenario", "zdt1"], "not a rover scenario"),
+        ([], "--scenario"),
+    ],
+)
+def test_bad_robust_flags_are_refused(sweep_dir, capsys, flags, named):
+    out = sweep_dir / "robust-bad"
+    assert main(["stress", str(sweep_dir), "--out", str(out), *flags]) == 2
+    err = capsys.readouterr().err.strip()
+    assert named in err and len(err.splitlines()) == 1, err
+    assert not out.exists()

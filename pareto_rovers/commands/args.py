@@ -8,6 +8,7 @@ from collections.abc import Sequence
 
 __all__ = [
     "unit_interval",
+    "open_unit_interval",
     "nonnegative_float",
     "positive_float",
     "positive_int",
@@ -56,6 +57,14 @@ def unit_interval(text: str) -> float:
     v = _float(text)
     if not 0.0 <= v <= 1.0:
         raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
+    return v
+
+
+def open_unit_interval(text: str) -> float:
+    """A finite number in ``(0, 1)``."""
+    v = _float(text)
+    if not 0.0 < v < 1.0:
+        raise argparse.ArgumentTypeError(f"must be in (0, 1), got {text}")
     return v
 
 

@@ -1,4 +1,8 @@
-"""``pareto-rovers stress DIR --scenario NAME --by RULE``: how a chosen plan fares perturbed."""
+"""``pareto-rovers stress DIR --scenario NAME --by RULE``: how a chosen plan fares perturbed.
+
+``--all`` stresses every point of the pooled fronts instead (every rover scenario, or the one
+``--scenario`` names) and writes each scenario's robust front.
+"""
 
 from __future__ import annotations
 
@@ -9,6 +13,7 @@ from .args import (
     add_choice_arguments,
     nonnegative_float,
     nonnegative_int,
+    open_unit_interval,
     positive_float,
     positive_int,
     seed,
@@ -33,8 +38,19 @@ FLAGS = {
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
     p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
-    p.add_argument("--scenario", required=True, help="a rover scenario of DIR")
+    p.add_argument("--scenario", help="a rover scenario of DIR (required without --all)")
     add_choice_arguments(p)
+    p.add_argument(
+        "--all",
+        action="store_true",
+        help="every point of the pooled front, 200 trials each unless --trials: a robust front",
+    )
+    p.add_argument(
+        "--quantile",
+        type=open_unit_interval,
+        metavar="Q",
+        help="with --all: each point's f1 at quantile Q and f2 at 1 - Q (default 0.1)",
+    )
     p.add_argument(
         "--trials",
         type=positive_int,
@@ -71,7 +87,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="target tolerance a trial is judged by (default: the scenario's)",
     )
     p.add_argument("--seed", type=seed, help="seed of the trials (default 0)")
-    p.add_argument("--out", type=Path, help="output folder (default DIR/stress/<scenario>)")
+    p.add_argument(
+        "--out",
+        type=Path,
+        help="output folder (default DIR/stress/<scenario>; with --all, DIR/stress)",
+    )
 
 
 def settings_of(args: argparse.Namespace, table: dict, source: str):
@@ -95,15 +115,107 @@ def settings_of(args: argparse.Namespace, table: dict, source: str):
         raise InputError(flag or source, None if flag else f"stress.{e.key}", e.why) from None
 
 
+def _check_flags(args: argparse.Namespace) -> None:
+    from ..errors import InputError
+
+    if args.all and (args.by is not None or args.point is not None):
+        flag = "--by" if args.by is not None else "--point"
+        raise InputError(flag, None, "--all stresses every point of the pooled front; drop it")
+    if not args.all and args.quantile is not None:
+        raise InputError("--quantile", None, "only with --all (a robust front)")
+    if not args.all and args.scenario is None:
+        raise InputError("--scenario", None, "required (or --all for every scenario)")
+
+
+def _settings(args: argparse.Namespace):
+    """The stress settings of a sweep folder and the flags."""
+    from ..storage import SweepFolder
+
+    folder = SweepFolder(args.dir)
+    table = dict((folder.read_spec() or {}).get("stress") or {})
+    if args.all:  # the table's trials are one plan's; a robust front takes fewer by default
+        from ..analysis.robust import ROBUST_TRIALS
+
+        table["trials"] = ROBUST_TRIALS
+    return settings_of(args, table, str(folder.spec_file))
+
+
+def _check_perturbation(args: argparse.Namespace, settings, scenario) -> None:
+    from ..errors import InputError
+    from ..model.perturbed import PerturbationError
+
+    try:
+        settings.perturbation.check(scenario)
+    except PerturbationError as e:
+        flag = "--rover-loss" if args.rover_loss is not None else None
+        why = f"{e.why} ({scenario.name})"
+        raise InputError(flag or "stress", None if flag else e.key, why) from None
+
+
 def run(args: argparse.Namespace) -> int:
+    """Choose (or take every point), stress, print, write the files atomically."""
+    _check_flags(args)
+    if args.all:
+        return _run_all(args)
+    return _run_one(args)
+
+
+def _run_all(args: argparse.Namespace) -> int:
+    """Every point of each rover scenario's pooled front: its robust front."""
+    import time
+
+    from ..analysis.robust import ROBUST_QUANTILE, robust_front
+    from ..analysis.selection import pooled_front
+    from ..errors import InputError
+    from ..storage import check_writable_dir, prepare_output_dir, save_robust
+    from ..sweep.results import load_sweep
+    from .common import resolve_scenarios
+
+    data = load_sweep(args.dir)
+    names = resolve_scenarios(data, args.scenario)
+    if args.scenario is not None and not data.is_rover(args.scenario):
+        raise InputError("--scenario", None, f"{args.scenario!r} is not a rover scenario")
+    names = [n for n in names if data.is_rover(n)]
+    if not names:
+        raise InputError(str(args.dir), None, "holds no rover scenario to stress")
+    settings = _settings(args)
+    for name in names:
+        _check_perturbation(args, settings, data.scenario(name))
+    root = args.out if args.out is not None else args.dir / "stress"
+    for name in names:
+        check_writable_dir(root / name)
+    q = ROBUST_QUANTILE if args.quantile is None else args.quantile
+    for name in names:
+        t0 = time.perf_counter()
+        pooled = pooled_front(data, name)
+        X = pooled[data.design_columns(name)].to_numpy(float)
+        rf = robust_front(
+            data.scenario(name),
+            X,
+            settings.perturbation,
+            trials=settings.trials,
+            seed=settings.seed,
+            target_tol=settings.target_tol,
+            quantile=q,
+        )
+        provenance = pooled[["method", "seed"]].rename(columns={"seed": "run_seed"})
+        files = save_robust(prepare_output_dir(root / name), rf, provenance)
+        pts = rf.points
+        print(f"{name}: {len(pts)} points x {rf.trials} trials in {time.perf_counter() - t0:.1f} s;"
+              f" robust front {int(pts['robust_front'].sum())} points (f1 at q{q:g}, f2 at "
+              f"q{1 - q:g}); every constraint kept in {100 * pts['feasible_share'].median():.1f}%"
+              f" of trials (median point) -> {files[0]}")  # fmt: skip
+    return 0
+
+
+def _run_one(args: argparse.Namespace) -> int:
     """Choose, stress, print the quantiles, write the files atomically."""
     from ..analysis.selection import Rule
     from ..analysis.stress import fan_positions, stress_design
     from ..errors import InputError
-    from ..model.perturbed import PerturbationError
     from ..plots.paths import path_data
     from ..plots.stress import plot_stress
-    from ..storage import SweepFolder, check_writable_dir, prepare_output_dir, save_stress
+    from ..storage import check_writable_dir, prepare_output_dir, save_stress
     from ..sweep.results import load_sweep
     from .common import choice_rule, chosen_points, resolve_scenarios
 
@@ -111,14 +223,9 @@ def run(args: argparse.Namespace) -> int:
     [scenario] = resolve_scenarios(data, args.scenario)
     if not data.is_rover(scenario):
         raise InputError("--scenario", None, f"{scenario!r} is not a rover scenario")
-    spec = SweepFolder(args.dir).read_spec() or {}
-    settings = settings_of(args, spec.get("stress") or {}, str(SweepFolder(args.dir).spec_file))
+    settings = _settings(args)
     s = data.scenario(scenario)
-    try:
-        settings.perturbation.check(s)
-    except PerturbationError as e:
-        flag = "--rover-loss" if args.rover_loss is not None else None
-        raise InputError(flag or "stress", None if flag else e.key, e.why) from None
+    _check_perturbation(args, settings, s)
     out = args.out if args.out is not None else args.dir / "stress" / scenario
     check_writable_dir(out)
     rule = choice_rule(args) or Rule(a1=s.a1)

@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .explorer_data import ScenarioView
-from .style import agent_color, bokeh_marker, method_style
+from .explorer_data import HIST_MEASURES, ScenarioView
+from .explorer_panels import generic_panels, histogram_panels, rover_panels
+from .style import bokeh_marker, method_style
 
 __all__ = ["explorer_page", "PICK_STYLE"]
 
@@ -65,6 +66,22 @@ function draw(i, t) {
   } else {
     const v = part("design", ndesign);
     bars.data = {x: Array.from({length: v.length}, (_, k) => k), top: Array.from(v)};
+  }
+  if (hists) {  // a stressed sweep: the point's trial histograms (none off the pooled front)
+    const stressed = d.kept_pct[i] === d.kept_pct[i];  // not NaN
+    for (let k = 0; k < hists.length; k++) {
+      const cnt = part("hc" + k, nbins), edg = part("he" + k, nbins + 1);
+      const L = [], R = [], H = [];
+      if (stressed) for (let b = 0; b < nbins; b++) {
+        L.push(edg[b]); R.push(edg[b + 1]); H.push(cnt[b]);
+      }
+      hists[k].data = {left: L, right: R, top: H, bottom: L.map(() => 0)};
+    }
+    for (let k = 0; k < marks.length; k++) marks[k].location = [d.f1[i], d.f2[i]][k];
+    histinfo.text = stressed
+      ? "keeps every constraint in <b>" + d.kept_pct[i].toFixed(1) + "%</b> of its trials"
+        + "; robust f1 " + d.f1_robust[i].toPrecision(6) + ", f2 " + d.f2_robust[i].toPrecision(6)
+      : "not stressed (off the pooled front)";
   }
   info.text = "<b>point " + i + "</b>: " + d.method[i] + ", seed " + d.seed[i]
     + "<br>f1 = " + d.f1[i].toPrecision(6) + ", f2 = " + d.f2[i].toPrecision(6)
@@ -167,6 +184,10 @@ def _store(v: ScenarioView):
         }
     else:
         f32, i32 = {"design": v.designs}, {}
+    if v.robust is not None:
+        for k, m in enumerate(HIST_MEASURES):
+            f32[f"hc{k}"] = v.robust.counts[m]
+            f32[f"he{k}"] = v.robust.edges[m]
     # the page reads these as Float32Array / Int32Array views (the draw function's view())
     flat = {k: [np.ascontiguousarray(a, dtype=np.float32).reshape(-1)] for k, a in f32.items()}
     flat.update({k: [np.ascontiguousarray(a, dtype=np.int32).reshape(-1)] for k, a in i32.items()})
@@ -191,8 +212,10 @@ def _scenario_layout(v: ScenarioView):
     current = ColumnDataSource({"i": []}, name=f"{lb}:current", tags=[first])
     args = {"store": store, "flat": flat, "info": info, "current": current,
             "sources": sources, "table": table, "columns": columns}  # fmt: skip
-    panels, extra = _rover_panels(v, first) if v.rover is not None else _generic_panels(v)
+    panels, extra = rover_panels(v) if v.rover is not None else generic_panels(v)
     args.update(extra)
+    hist_panels, hist_args = histogram_panels(v)
+    args.update(hist_args)
     select = CustomJS(args=args, code=_JS_SELECT)
     for src in sources:
         src.selected.js_on_change("indices", select)
@@ -202,9 +225,9 @@ def _scenario_layout(v: ScenarioView):
         slider.js_on_change("value", CustomJS(args=args, code=_JS_SLIDER))
         play = Button(label="play", width=80, name=f"{lb}:play")
         play.js_on_click(CustomJS(args={"button": play, "slider": slider}, code=_JS_PLAY))
-        right = column(info, panels[0], row(slider, play), panels[1], panels[2])
+        right = column(info, panels[0], row(slider, play), panels[1], panels[2], *hist_panels)
     else:
-        right = column(info, *panels)
+        right = column(info, *panels, *hist_panels)
     on_ready = None
     if len(v.points) and first >= 0:  # draw the first point once the page is loaded
         t = "slider.value" if v.rover is not None else "0"
@@ -252,6 +275,11 @@ def _front_figure(v: ScenarioView):
                       fill_alpha=0.0, legend_label="ideal")  # fmt: skip
         front.scatter([v.nadir[0]], [v.nadir[1]], marker="x", size=13, color="black",
                       legend_label="nadir")  # fmt: skip
+    if v.robust is not None and len(v.robust.front):
+        rf = v.robust.front
+        r = front.line(rf[:, 0], rf[:, 1], color="black", line_dash="dashed", line_width=1.5,
+                       legend_label=v.robust.label, name=f"{lb}:robust")  # fmt: skip
+        r.visible = False  # a toggle: click its legend entry
     for name, (i, _how) in v.picks.items():
         marker, label = PICK_STYLE[name]
         p = v.points.iloc[i]
@@ -271,12 +299,18 @@ def _selection_table(v: ScenarioView):
 
     lb = v.label
     columns = ["point", "method", "seed", "f1", "f2"]
+    if v.robust is not None:
+        columns += ["kept_pct"]
     if v.rover is not None:
         columns += ["n_cells", "area"]
+    if v.robust is not None:
+        columns += ["f1_robust", "f2_robust"]
     columns += list(v.design_names)
     table = ColumnDataSource({c: [] for c in columns}, name=f"{lb}:selection")
+    titles = {"kept_pct": "keeps every constraint (% of trials)"}
     grid = DataTable(
-        source=table, columns=[TableColumn(field=c, title=c) for c in columns[:7]],
+        source=table,
+        columns=[TableColumn(field=c, title=titles.get(c, c)) for c in columns[:7]],
         width=680, height=180, reorderable=False, name=f"{lb}:table",
     )  # fmt: skip
     download = Button(label="download CSV of the selection", name=f"{lb}:download")
@@ -287,73 +321,3 @@ def _selection_table(v: ScenarioView):
         )
     )
     return table, columns, grid, download
-
-
-def _rover_panels(v: ScenarioView, first: int):
-    from bokeh.models import ColumnDataSource, LinearColorMapper, Slider, Span
-    from bokeh.plotting import figure
-    from bokeh.transform import transform
-
-    r, lb = v.rover, v.label
-    m = r.positions.shape[1]
-    T = r.positions.shape[2] - 1
-    colors = [agent_color(a, r.leader) for a in range(m)]
-    empty = {"xs": [], "ys": [], "color": []}
-    path = ColumnDataSource(dict(empty), name=f"{lb}:path")
-    trails = ColumnDataSource(dict(empty), name=f"{lb}:trails")
-    rovers = ColumnDataSource({"x": [], "y": [], "color": []}, name=f"{lb}:rovers")
-    cells = ColumnDataSource({"x": [], "y": []}, name=f"{lb}:cells")
-    box = ColumnDataSource({"left": [], "right": [], "bottom": [], "top": []}, name=f"{lb}:bbox")
-    paths = figure(width=430, height=400, title="paths (visited cells shaded)", match_aspect=True,
-                   tools="pan,wheel_zoom,reset,save", name=f"{lb}:paths")  # fmt: skip
-    c = r.cell_size
-    paths.rect("x", "y", width=c, height=c, source=cells, fill_color="#cccccc", fill_alpha=0.5,
-               line_color=None)  # fmt: skip
-    paths.quad(left="left", right="right", bottom="bottom", top="top", source=box,
-               fill_alpha=0.0, line_color="black", line_dash="dashed")  # fmt: skip
-    paths.multi_line("xs", "ys", source=path, color="color", line_alpha=0.25)
-    paths.multi_line("xs", "ys", source=trails, color="color", line_width=2)
-    paths.scatter("x", "y", source=rovers, color="color", size=10, name=f"{lb}:rover-glyphs")
-    paths.scatter(r.start[:, 0], r.start[:, 1], marker="circle", size=7, fill_color="white",
-                  line_color="black", legend_label="start")  # fmt: skip
-    paths.scatter([r.target[0]], [r.target[1]], marker="star", size=14, color="black",
-                  legend_label="target")  # fmt: skip
-    paths.legend.label_text_font_size = "8pt"
-    paths.xaxis.axis_label, paths.yaxis.axis_label = "x", "y"
-    slider = Slider(start=0, end=T, value=T, step=1, title="step t", width=330, name=f"{lb}:slider")
-    heads = ColumnDataSource(dict(empty), name=f"{lb}:headings")
-    hfig = figure(width=430, height=220, title="headings", x_axis_label="t",
-                  y_axis_label="heading (rad)", tools="pan,wheel_zoom,reset,save")  # fmt: skip
-    hfig.multi_line("xs", "ys", source=heads, color="color")
-    span = Span(location=T, dimension="height", line_color="grey", line_dash="dotted")
-    hfig.add_layout(span)
-    weights = ColumnDataSource({"x": [], "y": [], "value": [], "text": []}, name=f"{lb}:weights")
-    wfig = figure(width=430, height=60 + 45 * (m - 1), title="weights (rows: followers)",
-                  x_range=(-0.5, m - 0.5), y_range=(m - 1.5, -0.5), tools="save",
-                  x_axis_label="agent (last: leader)", y_axis_label="follower")  # fmt: skip
-    cmap = LinearColorMapper(palette="Blues256", low=1.0, high=0.0)
-    wfig.rect(
-        "x", "y", 1, 1, source=weights, fill_color=transform("value", cmap), line_color="white"
-    )
-    wfig.xaxis.ticker = list(range(m))
-    wfig.yaxis.ticker = list(range(m - 1))
-    wfig.text("x", "y", text="text", source=weights, text_align="center",
-              text_baseline="middle", text_font_size="8pt")  # fmt: skip
-    extra = {"path": path, "trails": trails, "rovers": rovers, "cells": cells, "box": box,
-             "heads": heads, "weights": weights, "span": span, "slider": slider,
-             "colors": colors, "nagents": m, "nsteps": T, "cellsize": c, "bars": None,
-             "ndesign": len(v.design_names)}  # fmt: skip
-    return [paths, hfig, wfig], extra
-
-
-def _generic_panels(v: ScenarioView):
-    from bokeh.models import ColumnDataSource
-    from bokeh.plotting import figure
-
-    bars = ColumnDataSource({"x": [], "top": []}, name=f"{v.label}:bars")
-    fig = figure(width=430, height=300, title="design variables", x_axis_label="variable",
-                 tools="save", name=f"{v.label}:design")  # fmt: skip
-    fig.vbar(x="x", top="top", width=0.8, source=bars)
-    extra = {"bars": bars, "path": None, "slider": None, "nagents": 0, "nsteps": 0,
-             "cellsize": 0.0, "colors": [], "ndesign": len(v.design_names)}  # fmt: skip
-    return [fig], extra

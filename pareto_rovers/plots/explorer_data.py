@@ -17,12 +17,13 @@ import pandas as pd
 
 from ..analysis.indicators import bounds_of
 from ..analysis.selection import NoSuchPoint, Rule, choose_point
+from ..errors import InputError
 from ..front import KEY_COLUMNS, nondominated_mask
 from ..model.objectives import cell_indices, objectives
 from ..model.swarm import simulate
 from ..sweep.results import SweepData
 
-__all__ = ["RoverViews", "ScenarioView", "explorer_data"]
+__all__ = ["RoverViews", "RobustView", "ScenarioView", "explorer_data", "HIST_BINS"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -59,6 +60,33 @@ class RoverViews:
     target: np.ndarray
 
 
+#: Bins of each histogram the page shows of a stressed point.
+HIST_BINS = 20
+#: The measures whose histograms the page shows, in order.
+HIST_MEASURES = ("f1", "f2", "target_miss")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class RobustView:
+    """What the page shows of a stressed scenario (``pareto-rovers stress --all``).
+
+    Attributes
+    ----------
+    front : numpy.ndarray
+        ``(k, 2)`` the robust front's quantile f1 and f2, by f1.
+    label : str
+        Its legend label (quantiles and trials).
+    counts, edges : dict of numpy.ndarray
+        Per measure of :data:`HIST_MEASURES`: ``(n, HIST_BINS)`` trial counts and
+        ``(n, HIST_BINS + 1)`` bin edges of every point (zeros for points not stressed).
+    """
+
+    front: np.ndarray
+    label: str
+    counts: dict[str, np.ndarray]
+    edges: dict[str, np.ndarray]
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
 class ScenarioView:
     """One scenario of the page.
@@ -82,6 +110,10 @@ class ScenarioView:
         ``name -> (point, how)`` of the decision-making picks.
     rover : RoverViews or None
         ``None`` for generic problems.
+    robust : RobustView or None
+        When the scenario was stressed; ``points`` then has ``kept_pct`` (the percentage of a
+        point's trials that keep every constraint; NaN for points off the pooled front),
+        ``f1_robust`` and ``f2_robust``.
     """
 
     label: str
@@ -93,6 +125,7 @@ class ScenarioView:
     nadir: tuple[float, float]
     picks: dict[str, tuple[int, str]]
     rover: RoverViews | None
+    robust: RobustView | None = None
 
 
 def explorer_data(
@@ -152,7 +185,11 @@ def _scenario_view(data: SweepData, label: str, ref, rule=None) -> ScenarioView:
     if rover is not None:
         points["n_cells"] = np.array([len(c) for c in rover.cells], dtype="int64")
         points["area"] = rover.area
+    robust = None
+    if label in data.robust and len(rows):
+        robust = _robust_view(data, label, rows, points)
     return ScenarioView(
+        robust=robust,
         label=label,
         points=points,
         designs=X,
@@ -215,3 +252,50 @@ def _picks(data, label, points, X, ref, by=None) -> dict[str, tuple[int, str]]:
         if len(hits):
             out[name] = (int(hits[0]), c.how)
     return out
+
+
+def _robust_view(data: SweepData, label: str, rows: pd.DataFrame, points: pd.DataFrame):
+    """The robust front of a stressed scenario, its points' columns added to ``points``.
+
+    The stored robust points are the pooled front's, in its order (ascending f1); they are
+    matched to the stored points by position and checked by method, seed and objectives
+    (a robust front of an older sweep in the same folder is refused).
+    """
+    stored, trials, summary = data.robust[label]
+    nd = np.flatnonzero(nondominated_mask(data.minimized(label, rows)))
+    order = nd[np.lexsort((rows["f2"].to_numpy()[nd], rows["f1"].to_numpy()[nd]))]
+    same = len(order) == len(stored) and (
+        np.array_equal(points["f1"].to_numpy()[order], stored["f1"].to_numpy())
+        and np.array_equal(points["method"].to_numpy()[order], stored["method"].to_numpy())
+        and np.array_equal(points["seed"].to_numpy()[order], stored["run_seed"].to_numpy())
+    )
+    if not same:
+        raise InputError(
+            str(data.path / "stress" / label),
+            None,
+            "its robust front is not of this sweep's pooled front (run `stress --all` again)",
+        )
+    n = len(points)
+    for col, src in (("kept_pct", "feasible_share"), ("f1_robust", "f1_robust"),
+                     ("f2_robust", "f2_robust")):  # fmt: skip
+        values = np.full(n, np.nan)
+        values[order] = stored[src].to_numpy(float) * (100.0 if col == "kept_pct" else 1.0)
+        points[col] = values
+    counts, edges = {}, {}
+    for m in HIST_MEASURES:
+        c = np.zeros((n, HIST_BINS))
+        e = np.zeros((n, HIST_BINS + 1))
+        for k, g in trials.groupby("point", sort=True)[m]:
+            v = g.to_numpy(float)
+            v = v[np.isfinite(v)]
+            if len(v):
+                c[order[k]], e[order[k]] = np.histogram(v, bins=HIST_BINS)
+        counts[m], edges[m] = c, e
+    on = stored[stored["robust_front"]].sort_values("f1_robust", kind="stable")
+    q = summary["quantiles"]
+    return RobustView(
+        front=on[["f1_robust", "f2_robust"]].to_numpy(float),
+        label=f"robust front (q{q['f1']:g}/q{q['f2']:g}, {summary['trials']} trials)",
+        counts=counts,
+        edges=edges,
+    )

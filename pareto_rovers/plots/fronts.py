@@ -1,4 +1,4 @@
-"""Front overlays: every method's front of one scenario, f1 against f2."""
+"""Front overlays: every method's front of one scenario, f1 against f2 (and its robust front)."""
 
 from __future__ import annotations
 
@@ -42,6 +42,8 @@ class FrontOverlayData(NamedTuple):
     nadir: tuple[float, float] | None
     chosen: tuple[float, float] | None
     chosen_label: str
+    #: The robust front (``stress --all``): its points' quantile f1 and f2, by f1, and a label.
+    robust: tuple[np.ndarray, np.ndarray, str] | None = None
 
 
 def front_overlay_data(
@@ -71,7 +73,15 @@ def front_overlay_data(
         f"f{k + 1}: {names[k]} ({senses.label(k)})" if names[k] else f"f{k + 1} ({senses.label(k)})"
         for k in (0, 1)
     )
+    robust = None
+    if scenario in data.robust:
+        points, _, summary = data.robust[scenario]
+        on = points[points["robust_front"]].sort_values("f1_robust", kind="stable")
+        q = summary["quantiles"]
+        label = f"robust (q{q['f1']:g}/q{q['f2']:g}, {summary['trials']} trials)"
+        robust = (on["f1_robust"].to_numpy(float), on["f2_robust"].to_numpy(float), label)
     return FrontOverlayData(
+        robust=robust,
         scenario=scenario,
         xlabel=xlabel,
         ylabel=ylabel,
@@ -119,6 +129,10 @@ def plot_front_overlay(d: FrontOverlayData, ax=None):
             label=label,
             zorder=3,
         )
+    if d.robust is not None:
+        f1, f2, label = d.robust
+        ax.plot(f1, f2, color="black", linestyle="--", linewidth=1.0, marker="o", markersize=3,
+                markerfacecolor="white", label=label, zorder=4)  # fmt: skip
     if d.ideal is not None:
         ax.scatter(*d.ideal, marker="*", s=90, color="black", zorder=5, label="ideal (union)")
         ax.scatter(*d.nadir, marker="x", s=40, color="black", zorder=5, label="nadir (union)")

@@ -6,7 +6,8 @@
 - :mod:`.sweep_folder`: a sweep's output folder (its spec, task files, assembled tables);
 - :mod:`.solution`: the files of a single solve;
 - :mod:`.plan`: a chosen plan (plan.json and one waypoint CSV per rover);
-- :mod:`.stress`: a stressed plan (stress.parquet, stress.json, its figure).
+- :mod:`.stress`: a stressed plan (stress.parquet, stress.json, its figure) and a robust
+  front (robust.parquet, robust_trials.parquet, robust.json).
 
 Nothing else in the package opens a file for writing.
 """
@@ -21,7 +22,7 @@ from .files import (
 from .fronts import FORMAT, front_metadata, load_front, save_front, validate_front_table
 from .plan import save_plan
 from .solution import SOLUTION_FORMAT, save_solution
-from .stress import STRESS_FORMAT, save_stress
+from .stress import ROBUST_FORMAT, STRESS_FORMAT, save_robust, save_stress
 from .sweep_folder import FRONTS_FORMAT, RUN_COLUMNS, SweepFolder, SweepTables, TaskRecord
 from .tables import (
     csv_text,
@@ -37,6 +38,7 @@ __all__ = [
     "FORMAT",
     "FRONTS_FORMAT",
     "RUN_COLUMNS",
+    "ROBUST_FORMAT",
     "SOLUTION_FORMAT",
     "STRESS_FORMAT",
     "SweepFolder",
@@ -54,6 +56,7 @@ __all__ = [
     "save_figure",
     "save_front",
     "save_plan",
+    "save_robust",
     "save_solution",
     "save_stress",
     "to_jsonable",

@@ -10,6 +10,7 @@ Layout::
     runs.parquet                 one row per task: status, seconds, evaluations, message
     traces.parquet               every evolutionary trace (one row per generation)
     progress.parquet             every task's front at fixed fractions of its run
+    stress/<scenario>/           `pareto-rovers stress` output (robust.parquet with --all)
     .lock                        held by the sweep writing the folder
 
 A task counts as finished when ``tasks/<task>.parquet`` exists and holds that task; it is
@@ -277,6 +278,27 @@ class SweepFolder:
             {"format": FRONTS_FORMAT, "sweep": name, "tasks": tasks_meta, "versions": versions()},
         )
         return runs
+
+    def read_robust(self) -> dict[str, tuple[pd.DataFrame, pd.DataFrame, dict[str, Any]]]:
+        """Each stressed scenario's robust front (``stress/<scenario>/robust*.parquet``).
+
+        Returns scenario -> (points, trials, summary); a folder without one is left out.
+        """
+        from .stress import ROBUST_FORMAT
+
+        out = {}
+        root = self.path / "stress"
+        for f in sorted(root.glob("*/robust.parquet")) if root.is_dir() else []:
+            tables = []
+            for path in (f, f.with_name("robust_trials.parquet")):
+                if not path.exists():
+                    raise ValueError(f"{path}: missing beside {f.name}")
+                table, meta = read_parquet_with_meta(path)
+                if meta.get("format") != ROBUST_FORMAT:
+                    raise ValueError(f"{path}: not a robust front's table ({meta.get('format')!r})")
+                tables.append(table)
+            out[f.parent.name] = (*tables, {k: v for k, v in meta.items() if k != "format"})
+        return out
 
     def read_tables(self) -> SweepTables:
         """Read the assembled tables back, validated.

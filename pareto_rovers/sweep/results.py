@@ -18,7 +18,10 @@ from ..model.scenario import Scenario, parse_scenario
 from ..senses import Senses
 from ..storage import SweepFolder
 
-__all__ = ["SweepData", "load_sweep"]
+__all__ = ["SweepData", "load_sweep", "RobustTables"]
+
+#: A stressed scenario's robust front as stored: points, trials, summary.
+RobustTables = tuple[pd.DataFrame, pd.DataFrame, dict[str, Any]]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -44,6 +47,9 @@ class SweepData:
     progress : pandas.DataFrame
         Every task's front at fixed fractions of its run
         (:func:`~pareto_rovers.solvers.budget.Clock.progress`).
+    robust : dict
+        Per stressed scenario (``pareto-rovers stress --all``): ``(points, trials, summary)``,
+        its robust front's points table, per-trial table and ``robust.json``'s fields.
     """
 
     path: Path
@@ -52,6 +58,7 @@ class SweepData:
     runs: pd.DataFrame
     traces: pd.DataFrame
     progress: pd.DataFrame
+    robust: dict[str, RobustTables] = dataclasses.field(default_factory=dict)
 
     @property
     def scenarios(self) -> list[str]:
@@ -170,8 +177,10 @@ def load_sweep(path: str | Path) -> SweepData:
     path = Path(path)
     if not path.is_dir():
         raise InputError(str(path), None, "no such sweep folder")
+    folder = SweepFolder(path)
     try:
-        t = SweepFolder(path).read_tables()
+        t = folder.read_tables()
+        robust = folder.read_robust()
     except ValueError as e:
         raise InputError(str(path), None, str(e)) from None
     return SweepData(
@@ -181,4 +190,5 @@ def load_sweep(path: str | Path) -> SweepData:
         runs=t.runs,
         traces=t.traces,
         progress=t.progress,
+        robust=robust,
     )
