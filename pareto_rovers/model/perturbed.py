@@ -32,7 +32,7 @@ import numpy as np
 
 from .design import DesignLayout
 from .scenario import Scenario
-from .swarm import Trajectory, neighbour_slots
+from .swarm import Trajectory, integrate_positions, neighbour_slots
 
 __all__ = [
     "Perturbation",
@@ -233,7 +233,7 @@ def simulate_trials(
     if p.rover_loss:
         moving = np.tile(np.arange(1, T + 1)[:, None, None] <= stop.T[None], d)
     _perturbed_consensus(h, Wn, scenario.neighbours, eps, mask, moving)
-    x, y = _positions(scenario, h, moving)
+    x, y = integrate_positions(scenario, h, moving)
     tr = Trajectory(h=h, x=x, y=y, weights=Wn)
     return Trials(tr, np.repeat(X, trials, axis=0), d, trials, first_trial, stop)
 
@@ -289,24 +289,3 @@ def _perturbed_consensus(h, W, neighbours, eps, mask, moving) -> None:
             h[t + 1] += eps[t]
         if moving is not None:  # a lost rover keeps the heading it last executed
             h[t + 1] = np.where(moving[t], h[t + 1], h[t])
-
-
-def _positions(scenario: Scenario, h: np.ndarray, moving) -> tuple[np.ndarray, np.ndarray]:
-    """Integrate the executed headings as :func:`simulate` does; a lost rover stays put."""
-    T, m, n = h.shape[0] - 1, h.shape[1], h.shape[2]
-    start, alpha = scenario.start_array, scenario.step_length
-    coords = []
-    for k, trig in ((0, np.sin), (1, np.cos)):
-        inc = np.empty((T + 1, m, n))
-        inc[0] = start[:, k, None]
-        trig(h[1:], out=inc[1:])
-        inc[1:] *= alpha
-        if moving is not None:
-            inc[1:] *= moving  # no step after its stop (exact zeros)
-        if n >= 256:
-            for t in range(T):
-                inc[t + 1] += inc[t]
-            coords.append(inc)
-        else:
-            coords.append(np.cumsum(inc, axis=0))
-    return coords[0], coords[1]

@@ -9,7 +9,14 @@ import numpy as np
 from .design import DesignLayout
 from .scenario import Scenario
 
-__all__ = ["Trajectory", "Tangents", "simulate", "tangents", "neighbour_slots"]
+__all__ = [
+    "Trajectory",
+    "Tangents",
+    "simulate",
+    "tangents",
+    "neighbour_slots",
+    "integrate_positions",
+]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -80,14 +87,29 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     h = np.zeros((T + 1, m, n))
     h[1:, m - 1] = layout.headings(X).T
     _consensus(h, W, scenario.neighbours)
-    start = scenario.start_array
-    alpha = scenario.step_length
+    x, y = integrate_positions(scenario, h)
+    return Trajectory(h=h, x=x, y=y, weights=W)
+
+
+def integrate_positions(
+    scenario: Scenario, h: np.ndarray, moving: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Positions ``(T+1, m, n)`` X and Y from headings ``h`` ``(T+1, m, n)``, from ``start``.
+
+    ``P(t+1) = P(t) + alpha (sin, cos) h(t+1)``, accumulated in time order. ``moving``
+    ``(T, m, n)`` bool, optional: a step is taken only where it is true (a lost rover's
+    later steps are exact zeros; the perturbed mission).
+    """
+    T, m, n = h.shape[0] - 1, h.shape[1], h.shape[2]
+    start, alpha = scenario.start_array, scenario.step_length
     coords = []
     for k, trig in ((0, np.sin), (1, np.cos)):
         inc = np.empty((T + 1, m, n))
         inc[0] = start[:, k, None]
         trig(h[1:], out=inc[1:])
         inc[1:] *= alpha  # alpha * trig(h), in place (the same product)
+        if moving is not None:
+            inc[1:] *= moving
         # P(t+1) = P(t) + step, accumulated in time order. Both branches do the same
         # sequential additions (same bits); the in-place loop is faster on large batches.
         if n >= 256:
@@ -96,7 +118,7 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
             coords.append(inc)
         else:
             coords.append(np.cumsum(inc, axis=0))
-    return Trajectory(h=h, x=coords[0], y=coords[1], weights=W)
+    return coords[0], coords[1]
 
 
 def neighbour_slots(neighbours: np.ndarray, f: int) -> tuple[np.ndarray, np.ndarray]:
