@@ -3,6 +3,7 @@
 Run from the repository root::
 
     python benchmarks/bench_stress.py [--trials 1000] [--memory-trials 10000] [--sweep DIR]
+        [--robust-generations 50]
 
 For one Simulation II plan (m = 4, T = 30) and one 16-rover, 120-step plan
 (``configs/swarm16.toml``): the seconds of ``stress_design`` with heading noise 0.02 rad,
@@ -14,7 +15,10 @@ resident memory of a 16-rover stress of ``--memory-trials`` trials, in a fresh p
 the 10,000. Median of ``--repeats`` runs. With ``--sweep DIR`` (the main job's folder,
 ``results/paper``): the wall time of ``pareto-rovers stress DIR --all`` (every stored point
 of every pooled front, 200 trials each, the same perturbation; goal at most 2 minutes), into a
-temporary folder.
+temporary folder. Last, NSGA-II (population 200, ``--robust-generations``, the toolkit's
+repair and crossover, the same initial population) on Simulation II's ``RoverProblem`` and on
+its ``RobustRoverProblem`` (64 trials per design, heading noise 0.02, link loss 0.1, target
+within 0.5): the robust run's seconds over the nominal run's (goal at most 5).
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ from pareto_rovers.solvers.search import search_model  # noqa: E402
 PERTURBATION = Perturbation(heading_noise=0.02, link_loss=0.1, rover_loss=1)
 GOALS = {"sim2": 0.5, "swarm16": 5.0}
 ALL_GOAL_S = 120.0
+ROBUST_GOAL = 5.0
 MEMORY_GOAL_GB = 2.0
 
 
@@ -78,6 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--memory-trials", type=int, default=10_000)
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--sweep", type=Path, help="also time `stress --all` of this sweep folder")
+    p.add_argument("--robust-generations", type=int, default=50)
     args = p.parse_args(argv)
     print(f"{args.trials} trials, {PERTURBATION}")
     print(f"{'scenario':10s} {'stress s':>9s} {'baseline s':>11s} {'ratio':>6s} {'goal':>6s}")
@@ -114,7 +120,50 @@ def main(argv: list[str] | None = None) -> int:
         ok &= wall <= ALL_GOAL_S
         print(f"stress --all of {args.sweep}: {wall:.1f} s (goal <= {ALL_GOAL_S:g} s)  "
               f"{'met' if wall <= ALL_GOAL_S else 'NOT met'}")  # fmt: skip
+    ratio = robust_ratio(args.robust_generations)
+    ok &= ratio <= ROBUST_GOAL
+    verdict = "met" if ratio <= ROBUST_GOAL else "NOT met"
+    print(f"robust NSGA-II / nominal, Simulation II, {args.robust_generations} generations: "
+          f"{ratio:.2f} (goal <= {ROBUST_GOAL:g})  {verdict}")  # fmt: skip
     return 0 if ok else 1
+
+
+def robust_ratio(generations: int) -> float:
+    """Seconds of a robust NSGA-II run over a nominal one (same algorithm, same start)."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.optimize import minimize
+
+    from pareto_rovers import DesignLayout
+    from pareto_rovers.model.repair import RoverRepair
+    from pareto_rovers.model.robust import RobustRoverProblem, RobustSettings
+    from pareto_rovers.solvers.evolutionary import PathBlend
+
+    s = load_scenario(REPO / "configs" / "sim2.toml")
+    X0 = plan_population(s, 200)
+    settings = RobustSettings(trials=64, heading_noise=0.02, link_loss=0.1, target_tol=0.5)
+    seconds = {}
+    for name, problem in (
+        ("nominal", RoverProblem(s)),
+        ("robust", RobustRoverProblem(s, settings)),
+    ):
+        alg = NSGA2(
+            pop_size=200,
+            sampling=X0,
+            repair=RoverRepair(s, smooth=True),
+            crossover=PathBlend(DesignLayout(s).n_weights),
+            eliminate_duplicates=True,
+        )
+        t0 = time.perf_counter()
+        minimize(problem, alg, ("n_gen", generations), seed=0)
+        seconds[name] = time.perf_counter() - t0
+    print(f"  NSGA-II 200 x {generations}: nominal {seconds['nominal']:.1f} s, robust "
+          f"{seconds['robust']:.1f} s")  # fmt: skip
+    return seconds["robust"] / seconds["nominal"]
+
+
+def plan_population(scenario, n: int) -> np.ndarray:
+    """``n`` repaired random starts (NSGA-II's initial population in both runs)."""
+    return search_model(scenario).random_starts(n, np.random.default_rng(0))
 
 
 if __name__ == "__main__":

@@ -16,7 +16,8 @@ import pandas as pd
 from ..front import nondominated_mask
 from ..model.perturbed import Perturbation, PerturbationError, simulate_trials
 from ..model.scenario import Scenario
-from .stress import measure, stress_designs
+from ..model.trial_measures import measure
+from .stress import stress_designs
 
 __all__ = ["RobustFront", "robust_front", "ROBUST_TRIALS", "ROBUST_QUANTILE"]
 

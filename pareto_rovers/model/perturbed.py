@@ -19,7 +19,8 @@ numbers). The conventions are those of docs/model.md ("The perturbed mission"):
   ``s`` (``s = 0``: it never moves), it stays where it is and keeps the heading it last
   executed, and from step ``s`` on its neighbours hear it no more (their edges to it are down,
   as above). Objectives and constraints are those of the nominal model, on every rover
-  (what a stress counts of a lost rover's spacing: :func:`pareto_rovers.analysis.stress.measure`).
+  (what a trial counts of a lost rover's spacing:
+  :func:`pareto_rovers.model.trial_measures.measure`).
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ from .scenario import Scenario
 from .swarm import Trajectory, integrate_positions, neighbour_slots
 
 __all__ = [
+    "TrialDraws",
+    "draw_trials",
     "Perturbation",
     "PerturbationError",
     "Trials",
@@ -160,6 +163,83 @@ class Trials:
     stop: np.ndarray
 
 
+@dataclasses.dataclass(frozen=True, eq=False)
+class TrialDraws:
+    """The random draws of some trials of a perturbation, ready for any designs.
+
+    Attributes
+    ----------
+    perturbation : Perturbation
+        What they perturb.
+    first_trial, trials : int
+        Which trials.
+    noise : numpy.ndarray or None
+        ``(T, m, trials)`` heading noise (radians), ``None`` without noise.
+    up : numpy.ndarray or None
+        ``(T, f, m, trials)`` bool: each follower edge up at each step, ``None`` when none
+        is ever down (no link or rover loss).
+    stop : numpy.ndarray
+        ``(trials, m)`` int: the step each rover stopped at, ``T`` for one that did not.
+    """
+
+    perturbation: Perturbation
+    first_trial: int
+    trials: int
+    noise: np.ndarray | None
+    up: np.ndarray | None
+    stop: np.ndarray
+
+
+def draw_trials(
+    scenario: Scenario,
+    perturbation: Perturbation,
+    *,
+    trials: int,
+    seed: int = 0,
+    first_trial: int = 0,
+) -> TrialDraws:
+    """Draw trials ``first_trial .. first_trial + trials - 1`` (each from its own streams).
+
+    Raises
+    ------
+    PerturbationError
+        ``trials`` below 1, or a perturbation the scenario cannot take.
+    """
+    if not isinstance(trials, int) or isinstance(trials, bool) or trials < 1:
+        raise PerturbationError("trials", f"must be an integer >= 1, got {trials!r}")
+    perturbation.check(scenario)
+    T, m, f = scenario.steps, scenario.n_agents, scenario.n_followers
+    ks = range(first_trial, first_trial + trials)
+    p = perturbation
+    noise = None
+    if p.heading_noise > 0:
+        noise = np.stack([trial_rng(seed, k, _NOISE).standard_normal((T, m)) for k in ks])
+        noise *= p.heading_noise
+    edges = scenario.neighbours[:f] & ~np.eye(m, dtype=bool)[:f]  # (f, m) directed edges i <- j
+    up = np.ones((trials, T, f, m), bool) if p.link_loss > 0 or p.rover_loss else None
+    if p.link_loss > 0:
+        draws = np.stack([trial_rng(seed, k, _LINKS).random((T, f, m)) for k in ks])
+        up &= ~((draws < p.link_loss) & edges)
+    stop = np.full((trials, m), T, dtype=np.int64)
+    if p.rover_loss:
+        pool = m if p.leader_can_fail else f
+        for r, k in enumerate(ks):
+            rng = trial_rng(seed, k, _ROVERS)
+            lost = rng.choice(pool, size=p.rover_loss, replace=False)
+            stop[r, lost] = rng.integers(0, T, size=p.rover_loss)
+        # from its stop on nobody hears a lost rover: h(t+1) is made of headings at t >= stop
+        t = np.arange(T)
+        up &= ~(t[None, :, None] >= stop[:, None, :])[:, :, None, :]
+    return TrialDraws(
+        perturbation=p,
+        first_trial=int(first_trial),
+        trials=int(trials),
+        noise=None if noise is None else np.ascontiguousarray(noise.transpose(1, 2, 0)),
+        up=None if up is None else np.ascontiguousarray(up.transpose(1, 2, 3, 0)),
+        stop=stop,
+    )
+
+
 def simulate_trials(
     scenario: Scenario,
     X: np.ndarray,
@@ -168,6 +248,7 @@ def simulate_trials(
     trials: int,
     seed: int = 0,
     first_trial: int = 0,
+    draws: TrialDraws | None = None,
 ) -> Trials:
     """Simulate designs in perturbed trials ``first_trial .. first_trial + trials - 1``.
 
@@ -188,54 +269,41 @@ def simulate_trials(
         Seed of the trials' random streams.
     first_trial : int
         Number of the first trial (a chunk of a larger run draws the trials it stands for).
+    draws : TrialDraws, optional
+        These trials' draws, drawn once (:func:`draw_trials`) for many calls; they must be
+        of ``perturbation``, ``trials`` and ``first_trial`` (``seed`` is then not used).
 
     Returns
     -------
     Trials
     """
-    if not isinstance(trials, int) or trials < 1:
-        raise PerturbationError("trials", f"must be an integer >= 1, got {trials!r}")
-    perturbation.check(scenario)
+    if draws is None:
+        draws = draw_trials(scenario, perturbation, trials=trials, seed=seed,
+                            first_trial=first_trial)  # fmt: skip
+    elif (draws.perturbation, draws.trials, draws.first_trial) != (
+        perturbation,
+        trials,
+        first_trial,
+    ):
+        raise ValueError("draws are of other trials or another perturbation")
     layout = DesignLayout(scenario)
     X = layout.as_batch(X)
-    d, T, m, f = X.shape[0], scenario.steps, scenario.n_agents, scenario.n_followers
+    d, T, m = X.shape[0], scenario.steps, scenario.n_agents
     n = d * trials
-    ks = range(first_trial, first_trial + trials)
-    p = perturbation
-    # per trial (trials, T, m) noise, (trials, T, f, m) down edges, (trials, m) stop steps
-    noise = None
-    if p.heading_noise > 0:
-        noise = np.stack([trial_rng(seed, k, _NOISE).standard_normal((T, m)) for k in ks])
-        noise *= p.heading_noise
-    edges = scenario.neighbours[:f] & ~np.eye(m, dtype=bool)[:f]  # (f, m) directed edges i <- j
-    up = np.ones((trials, T, f, m), bool) if p.link_loss > 0 or p.rover_loss else None
-    if p.link_loss > 0:
-        draws = np.stack([trial_rng(seed, k, _LINKS).random((T, f, m)) for k in ks])
-        up &= ~((draws < p.link_loss) & edges)
-    stop = np.full((trials, m), T, dtype=np.int64)
-    if p.rover_loss:
-        pool = m if p.leader_can_fail else f
-        for r, k in enumerate(ks):
-            rng = trial_rng(seed, k, _ROVERS)
-            lost = rng.choice(pool, size=p.rover_loss, replace=False)
-            stop[r, lost] = rng.integers(0, T, size=p.rover_loss)
-        # from its stop on nobody hears a lost rover: h(t+1) is made of headings at t >= stop
-        t = np.arange(T)
-        up &= ~(t[None, :, None] >= stop[:, None, :])[:, :, None, :]
     W = layout.weights(X)  # (d, f, m)
     Wn = np.repeat(W, trials, axis=0)  # (n, f, m), design-major
     h = np.zeros((T + 1, m, n))
     h[1:, m - 1] = np.repeat(layout.headings(X), trials, axis=0).T
     # per-trial arrays, trials last, over every design (design-major columns)
-    eps = None if noise is None else np.tile(noise.transpose(1, 2, 0), d)  # (T, m, n)
-    mask = None if up is None else np.tile(up.transpose(1, 2, 3, 0), d)  # (T, f, m, n)
+    eps = None if draws.noise is None else np.tile(draws.noise, d)  # (T, m, n)
+    mask = None if draws.up is None else np.tile(draws.up, d)  # (T, f, m, n)
     moving = None  # (T, m, n): whether a rover moves at steps 1 .. T
-    if p.rover_loss:
-        moving = np.tile(np.arange(1, T + 1)[:, None, None] <= stop.T[None], d)
+    if perturbation.rover_loss:
+        moving = np.tile(np.arange(1, T + 1)[:, None, None] <= draws.stop.T[None], d)
     _perturbed_consensus(h, Wn, scenario.neighbours, eps, mask, moving)
     x, y = integrate_positions(scenario, h, moving)
     tr = Trajectory(h=h, x=x, y=y, weights=Wn)
-    return Trials(tr, np.repeat(X, trials, axis=0), d, trials, first_trial, stop)
+    return Trials(tr, np.repeat(X, trials, axis=0), d, trials, first_trial, draws.stop)
 
 
 def drop_down_edges(w: np.ndarray, up: np.ndarray, own: np.ndarray) -> np.ndarray:
