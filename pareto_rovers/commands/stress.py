@@ -143,13 +143,15 @@ def _settings(args: argparse.Namespace):
 def _check_perturbation(args: argparse.Namespace, settings, scenario) -> None:
     from ..errors import InputError
     from ..model.perturbed import PerturbationError
+    from ..storage import SweepFolder
 
     try:
         settings.perturbation.check(scenario)
     except PerturbationError as e:
         flag = "--rover-loss" if args.rover_loss is not None else None
         why = f"{e.why} ({scenario.name})"
-        raise InputError(flag or "stress", None if flag else e.key, why) from None
+        source = flag or str(SweepFolder(args.dir).spec_file)  # else the stored [stress] table
+        raise InputError(source, None if flag else f"stress.{e.key}", why) from None
 
 
 def run(args: argparse.Namespace) -> int:
