@@ -15,9 +15,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..model.perturbed import Perturbation, PerturbationError, simulate_trials
+from ..model.perturbed import Perturbation, simulate_trials
 from ..model.scenario import Scenario
 from ..model.trial_measures import MEASURES, measure
+from ..model.trial_settings import TrialSettings
 
 __all__ = [
     "STRESS_COLUMNS",
@@ -46,79 +47,19 @@ FAN_TRIALS = 200
 CHUNK_COLUMNS = 1024
 
 
-#: The keys of a ``[stress]`` table (and of :class:`StressSettings`).
-STRESS_KEYS = (
-    "trials",
-    "seed",
-    "heading_noise",
-    "link_loss",
-    "rover_loss",
-    "leader_can_fail",
-    "target_tol",
-)
-
-
 @dataclasses.dataclass(frozen=True)
-class StressSettings:
+class StressSettings(TrialSettings):
     """A stress as a sweep file's ``[stress]`` table or the ``stress`` flags give it.
 
-    Parameters
-    ----------
-    trials : int
-        Trials per plan (``>= 1``).
-    seed : int
-        Seed of the trials (``>= 0``).
-    heading_noise, link_loss, rover_loss, leader_can_fail
-        The :class:`~pareto_rovers.model.perturbed.Perturbation`.
-    target_tol : float or None
-        The target tolerance a trial is judged with (``> 0``; ``None``: the scenario's).
+    The fields of :class:`~pareto_rovers.model.trial_settings.TrialSettings`; ``trials``
+    defaults to :data:`DEFAULT_TRIALS`.
     """
 
     trials: int = DEFAULT_TRIALS
-    seed: int = 0
-    heading_noise: float = 0.0
-    link_loss: float = 0.0
-    rover_loss: int = 0
-    leader_can_fail: bool = False
-    target_tol: float | None = None
 
-    def __post_init__(self) -> None:
-        def whole(v) -> bool:
-            return isinstance(v, int) and not isinstance(v, bool)
 
-        if not whole(self.trials) or self.trials < 1:
-            raise PerturbationError("trials", f"must be an integer >= 1, got {self.trials!r}")
-        if not whole(self.seed) or self.seed < 0:
-            raise PerturbationError("seed", f"must be an integer >= 0, got {self.seed!r}")
-        t = self.target_tol
-        if t is not None and (
-            isinstance(t, bool) or not isinstance(t, (int, float)) or not np.isfinite(t) or t <= 0
-        ):
-            raise PerturbationError("target_tol", f"must be a number > 0, got {t!r}")
-        self.perturbation  # noqa: B018 - checks the perturbation's own fields
-
-    @classmethod
-    def from_mapping(cls, values: dict[str, Any]) -> StressSettings:
-        """From a ``[stress]`` table; an unknown key raises ``PerturbationError`` naming it."""
-        for key in values:
-            if key not in STRESS_KEYS:
-                why = f"unknown key (allowed: {', '.join(STRESS_KEYS)})"
-                raise PerturbationError(key, why)
-        return cls(**values)
-
-    @property
-    def perturbation(self) -> Perturbation:
-        """The perturbation of these settings."""
-        return Perturbation(
-            heading_noise=self.heading_noise,
-            link_loss=self.link_loss,
-            rover_loss=self.rover_loss,
-            leader_can_fail=self.leader_can_fail,
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready fields."""
-        return dataclasses.asdict(self)
+#: The keys of a ``[stress]`` table.
+STRESS_KEYS = StressSettings.KEYS
 
 
 def stress_designs(

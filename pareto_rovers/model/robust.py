@@ -13,107 +13,56 @@ designed) and at least ``min_share`` of its trials keep every constraint
 from __future__ import annotations
 
 import dataclasses
-import math
-from typing import Any
+from typing import ClassVar
 
 import numpy as np
 from pymoo.core.problem import Problem
 
-from .perturbed import Perturbation, PerturbationError, draw_trials, simulate_trials
+from .perturbed import PerturbationError, draw_trials, simulate_trials
 from .problem import RoverProblem
 from .scenario import Scenario
 from .trial_measures import measure
+from .trial_settings import TrialSettings, finite_number
 
 __all__ = ["RobustSettings", "RobustRoverProblem", "ROBUST_KEYS"]
 
-#: The keys of a ``[robust]`` table (and of :class:`RobustSettings`).
-ROBUST_KEYS = (
-    "trials",
-    "seed",
-    "heading_noise",
-    "link_loss",
-    "rover_loss",
-    "leader_can_fail",
-    "quantile",
-    "target_tol",
-    "min_share",
-)
 #: Trajectory columns (designs x trials) simulated at once.
 CHUNK_COLUMNS = 4096
 
 
 @dataclasses.dataclass(frozen=True)
-class RobustSettings:
+class RobustSettings(TrialSettings):
     """What a robust optimization optimizes for.
+
+    The fields of :class:`~pareto_rovers.model.trial_settings.TrialSettings` (``trials``
+    per design, the same for every design), and:
 
     Parameters
     ----------
-    trials : int
-        Trials per design (``>= 1``; the same for every design).
-    seed : int
-        Seed of the trials (``>= 0``).
-    heading_noise, link_loss, rover_loss, leader_can_fail
-        The :class:`~pareto_rovers.model.perturbed.Perturbation`.
     quantile : float
         f1 is taken at this quantile of the trials, f2 at ``1 - quantile`` (in ``(0, 1)``).
-    target_tol : float or None
-        The target tolerance a trial is judged by (``> 0``; ``None``: the scenario's).
     min_share : float
         A design is feasible when at least this share of its trials keep every constraint
         (in ``[0, 1]``), besides its nominal constraints.
     """
 
+    KEYS: ClassVar[tuple[str, ...]] = (*TrialSettings.KEYS, "quantile", "min_share")
+
     trials: int = 64
-    seed: int = 0
-    heading_noise: float = 0.0
-    link_loss: float = 0.0
-    rover_loss: int = 0
-    leader_can_fail: bool = False
     quantile: float = 0.1
-    target_tol: float | None = None
     min_share: float = 0.9
 
     def __post_init__(self) -> None:
-        def whole(v) -> bool:
-            return isinstance(v, int) and not isinstance(v, bool)
+        super().__post_init__()
+        q, share = self.quantile, self.min_share
+        if not finite_number(q) or not 0 < q < 1:
+            raise PerturbationError("quantile", f"must be in (0, 1), got {q!r}")
+        if not finite_number(share) or not 0 <= share <= 1:
+            raise PerturbationError("min_share", f"must be in [0, 1], got {share!r}")
 
-        def real(v) -> bool:
-            return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
-        if not whole(self.trials) or self.trials < 1:
-            raise PerturbationError("trials", f"must be an integer >= 1, got {self.trials!r}")
-        if not whole(self.seed) or self.seed < 0:
-            raise PerturbationError("seed", f"must be an integer >= 0, got {self.seed!r}")
-        if not real(self.quantile) or not 0 < self.quantile < 1:
-            raise PerturbationError("quantile", f"must be in (0, 1), got {self.quantile!r}")
-        t = self.target_tol
-        if t is not None and (not real(t) or t <= 0):
-            raise PerturbationError("target_tol", f"must be a number > 0, got {t!r}")
-        if not real(self.min_share) or not 0 <= self.min_share <= 1:
-            raise PerturbationError("min_share", f"must be in [0, 1], got {self.min_share!r}")
-        self.perturbation  # noqa: B018 - checks the perturbation's own fields
-
-    @classmethod
-    def from_mapping(cls, values: dict[str, Any]) -> RobustSettings:
-        """From a ``[robust]`` table; an unknown key raises ``PerturbationError`` naming it."""
-        for key in values:
-            if key not in ROBUST_KEYS:
-                raise PerturbationError(key, f"unknown key (allowed: {', '.join(ROBUST_KEYS)})")
-        return cls(**values)
-
-    @property
-    def perturbation(self) -> Perturbation:
-        """The perturbation of these settings."""
-        return Perturbation(
-            heading_noise=self.heading_noise,
-            link_loss=self.link_loss,
-            rover_loss=self.rover_loss,
-            leader_can_fail=self.leader_can_fail,
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready fields."""
-        return dataclasses.asdict(self)
+#: The keys of a ``[robust]`` table.
+ROBUST_KEYS = RobustSettings.KEYS
 
 
 class RobustRoverProblem(Problem):

@@ -1,0 +1,94 @@
+"""Settings of a set of perturbed trials: how many, from which seed, what goes wrong.
+
+:class:`TrialSettings` is what a ``[stress]`` table
+(:class:`~pareto_rovers.analysis.stress.StressSettings`) and a ``[robust]`` table
+(:class:`~pareto_rovers.model.robust.RobustSettings`) share; each adds its own fields and
+checks.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, ClassVar
+
+from .perturbed import Perturbation, PerturbationError
+
+__all__ = ["TrialSettings", "finite_number"]
+
+
+def _whole(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def finite_number(v) -> bool:
+    """Whether ``v`` is a finite int or float (not a bool)."""
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+@dataclasses.dataclass(frozen=True)
+class TrialSettings:
+    """Trials, their seed, the perturbation and the target tolerance they are judged by.
+
+    Parameters
+    ----------
+    trials : int
+        Trials per plan (``>= 1``).
+    seed : int
+        Seed of the trials (``>= 0``).
+    heading_noise, link_loss, rover_loss, leader_can_fail
+        The :class:`~pareto_rovers.model.perturbed.Perturbation`.
+    target_tol : float or None
+        The target tolerance a trial is judged with (``> 0``; ``None``: the scenario's).
+    """
+
+    #: The keys of the table these settings are read from (a subclass adds its own).
+    KEYS: ClassVar[tuple[str, ...]] = (
+        "trials",
+        "seed",
+        "heading_noise",
+        "link_loss",
+        "rover_loss",
+        "leader_can_fail",
+        "target_tol",
+    )
+
+    trials: int = 1
+    seed: int = 0
+    heading_noise: float = 0.0
+    link_loss: float = 0.0
+    rover_loss: int = 0
+    leader_can_fail: bool = False
+    target_tol: float | None = None
+
+    def __post_init__(self) -> None:
+        if not _whole(self.trials) or self.trials < 1:
+            raise PerturbationError("trials", f"must be an integer >= 1, got {self.trials!r}")
+        if not _whole(self.seed) or self.seed < 0:
+            raise PerturbationError("seed", f"must be an integer >= 0, got {self.seed!r}")
+        t = self.target_tol
+        if t is not None and (not finite_number(t) or t <= 0):
+            raise PerturbationError("target_tol", f"must be a number > 0, got {t!r}")
+        self.perturbation  # noqa: B018 - checks the perturbation's own fields
+
+    @classmethod
+    def from_mapping(cls, values: dict[str, Any]):
+        """From a table; an unknown key raises ``PerturbationError`` naming it."""
+        for key in values:
+            if key not in cls.KEYS:
+                raise PerturbationError(key, f"unknown key (allowed: {', '.join(cls.KEYS)})")
+        return cls(**values)
+
+    @property
+    def perturbation(self) -> Perturbation:
+        """The perturbation of these settings."""
+        return Perturbation(
+            heading_noise=self.heading_noise,
+            link_loss=self.link_loss,
+            rover_loss=self.rover_loss,
+            leader_can_fail=self.leader_can_fail,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready fields."""
+        return dataclasses.asdict(self)
