@@ -1,4 +1,4 @@
-"""How plans fare in the perturbed mission: per-trial measures, their quantiles, robust fronts.
+"""How plans fare in the perturbed mission: each trial measured, the quantiles of a plan.
 
 :func:`stress_designs` runs designs through :func:`~pareto_rovers.model.perturbed.simulate_trials`
 in chunks (memory stays bounded whatever the number of trials) and measures each trial: f1,
