@@ -40,6 +40,7 @@ __all__ = [
     "Rule",
     "RULE_FORMS",
     "pooled_front",
+    "pooled_order",
     "choose_point",
     "choose_points",
 ]
@@ -148,8 +149,16 @@ def pooled_front(data: SweepData, scenario: str) -> pd.DataFrame:
     rows = _rows(data, data.task_ids(scenario))
     if rows.empty:
         return rows
+    return rows.iloc[pooled_order(data, scenario, rows)].reset_index(drop=True)
+
+
+def pooled_order(data: SweepData, scenario: str, rows: pd.DataFrame) -> np.ndarray:
+    """The pooled front as row numbers of ``rows``, in its order (by f1, then f2).
+
+    ``rows``: every stored point of the scenario, its fronts in sweep order, numbered from 0.
+    """
     nd = rows[nondominated_mask(data.minimized(scenario, rows))]
-    return nd.sort_values(["f1", "f2"], kind="stable").reset_index(drop=True)
+    return nd.sort_values(["f1", "f2"], kind="stable").index.to_numpy()
 
 
 def choose_point(

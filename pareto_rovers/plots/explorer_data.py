@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.indicators import bounds_of
-from ..analysis.selection import NoSuchPoint, Rule, choose_point
+from ..analysis.selection import NoSuchPoint, Rule, choose_point, pooled_order
 from ..errors import InputError
 from ..front import KEY_COLUMNS, nondominated_mask
 from ..model.objectives import cell_indices, objectives
@@ -262,8 +262,7 @@ def _robust_view(data: SweepData, label: str, rows: pd.DataFrame, points: pd.Dat
     (a robust front of an older sweep in the same folder is refused).
     """
     stored, trials, summary = data.robust[label]
-    nd = np.flatnonzero(nondominated_mask(data.minimized(label, rows)))
-    order = nd[np.lexsort((rows["f2"].to_numpy()[nd], rows["f1"].to_numpy()[nd]))]
+    order = pooled_order(data, label, rows.reset_index(drop=True))
     same = len(order) == len(stored) and (
         np.array_equal(points["f1"].to_numpy()[order], stored["f1"].to_numpy())
         and np.array_equal(points["method"].to_numpy()[order], stored["method"].to_numpy())
