@@ -74,12 +74,16 @@ def methods_table() -> str:
     """Every registered method: name, what it does, how figures label it, what it needs."""
     from pareto_rovers.solvers.registry import METHODS
 
-    rows = ["| method | what it does | label | needs |", "| --- | --- | --- | --- |"]
+    rows = [
+        "| method | what it does | label | needs | `[robust]` |",
+        "| --- | --- | --- | --- | --- |",
+    ]
     for m in METHODS.values():
         needs = f'`pip install "pareto-rovers[{m.extra}]"`' if m.extra else ""
         if m.rovers_only:
             needs = (needs + "; " if needs else "") + "rover scenarios"
-        rows.append(f"| `{m.name}` | {m.summary} | {m.label} | {needs} |")
+        robust = "optimizes it" if m.robust else "refuses it"
+        rows.append(f"| `{m.name}` | {m.summary} | {m.label} | {needs} | {robust} |")
     return "\n".join(rows)
 
 

@@ -5,8 +5,8 @@ A reason names what is wrong and what is allowed; ``{folder}`` stands for the te
 """
 
 REASONS = {
-    "unknown-key": "unknown key (allowed: name, n_agents, steps, step_length, start, target, target_tol, min_spacing, max_spacing, spacing_norm, weight_min, weight_max, cell_size, topology, a1, path, period, symmetric_weights, fixed_weights, value_map)",
-    "unknown-table": "unknown key (allowed: name, n_agents, steps, step_length, start, target, target_tol, min_spacing, max_spacing, spacing_norm, weight_min, weight_max, cell_size, topology, a1, path, period, symmetric_weights, fixed_weights, value_map)",
+    "unknown-key": "unknown key (allowed: name, n_agents, steps, step_length, start, target, target_tol, min_spacing, max_spacing, spacing_norm, weight_min, weight_max, cell_size, topology, a1, path, period, symmetric_weights, fixed_weights, value_map, robust)",
+    "unknown-table": "unknown key (allowed: name, n_agents, steps, step_length, start, target, target_tol, min_spacing, max_spacing, spacing_norm, weight_min, weight_max, cell_size, topology, a1, path, period, symmetric_weights, fixed_weights, value_map, robust)",
     "missing-name": "required key is missing",
     "missing-steps": "required key is missing",
     "missing-target": "required key is missing",

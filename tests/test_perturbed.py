@@ -12,9 +12,8 @@ from hypothesis import strategies as st
 
 from pareto_rovers import load_scenario
 from pareto_rovers.model.design import DesignLayout
+from pareto_rovers.model.perturbation import Perturbation, PerturbationError
 from pareto_rovers.model.perturbed import (
-    Perturbation,
-    PerturbationError,
     drop_down_edges,
     simulate_trials,
     trial_rng,

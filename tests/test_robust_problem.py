@@ -8,7 +8,7 @@ from conftest import CONFIGS_DIR
 
 from pareto_rovers import RoverProblem, load_scenario
 from pareto_rovers.analysis.robust import robust_front
-from pareto_rovers.model.perturbed import PerturbationError
+from pareto_rovers.model.perturbation import PerturbationError
 from pareto_rovers.model.repair import RoverRepair
 from pareto_rovers.model.robust import RobustRoverProblem, RobustSettings
 from pareto_rovers.solvers.search import search_model
@@ -38,11 +38,10 @@ def test_nothing_perturbed_is_the_nominal_problem(sim2):
 
 def test_a_designs_values_do_not_depend_on_its_batch(sim2):
     st = RobustSettings(trials=16, heading_noise=0.03, link_loss=0.2, target_tol=1.0, seed=4)
-    problem = RobustRoverProblem(sim2, st)
     X = designs(sim2, 9)
-    whole = problem.robust_values(X)
+    whole = RobustRoverProblem(sim2, st).robust_values(X)
     for k in (0, 4, 8):
-        alone = problem.robust_values(X[k])
+        alone = RobustRoverProblem(sim2, st).robust_values(X[k])  # nothing remembered
         for key in ("f1", "f2", "kept"):
             assert alone[key][0] == whole[key][k]
 

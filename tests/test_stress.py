@@ -13,7 +13,7 @@ from pareto_rovers import load_scenario
 from pareto_rovers.analysis.selection import Rule, choose_point
 from pareto_rovers.analysis.stress import STRESS_COLUMNS, StressSettings, stress_design
 from pareto_rovers.cli import main
-from pareto_rovers.model.perturbed import Perturbation, PerturbationError
+from pareto_rovers.model.perturbation import Perturbation, PerturbationError
 from pareto_rovers.model.problem import evaluate_designs
 from pareto_rovers.sweep.results import load_sweep
 

@@ -14,7 +14,8 @@ import numpy as np
 import pandas as pd
 
 from ..front import nondominated_mask
-from ..model.perturbed import Perturbation, PerturbationError, simulate_trials
+from ..model.perturbation import Perturbation, PerturbationError
+from ..model.perturbed import simulate_trials
 from ..model.scenario import Scenario
 from ..model.trial_measures import measure
 from .stress import stress_designs

@@ -15,7 +15,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..model.perturbed import Perturbation, simulate_trials
+from ..model.perturbation import Perturbation
+from ..model.perturbed import simulate_trials
 from ..model.scenario import Scenario
 from ..model.trial_measures import MEASURES, measure
 from ..model.trial_settings import TrialSettings

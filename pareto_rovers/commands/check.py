@@ -52,7 +52,22 @@ def describe(s: Scenario) -> str:
         f"  f1:           bounding-box area x {_cells_text(s)}",
         f"  weighted sum: a1 = {s.a1:g} (area), a2 = {s.a2:g} (consensus)",
     ]
+    if s.robust is not None:
+        lines.append(f"  robust:       {_robust_text(s)}")
     return "\n".join(lines)
+
+
+def _robust_text(s: Scenario) -> str:
+    r = s.robust
+    q = round(100 * r.quantile, 6)
+    tol = s.target_tol if r.target_tol is None else r.target_tol
+    fails = " (the leader among them)" if r.leader_can_fail else ""
+    return (
+        f"f1 at its {q:g}% quantile, f2 at its {100 - q:g}%, over {r.trials} trials of seed "
+        f"{r.seed}: heading noise {r.heading_noise:g} rad, link loss {r.link_loss:g}, "
+        f"{r.rover_loss} lost rover(s){fails}; feasible: nominal constraints and every "
+        f"constraint in >= {100 * r.min_share:g}% of trials, target within {tol:g}"
+    )
 
 
 def _weights_text(s: Scenario, layout: DesignLayout) -> str:

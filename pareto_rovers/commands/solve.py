@@ -55,6 +55,9 @@ def run(args: argparse.Namespace) -> int:
     from ..solvers.budget import Clock
 
     scenario = load_scenario(args.scenario)
+    if scenario.robust is not None:
+        why = "solve runs SLSQP on the nominal mission; sweep a [robust] scenario (nsga2, hybrid)"
+        raise InputError(str(args.scenario), "robust", why)
     out = args.out if args.out is not None else Path("results") / "solve" / scenario.name
     check_writable_dir(out)
     clock = Clock(args.budget, DesignLayout(scenario).n_var)

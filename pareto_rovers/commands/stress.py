@@ -104,7 +104,7 @@ def settings_of(args: argparse.Namespace, table: dict, source: str):
     """
     from ..analysis.stress import StressSettings
     from ..errors import InputError
-    from ..model.perturbed import PerturbationError
+    from ..model.perturbation import PerturbationError
 
     given = {key: getattr(args, flag[2:].replace("-", "_")) for flag, key in FLAGS.items()}
     given = {k: v for k, v in given.items() if v is not None}
@@ -142,7 +142,7 @@ def _settings(args: argparse.Namespace):
 
 def _check_perturbation(args: argparse.Namespace, settings, scenario) -> None:
     from ..errors import InputError
-    from ..model.perturbed import PerturbationError
+    from ..model.perturbation import PerturbationError
     from ..storage import SweepFolder
 
     try:

@@ -12,57 +12,22 @@ designed) and at least ``min_share`` of its trials keep every constraint
 
 from __future__ import annotations
 
-import dataclasses
-from typing import ClassVar
-
 import numpy as np
 from pymoo.core.problem import Problem
 
-from .perturbed import PerturbationError, draw_trials, simulate_trials
-from .problem import RoverProblem
+from .perturbed import draw_trials, simulate_trials
+from .problem import RoverProblem, evaluate_designs
 from .scenario import Scenario
 from .trial_measures import measure
-from .trial_settings import TrialSettings, finite_number
+from .trial_settings import ROBUST_KEYS, RobustSettings
 
 __all__ = ["RobustSettings", "RobustRoverProblem", "ROBUST_KEYS"]
 
 #: Trajectory columns (designs x trials) simulated at once.
 CHUNK_COLUMNS = 4096
-
-
-@dataclasses.dataclass(frozen=True)
-class RobustSettings(TrialSettings):
-    """What a robust optimization optimizes for.
-
-    The fields of :class:`~pareto_rovers.model.trial_settings.TrialSettings` (``trials``
-    per design, the same for every design), and:
-
-    Parameters
-    ----------
-    quantile : float
-        f1 is taken at this quantile of the trials, f2 at ``1 - quantile`` (in ``(0, 1)``).
-    min_share : float
-        A design is feasible when at least this share of its trials keep every constraint
-        (in ``[0, 1]``), besides its nominal constraints.
-    """
-
-    KEYS: ClassVar[tuple[str, ...]] = (*TrialSettings.KEYS, "quantile", "min_share")
-
-    trials: int = 64
-    quantile: float = 0.1
-    min_share: float = 0.9
-
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        q, share = self.quantile, self.min_share
-        if not finite_number(q) or not 0 < q < 1:
-            raise PerturbationError("quantile", f"must be in (0, 1), got {q!r}")
-        if not finite_number(share) or not 0 <= share <= 1:
-            raise PerturbationError("min_share", f"must be in [0, 1], got {share!r}")
-
-
-#: The keys of a ``[robust]`` table.
-ROBUST_KEYS = RobustSettings.KEYS
+#: Designs whose values a problem remembers (about 40 MB at Simulation II's 42 variables);
+#: past it the memory starts again.
+MEMO_DESIGNS = 100_000
 
 
 class RobustRoverProblem(Problem):
@@ -78,19 +43,26 @@ class RobustRoverProblem(Problem):
     ----------
     scenario : Scenario
         The mission.
-    settings : RobustSettings
-        The trials, the perturbation, the quantile and the feasibility rule.
+    settings : RobustSettings, optional
+        The trials, the perturbation, the quantile and the feasibility rule (default: the
+        scenario's ``robust`` table).
     **kwargs
         Passed to :class:`pymoo.core.problem.Problem`.
     """
 
-    def __init__(self, scenario: Scenario, settings: RobustSettings, **kwargs) -> None:
+    def __init__(
+        self, scenario: Scenario, settings: RobustSettings | None = None, **kwargs
+    ) -> None:
+        settings = scenario.robust if settings is None else settings
+        if settings is None:
+            raise ValueError(f"scenario {scenario.name!r} has no [robust] table: pass settings")
         self.scenario = scenario
         self.settings = settings
         self.nominal = RoverProblem(scenario)
         self.draws = draw_trials(scenario, settings.perturbation, trials=settings.trials,
                                  seed=settings.seed)  # fmt: skip
         self.constraint_names = (*self.nominal.constraint_names, "kept_share")
+        self._memo: dict[bytes, np.ndarray] = {}
         super().__init__(
             n_var=self.nominal.n_var,
             n_obj=2,
@@ -102,22 +74,43 @@ class RobustRoverProblem(Problem):
         )
 
     def robust_values(self, X: np.ndarray) -> dict[str, np.ndarray]:
-        """Per design: ``f1`` and ``f2`` at their quantiles and the ``kept`` share of trials."""
-        s, k = self.settings, self.settings.trials
+        """Per design: ``f1`` and ``f2`` at their quantiles, the ``kept`` share, ``feasible``.
+
+        ``feasible``: the nominal constraints hold and ``kept >= min_share``. A design's
+        values depend on the design alone (not on the batch it comes in), so they are
+        remembered: a design met again (a parent in the next generation, an archive's
+        member) is not simulated again.
+        """
         X = np.atleast_2d(np.asarray(X, float))
+        keys = [row.tobytes() for row in X]
+        new = list(dict.fromkeys(k for k in keys if k not in self._memo))
+        if new:
+            if len(self._memo) + len(new) > MEMO_DESIGNS:
+                self._memo.clear()
+            rows = {k: i for i, k in enumerate(keys)}
+            values = self._simulate(X[[rows[k] for k in new]])
+            self._memo.update(zip(new, values, strict=True))
+        v = np.array([self._memo[k] for k in keys]).reshape(len(X), 4)
+        return {"f1": v[:, 0], "f2": v[:, 1], "kept": v[:, 2], "feasible": v[:, 3] > 0}
+
+    def _simulate(self, X: np.ndarray) -> np.ndarray:
+        """``(n, 4)``: f1 and f2 quantiles, kept share, feasible (1.0 or 0.0) of designs X."""
+        s, k = self.settings, self.settings.trials
         per = max(1, CHUNK_COLUMNS // k)
-        f1, f2, kept = (np.empty(len(X)) for _ in range(3))
+        out = np.empty((len(X), 4))
+        out[:, 3] = evaluate_designs(self.scenario, X, margin=False).feasible
         for a in range(0, len(X), per):
             xa = X[a : a + per]
             tr = simulate_trials(self.scenario, xa, s.perturbation, trials=k, draws=self.draws)
             m = measure(self.scenario, tr, s.target_tol)
             shape = (len(xa), k)  # design-major: each design's trials in a row
-            f1[a : a + per] = np.quantile(m["f1"].to_numpy().reshape(shape), s.quantile, axis=1)
-            f2[a : a + per] = np.quantile(
-                m["f2"].to_numpy().reshape(shape), 1.0 - s.quantile, axis=1
-            )
-            kept[a : a + per] = m["feasible"].to_numpy().reshape(shape).mean(axis=1)
-        return {"f1": f1, "f2": f2, "kept": kept}
+            f1 = m["f1"].to_numpy().reshape(shape)
+            f2 = m["f2"].to_numpy().reshape(shape)
+            out[a : a + per, 0] = np.quantile(f1, s.quantile, axis=1)
+            out[a : a + per, 1] = np.quantile(f2, 1.0 - s.quantile, axis=1)
+            out[a : a + per, 2] = m["feasible"].to_numpy().reshape(shape).mean(axis=1)
+        out[:, 3] *= out[:, 2] >= s.min_share
+        return out
 
     def _evaluate(self, x, out, *args, **kwargs):  # noqa: D102 - pymoo hook
         nominal = self.nominal.evaluate(x, return_as_dictionary=True)

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from .perturbation import PerturbationError
 from .scenario_rules import (
     DIAMOND,
     check_combination,
@@ -25,12 +26,14 @@ from .scenario_rules import (
     motion,
     name_rule,
     number,
+    robust_rule,
     spacing,
     topology_rule,
     value_map_rule,
     weight_bounds,
 )
 from .topology import neighbour_matrix
+from .trial_settings import RobustSettings
 from .value_map import ValueMap
 
 __all__ = [
@@ -65,9 +68,10 @@ SCENARIO_KEYS: dict[str, Any] = {
     "symmetric_weights": False,
     "fixed_weights": None,
     "value_map": None,
+    "robust": None,
 }
 #: Keys that may be absent (their default ``None`` means: not used).
-OPTIONAL_KEYS = ("period", "fixed_weights", "value_map")
+OPTIONAL_KEYS = ("period", "fixed_weights", "value_map", "robust")
 REQUIRED_KEYS = tuple(k for k, v in SCENARIO_KEYS.items() if v is None and k not in OPTIONAL_KEYS)
 
 
@@ -113,6 +117,10 @@ class Scenario:
         An ``(m-1) x m`` weight matrix held fixed (only the leader's path is designed).
     value_map : ValueMap or None
         Cell values for f1 (see :mod:`pareto_rovers.model.value_map`); ``None``: count cells.
+    robust : RobustSettings or None
+        The perturbed mission the evolutionary methods and the hybrid optimize for (the
+        ``[robust]`` table; :class:`~pareto_rovers.model.robust.RobustRoverProblem`);
+        ``None``: the nominal mission.
     source : str
         Where it was read from (a path, or ``"<dict>"``); not part of equality.
     """
@@ -137,6 +145,7 @@ class Scenario:
     symmetric_weights: bool = False
     fixed_weights: tuple[tuple[float, ...], ...] | None = None
     value_map: ValueMap | None = None
+    robust: RobustSettings | None = None
     source: str = dataclasses.field(default="<dict>", compare=False, repr=False)
 
     @property
@@ -192,7 +201,7 @@ class Scenario:
                 v = [list(p) for p in v]
             elif key == "target":
                 v = list(v)
-            elif key == "value_map":
+            elif key in ("value_map", "robust"):
                 v = v.to_table()
             out[key] = v
         return out
@@ -308,4 +317,11 @@ def parse_scenario(data: Mapping[str, Any], *, source: str = "<dict>") -> Scenar
     check_combination(values, err)
     values.update(design_space(get, values, err))
     values["value_map"] = value_map_rule(get["value_map"], values["cell_size"], source, err)
-    return Scenario(**values, source=source)
+    values["robust"] = robust_rule(get["robust"], err)
+    scenario = Scenario(**values, source=source)
+    if scenario.robust is not None:
+        try:
+            scenario.robust.perturbation.check(scenario)
+        except PerturbationError as e:
+            raise err(f"robust.{e.key}", e.why) from None
+    return scenario

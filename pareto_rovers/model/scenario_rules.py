@@ -14,7 +14,9 @@ from typing import Any
 
 import numpy as np
 
+from .perturbation import PerturbationError
 from .topology import NAMED_TOPOLOGIES, neighbour_matrix, unreachable_followers
+from .trial_settings import RobustSettings
 from .value_map import ValueMap, read_value_map, value_map_from_table
 
 __all__ = [
@@ -199,6 +201,32 @@ def value_map_rule(v: Any, cell_size: float, source: str, err: Any) -> ValueMap 
     except ValueError as e:
         raise err("value_map", str(e)) from None
     raise err("value_map", "must be a file name (CSV) or an inline table")
+
+
+def robust_rule(v: Any, err: Any) -> RobustSettings | None:
+    """The ``[robust]`` table: :class:`~pareto_rovers.model.trial_settings.RobustSettings`.
+
+    ``target_tol`` is required where the leader's own path is perturbed (heading noise, or a
+    leader that can fail): it flies open loop, and no noisy trial lands within a scenario's
+    ``target_tol``.
+    """
+    if v is None:
+        return None
+    if not isinstance(v, Mapping):
+        raise err("robust", "must be a table")
+    try:
+        settings = RobustSettings.from_mapping(dict(v))
+    except PerturbationError as e:
+        raise err(f"robust.{e.key}", e.why) from None
+    except TypeError as e:  # a value of a type the dataclass cannot take at all
+        raise err("robust", str(e)) from None
+    if settings.target_tol is None and (settings.heading_noise > 0 or settings.leader_can_fail):
+        raise err(
+            "robust.target_tol",
+            "required with heading noise or a leader that can fail (the leader flies open "
+            "loop: no perturbed trial lands within the scenario's target_tol)",
+        )
+    return settings
 
 
 def _integer(v: Any, key: str, err: Any, *, minimum: int) -> int:

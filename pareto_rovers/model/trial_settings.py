@@ -12,9 +12,9 @@ import dataclasses
 import math
 from typing import Any, ClassVar
 
-from .perturbed import Perturbation, PerturbationError
+from .perturbation import Perturbation, PerturbationError
 
-__all__ = ["TrialSettings", "finite_number"]
+__all__ = ["TrialSettings", "RobustSettings", "ROBUST_KEYS", "finite_number"]
 
 
 def _whole(v) -> bool:
@@ -92,3 +92,42 @@ class TrialSettings:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready fields."""
         return dataclasses.asdict(self)
+
+    def to_table(self) -> dict[str, Any]:
+        """The fields as a TOML table (``target_tol`` left out when it is the scenario's)."""
+        return {k: v for k, v in self.to_dict().items() if v is not None}
+
+
+@dataclasses.dataclass(frozen=True)
+class RobustSettings(TrialSettings):
+    """What a robust optimization optimizes for.
+
+    The fields of :class:`~pareto_rovers.model.trial_settings.TrialSettings` (``trials``
+    per design, the same for every design), and:
+
+    Parameters
+    ----------
+    quantile : float
+        f1 is taken at this quantile of the trials, f2 at ``1 - quantile`` (in ``(0, 1)``).
+    min_share : float
+        A design is feasible when at least this share of its trials keep every constraint
+        (in ``[0, 1]``), besides its nominal constraints.
+    """
+
+    KEYS: ClassVar[tuple[str, ...]] = (*TrialSettings.KEYS, "quantile", "min_share")
+
+    trials: int = 64
+    quantile: float = 0.1
+    min_share: float = 0.9
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        q, share = self.quantile, self.min_share
+        if not finite_number(q) or not 0 < q < 1:
+            raise PerturbationError("quantile", f"must be in (0, 1), got {q!r}")
+        if not finite_number(share) or not 0 <= share <= 1:
+            raise PerturbationError("min_share", f"must be in [0, 1], got {share!r}")
+
+
+#: The keys of a ``[robust]`` table.
+ROBUST_KEYS = RobustSettings.KEYS

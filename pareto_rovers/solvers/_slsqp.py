@@ -206,6 +206,11 @@ def slsqp_run(
         solves), ``nfev`` (designs simulated), ``nbatch`` (vectorized calls), ``rounds``,
         ``seconds``.
     """
+    if model.robust:
+        raise ValueError(
+            f"SLSQP solves the nominal mission; {model.name} has a [robust] table (optimize it "
+            "with an evolutionary method or the hybrid)"
+        )
     t0 = time.perf_counter()
     opts = dict(SLSQP_OPTIONS, **(options or {}))
     x = np.clip(np.asarray(x0, float), model.lower, model.upper)

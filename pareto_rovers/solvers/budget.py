@@ -183,10 +183,15 @@ class Clock:
         ``None``: no limit (the run stops as its options say).
     n_var : int
         Design length (for the archive).
+    valuer : SearchModel, optional
+        Values every offered design afresh (:meth:`SearchModel.exact`) instead of taking the
+        objectives it comes with: a robust run's nominal stages offer their designs at
+        robust values.
     """
 
-    def __init__(self, budget: Budget | None, n_var: int) -> None:
+    def __init__(self, budget: Budget | None, n_var: int, valuer: Any = None) -> None:
         self.budget = budget
+        self.valuer = valuer
         self.t0 = time.perf_counter()
         self.evaluations = 0
         self.archive = Archive(n_var)
@@ -229,6 +234,9 @@ class Clock:
 
     def offer(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray) -> None:
         """Offer designs met (minimized objectives ``F``) to the run's archive."""
+        if self.valuer is not None and len(X):
+            f1, f2, feasible = self.valuer.exact(X)
+            F = self.valuer.senses.minimized_columns(f1, f2)
         self.archive.add(X, F, feasible, self.seconds, self.evaluations)
 
     def progress(self, senses) -> pd.DataFrame:

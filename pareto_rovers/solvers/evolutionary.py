@@ -166,6 +166,8 @@ def _evolve(
 
 
 def _pymoo_problem(model: SearchModel, target) -> tuple[Problem, Any]:
+    if model.robust:  # the robust quantiles, the nominal repair
+        return model.problem, RoverRepair(model.scenario, smooth=True)
     if isinstance(model, RoverSearchModel):
         return RoverProblem(model.scenario), RoverRepair(model.scenario, smooth=True)
     return model.problem, None

@@ -16,6 +16,11 @@
 5. The front: the feasible non-dominated set of everything above. It contains the pure
    SLSQP fronts' points, so its hypervolume is never below theirs.
 
+On a scenario with a ``[robust]`` table, step 1 solves the nominal mission (the perturbed
+objectives have no usable derivatives: :mod:`~pareto_rovers.solvers.robust_search`); its
+designs are valued at the robust quantiles and seed step 2, and steps 2-5 optimize those.
+Step 5's guarantee then holds for the SLSQP fronts' designs valued robustly.
+
 The focused run and the push use half the population and fixed shares of the NSGA-II
 run's generations (:data:`STAGE_GENERATIONS`), so a smaller ``n_gen`` shrinks every stage.
 
@@ -131,11 +136,11 @@ def hybrid_front(
     t0 = time.perf_counter()
     opts = HybridOptions.from_mapping(options)
     model = search_model(target)
-    clock = Clock(opts.spend, model.n_var)
+    clock = Clock(opts.spend, model.n_var, valuer=model if model.robust else None)
     if stages is not None and clock.budget is not None:
         raise ValueError("a budgeted hybrid computes its stages itself (its seconds are its own)")
     st = _slsqp_stages(model, opts, seed, stages, PayoffOptions(payoff_starts), clock)
-    seeds, F = _seed_designs(st.weighted_sum, st.epsilon)
+    seeds, F = _seed_designs(model, st.weighted_sum, st.epsilon)
     with clock.stage(BUDGET_SHARES["nsga2"]):
         evo = _evolve(
             model,
@@ -199,25 +204,27 @@ def _slsqp_stages(
 ) -> _Stages:
     """Both SLSQP fronts, computed as the pure methods do, or the stored ones checked.
 
-    With a budget they run on the hybrid's clock, each within its share; without, each on
+    They solve the model's gradient model (a robust scenario: the nominal mission). With a
+    budget they run on the hybrid's clock, each within its share; without, each on
     its own (its options' budget included, as the pure method runs), and the hybrid's clock
     then counts their evaluations and meets their designs.
     """
+    grad = model.gradient_model
     if stages is None and clock.budget is not None:
         ws_opts = {**opts.weighted_sum.to_dict(), "budget": None}
         eps_opts = {**opts.epsilon.to_dict(), "budget": None}
         with clock.stage(BUDGET_SHARES["payoff"]):
-            table = payoff_table(model, starts=payoff.starts, seed=seed, clock=clock)
+            table = payoff_table(grad, starts=payoff.starts, seed=seed, clock=clock)
         with clock.stage(BUDGET_SHARES["weighted_sum"]):
-            ws = weighted_sum_front(model, seed=seed, payoff=table, clock=clock, **ws_opts)
+            ws = weighted_sum_front(grad, seed=seed, payoff=table, clock=clock, **ws_opts)
         with clock.stage(BUDGET_SHARES["epsilon"]):
-            eps = epsilon_constraint_front(model, seed=seed, payoff=table, clock=clock,
+            eps = epsilon_constraint_front(grad, seed=seed, payoff=table, clock=clock,
                                            **eps_opts)  # fmt: skip
         return _paid(ws, eps)
     if stages is None:
-        table = payoff_table(model, starts=payoff.starts, seed=seed)
-        ws = weighted_sum_front(model, seed=seed, payoff=table, **opts.weighted_sum.to_dict())
-        eps = epsilon_constraint_front(model, seed=seed, payoff=table, **opts.epsilon.to_dict())
+        table = payoff_table(grad, starts=payoff.starts, seed=seed)
+        ws = weighted_sum_front(grad, seed=seed, payoff=table, **opts.weighted_sum.to_dict())
+        eps = epsilon_constraint_front(grad, seed=seed, payoff=table, **opts.epsilon.to_dict())
     else:
         ws, eps = stages
         for name, front, want in (
@@ -248,15 +255,17 @@ def _paid(ws: Front, eps: Front) -> _Stages:
     return _Stages(ws, eps, int(ws.meta["evaluations"] + eps.meta["evaluations"] - shared))
 
 
-def _seed_designs(*fronts: Front) -> tuple[np.ndarray, np.ndarray]:
+def _seed_designs(model: SearchModel, *fronts: Front) -> tuple[np.ndarray, np.ndarray]:
     """The distinct designs of some fronts, sorted as ``np.unique`` sorts, and their objectives.
 
     The objectives (minimized) are those stored with the fronts: no design is simulated
-    again.
+    again; on a robust model the nominal fronts' designs get their robust values.
     """
     X = np.vstack([f.X for f in fronts])
     F = np.vstack([f.F for f in fronts])
     X, first = np.unique(X, axis=0, return_index=True)
+    if model.robust and len(X):
+        return X, model.senses.minimized_columns(*model.exact(X)[:2])
     return X, F[first]
 
 

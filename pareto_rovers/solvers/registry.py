@@ -69,6 +69,9 @@ class Method:
         picks among its points.
     rovers_only : bool
         It runs on rover scenarios only.
+    robust : bool
+        It optimizes a scenario's ``[robust]`` table (the quantile objectives); a method
+        without it refuses a robust scenario.
     cost : int
         Rough rank of its cost: a sweep starts the costliest tasks first.
     extra : str or None
@@ -94,6 +97,7 @@ class Method:
     payoff: bool = False
     scalarized: bool = False
     rovers_only: bool = False
+    robust: bool = False
     cost: int = 0
     extra: str | None = None
     requires: tuple[str, ...] = ()
@@ -138,6 +142,7 @@ def _evolutionary(name: str, summary: str, label: str, color: str, marker: str, 
         label=label,
         color=color,
         marker=marker,
+        robust=True,
         **kw,
     )
 
@@ -184,6 +189,7 @@ _ENTRIES = (
         stages={"weighted_sum": "weighted-sum", "epsilon": "epsilon-constraint"},
         reuses_stages=True,
         payoff=True,
+        robust=True,
         cost=3,
     ),
     _evolutionary("nsga3", "pymoo's NSGA-III", "NSGA-III", _C["purple"], "v"),
@@ -209,6 +215,7 @@ _ENTRIES = (
         stages={"hybrid": "hybrid"},
         payoff=True,
         rovers_only=True,
+        robust=True,
         check=check_fixed_weights,
     ),
 )

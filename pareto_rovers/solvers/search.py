@@ -122,6 +122,14 @@ class SearchModel:
     #: set, grown as needed; see :func:`~pareto_rovers.solvers._slsqp.slsqp_run`); ``None``
     #: shows every constraint.
     working_margin: float | None = None
+    #: Whether its exact values are a scenario's ``[robust]`` quantiles
+    #: (:class:`~pareto_rovers.solvers.robust_search.RobustSearchModel`).
+    robust: bool = False
+
+    @property
+    def gradient_model(self) -> SearchModel:
+        """The model the gradient (SLSQP) stages solve: this one (a robust model: the nominal)."""
+        return self
 
     @property
     def n_var(self) -> int:
@@ -439,10 +447,16 @@ class PymooSearchModel(SearchModel):
 def search_model(target: Scenario | Problem | SearchModel, name: str | None = None) -> SearchModel:
     """The search model of a scenario, a pymoo problem, or a model passed through.
 
-    A :class:`~pareto_rovers.model.problem.RoverProblem` is recognised and treated as its scenario.
+    A :class:`~pareto_rovers.model.problem.RoverProblem` is recognised and treated as its
+    scenario; a scenario with a ``[robust]`` table gets a
+    :class:`~pareto_rovers.solvers.robust_search.RobustSearchModel`.
     """
     if isinstance(target, SearchModel):
         return target
+    if isinstance(target, Scenario) and target.robust is not None:
+        from .robust_search import RobustSearchModel  # it builds on this module
+
+        return RobustSearchModel(target)
     if isinstance(target, Scenario):
         return RoverSearchModel(target)
     if isinstance(target, RoverProblem):

@@ -238,7 +238,7 @@ def load_spec(
 def _stress_table(data: dict, problems, src: str) -> dict[str, Any]:
     """The ``[stress]`` table, checked (rover scenarios only)."""
     from ..analysis.stress import StressSettings
-    from ..model.perturbed import PerturbationError
+    from ..model.perturbation import PerturbationError
 
     if "stress" not in data:
         return {}
@@ -335,6 +335,10 @@ def _check_method(method: str, kind: str, label: str, obj: Any, tables: dict, sr
         raise InputError(src, "sweep.methods", f"{method} {why}")
     if entry.rovers_only and kind != "rover":
         raise InputError(src, "sweep.methods", f"{method} needs rover scenarios, not {label}")
+    if kind == "rover" and obj.robust is not None and not entry.robust:
+        able = ", ".join(m.name for m in METHODS.values() if m.robust)
+        why = f"{method} solves the nominal mission; {label} has a [robust] table (use: {able})"
+        raise InputError(src, "sweep.methods", why)
     if entry.check is None:
         return
     opts = entry.options.from_mapping({**tables.get(method, {}), **stage_tables(method, tables)})

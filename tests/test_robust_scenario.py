@@ -1,0 +1,189 @@
+"""A scenario's ``[robust]`` table: read and checked, optimized by NSGA-II and the hybrid."""
+
+from __future__ import annotations
+
+import tomllib
+
+import numpy as np
+import pytest
+from conftest import CONFIGS_DIR
+
+from pareto_rovers import load_scenario
+from pareto_rovers.cli import main
+from pareto_rovers.errors import InputError
+from pareto_rovers.model.robust import RobustRoverProblem
+from pareto_rovers.model.scenario import parse_scenario
+from pareto_rovers.model.trial_settings import RobustSettings
+from pareto_rovers.solvers.evolutionary import evolve_front
+from pareto_rovers.solvers.hybrid import hybrid_front
+from pareto_rovers.solvers.robust_search import RobustSearchModel
+from pareto_rovers.solvers.search import RoverSearchModel, search_model
+from pareto_rovers.solvers.weighted_sum import weighted_sum_front
+from pareto_rovers.sweep.spec import load_spec
+
+ROBUST = {"trials": 12, "heading_noise": 0.02, "link_loss": 0.1, "target_tol": 0.5, "seed": 3}
+
+
+@pytest.fixture(scope="module")
+def sim1():
+    return load_scenario(CONFIGS_DIR / "sim1.toml")
+
+
+@pytest.fixture(scope="module")
+def robust1(sim1):
+    return sim1.replace(robust=ROBUST)
+
+
+def test_a_robust_table_is_read_from_the_scenario_file(tmp_path, sim1):
+    text = (CONFIGS_DIR / "sim1.toml").read_text()
+    path = tmp_path / "sim1_robust.toml"
+    path.write_text(text + "\n[robust]\ntrials = 12\nheading_noise = 0.02\ntarget_tol = 0.5\n")
+    s = load_scenario(path)
+    assert s.robust == RobustSettings(trials=12, heading_noise=0.02, target_tol=0.5)
+    assert s.robust.quantile == 0.1 and s.robust.min_share == 0.9  # the defaults
+    assert parse_scenario(tomllib.loads(s.to_toml())) == s
+    assert s != sim1 and s.replace(robust=None) == sim1
+
+
+@pytest.mark.parametrize(
+    ("table", "key", "why"),
+    [
+        ({"trials": 0}, "robust.trials", "integer >= 1"),
+        ({"heading_noise": -0.1, "target_tol": 1.0}, "robust.heading_noise", ">= 0"),
+        ({"link_loss": 1.5}, "robust.link_loss", "[0, 1]"),
+        ({"rover_loss": 4}, "robust.rover_loss", "below the scenario's 4 rovers"),
+        ({"quantile": 1.0}, "robust.quantile", "(0, 1)"),
+        ({"min_share": 2}, "robust.min_share", "[0, 1]"),
+        ({"trails": 5}, "robust.trails", "unknown key"),
+        ({"heading_noise": 0.02}, "robust.target_tol", "required with heading noise"),
+        ({"rover_loss": 1, "leader_can_fail": True}, "robust.target_tol", "required"),
+        (3, "robust", "must be a table"),
+    ],
+)
+def test_a_bad_robust_table_names_its_key(sim1, table, key, why):
+    data = sim1.to_dict()
+    data["robust"] = table
+    with pytest.raises(InputError) as e:
+        parse_scenario(data, source="x.toml")
+    assert e.value.key == key and why in e.value.reason
+
+
+def test_a_robust_scenario_is_searched_at_its_robust_values(robust1):
+    model = search_model(robust1)
+    assert isinstance(model, RobustSearchModel) and model.robust
+    assert isinstance(model.gradient_model, RoverSearchModel) and not model.gradient_model.robust
+    X = model.random_starts(20, np.random.default_rng(0))
+    f1, f2, ok = model.exact(X)
+    fresh = RobustRoverProblem(robust1).robust_values(X)
+    np.testing.assert_array_equal(f1, fresh["f1"])
+    np.testing.assert_array_equal(f2, fresh["f2"])
+    nominal_ok = model.gradient_model.exact(X)[2]
+    np.testing.assert_array_equal(ok, nominal_ok & (fresh["kept"] >= 0.9))
+
+
+def test_remembered_values_are_the_simulated_ones(robust1):
+    problem = RobustRoverProblem(robust1)
+    X = search_model(robust1).random_starts(8, np.random.default_rng(1))
+    first = problem.robust_values(X[:5])
+    again = problem.robust_values(X[::-1])  # three new, five remembered, in another order
+    for key in ("f1", "f2", "kept", "feasible"):
+        np.testing.assert_array_equal(again[key][::-1][:5], first[key])
+        np.testing.assert_array_equal(
+            again[key][::-1], RobustRoverProblem(robust1).robust_values(X)[key]
+        )
+
+
+@pytest.fixture(scope="module")
+def evolved(robust1):
+    return evolve_front(robust1, seed=0, pop_size=16, n_gen=8)
+
+
+def test_nsga2_on_a_robust_scenario_holds_robust_values(robust1, evolved):
+    assert len(evolved) > 0
+    assert evolved.meta["robust"] == robust1.robust.to_dict()
+    r = RobustRoverProblem(robust1).robust_values(evolved.X)
+    np.testing.assert_array_equal(evolved.f1, r["f1"])
+    np.testing.assert_array_equal(evolved.f2, r["f2"])
+    assert r["feasible"].all()
+    last = evolved.progress[evolved.progress["checkpoint"] == evolved.progress["checkpoint"].max()]
+    assert sorted(last["f1"]) == sorted(evolved.f1)  # the progress holds robust values too
+
+
+def test_a_robust_nsga2_run_is_reproduced_bit_for_bit(robust1, evolved):
+    again = evolve_front(robust1, seed=0, pop_size=16, n_gen=8)
+    np.testing.assert_array_equal(again.X, evolved.X)
+    np.testing.assert_array_equal(again.F, evolved.F)
+
+
+def test_its_front_differs_from_the_nominal_one(sim1, robust1, evolved):
+    nominal = evolve_front(sim1, seed=0, pop_size=16, n_gen=8)
+    assert not np.array_equal(nominal.F, evolved.F)
+
+
+def test_the_hybrid_solves_nominal_stages_and_keeps_robust_values(robust1):
+    front = hybrid_front(robust1, seed=0, payoff_starts=1, weighted_sum={"n_weights": 3,
+                         "starts": 1}, epsilon={"n_points": 3, "starts": 1}, pop_size=16,
+                         n_gen=6)  # fmt: skip
+    assert len(front) > 0 and front.meta["robust"] == robust1.robust.to_dict()
+    r = RobustRoverProblem(robust1).robust_values(front.X)
+    np.testing.assert_array_equal(front.f1, r["f1"])
+    assert r["feasible"].all()
+    last = front.progress[front.progress["checkpoint"] == front.progress["checkpoint"].max()]
+    assert sorted(last["f1"]) == sorted(front.f1)
+
+
+def test_slsqp_methods_refuse_a_robust_scenario(robust1):
+    with pytest.raises(ValueError, match=r"\[robust\] table"):
+        weighted_sum_front(robust1, n_weights=3, starts=1)
+
+
+SWEEP = """
+[sweep]
+scenarios = ["scenario.toml"]
+methods = {methods}
+"""
+
+
+def robust_files(tmp_path, methods):
+    text = (CONFIGS_DIR / "sim1.toml").read_text()
+    (tmp_path / "scenario.toml").write_text(
+        text + "\n[robust]\ntrials = 8\nlink_loss = 0.1\n", encoding="utf-8"
+    )
+    (tmp_path / "sweep.toml").write_text(SWEEP.format(methods=methods), encoding="utf-8")
+    return tmp_path / "sweep.toml"
+
+
+def test_a_sweep_refuses_a_nominal_method_on_a_robust_scenario(tmp_path):
+    path = robust_files(tmp_path, '["nsga2", "epsilon-constraint"]')
+    with pytest.raises(InputError) as e:
+        load_spec(path)
+    assert e.value.key == "sweep.methods" and "epsilon-constraint" in e.value.reason
+    assert load_spec(robust_files(tmp_path, '["nsga2", "hybrid"]')).tasks
+
+
+def test_the_cli_refuses_it_in_one_line(tmp_path, capsys):
+    path = robust_files(tmp_path, '["weighted-sum"]')
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "sweep.methods" in err[0] and "[robust]" in err[0]
+    assert main(["solve", str(tmp_path / "scenario.toml"), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "robust" in err[0]
+    assert not out.exists()
+
+
+def test_check_prints_what_the_robust_table_resolved_to(capsys):
+    assert main(["check", str(CONFIGS_DIR / "sim2_robust.toml")]) == 0
+    line = [x for x in capsys.readouterr().out.splitlines() if x.startswith("  robust:")]
+    assert line == [
+        "  robust:       f1 at its 10% quantile, f2 at its 90%, over 64 trials of seed 0: "
+        "heading noise 0.02 rad, link loss 0.1, 0 lost rover(s); feasible: nominal "
+        "constraints and every constraint in >= 90% of trials, target within 0.5"
+    ]
+
+
+def test_the_shipped_robust_scenario_is_simulation_ii_with_a_table():
+    robust = load_scenario(CONFIGS_DIR / "sim2_robust.toml")
+    nominal = load_scenario(CONFIGS_DIR / "sim2.toml")
+    assert robust.replace(robust=None, name="sim2") == nominal
