@@ -187,3 +187,35 @@ def test_the_shipped_robust_scenario_is_simulation_ii_with_a_table():
     robust = load_scenario(CONFIGS_DIR / "sim2_robust.toml")
     nominal = load_scenario(CONFIGS_DIR / "sim2.toml")
     assert robust.replace(robust=None, name="sim2") == nominal
+
+
+TINY = """
+[sweep]
+scenarios = ["scenario.toml"]
+methods = ["nsga2"]
+
+[methods.nsga2]
+pop_size = 12
+n_gen = 4
+"""
+
+
+def test_a_robust_sweep_is_stored_stressed_and_drawn_as_robust(tmp_path):
+    robust_files(tmp_path, "[]")
+    (tmp_path / "sweep.toml").write_text(TINY, encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["sweep", str(tmp_path / "sweep.toml"), "--out", str(out), "--quiet"]) == 0
+    from pareto_rovers.sweep.results import load_sweep
+
+    data = load_sweep(out)
+    tid = data.task_ids("sim1")[0]
+    assert data.front(tid).meta["robust"]["link_loss"] == 0.1
+    assert data.objective_names("sim1") == (
+        "explored area, 10% quantile",
+        "consensus error, 90% quantile",
+    )
+    front = data.front(tid)
+    r = RobustRoverProblem(data.scenario("sim1")).robust_values(front.X)
+    np.testing.assert_array_equal(front.f1, r["f1"])
+    assert main(["stress", str(out), "--all", "--trials", "6", "--link-loss", "0.1"]) == 0
+    assert main(["plot", str(out), "--format", "png"]) == 0

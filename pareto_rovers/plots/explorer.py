@@ -247,8 +247,8 @@ def _front_figure(v: ScenarioView):
         title=f"{lb}: front (click a point; box or lasso to select)",
         tools="tap,box_select,lasso_select,pan,wheel_zoom,reset,save",
         active_drag="box_select",
-        x_axis_label="f1 (explored area)" if v.rover else "f1",
-        y_axis_label="f2 (consensus error)" if v.rover else "f2",
+        x_axis_label=f"f1 ({v.objective_names[0]})" if v.objective_names[0] else "f1",
+        y_axis_label=f"f2 ({v.objective_names[1]})" if v.objective_names[1] else "f2",
         name=f"{lb}:front",
     )
     sources, renderers = [], []

@@ -114,6 +114,8 @@ class ScenarioView:
         When the scenario was stressed; ``points`` then has ``kept_pct`` (the percentage of a
         point's trials that keep every constraint; NaN for points off the pooled front),
         ``f1_robust`` and ``f2_robust``.
+    objective_names : (str, str)
+        What f1 and f2 are (:meth:`~pareto_rovers.sweep.results.SweepData.objective_names`).
     """
 
     label: str
@@ -126,6 +128,7 @@ class ScenarioView:
     picks: dict[str, tuple[int, str]]
     rover: RoverViews | None
     robust: RobustView | None = None
+    objective_names: tuple[str, str] = ("", "")
 
 
 def explorer_data(
@@ -199,6 +202,7 @@ def _scenario_view(data: SweepData, label: str, ref, rule=None) -> ScenarioView:
         nadir=nadir,
         picks=_picks(data, label, points, X, ref, rule),
         rover=rover,
+        objective_names=data.objective_names(label),
     )
 
 

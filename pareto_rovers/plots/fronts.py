@@ -68,7 +68,7 @@ def front_overlay_data(
     if sum(len(p) for p in pts):
         lo, hi = bounds_of(*pts)
         ideal, nadir = tuple(senses.natural(lo)), tuple(senses.natural(hi))
-    names = ("explored area", "consensus error") if data.is_rover(scenario) else ("", "")
+    names = data.objective_names(scenario)
     xlabel, ylabel = (
         f"f{k + 1}: {names[k]} ({senses.label(k)})" if names[k] else f"f{k + 1} ({senses.label(k)})"
         for k in (0, 1)

@@ -127,6 +127,16 @@ class SweepData:
         """Whether a scenario is a rover mission (else a generic problem)."""
         return self.tasks[self.task_ids(scenario)[0]]["task"]["kind"] == "rover"
 
+    def objective_names(self, scenario: str) -> tuple[str, str]:
+        """What f1 and f2 of a scenario's fronts are, for axis labels (a generic problem: "")."""
+        if not self.is_rover(scenario):
+            return "", ""
+        robust = self.scenario(scenario).robust
+        if robust is None:
+            return "explored area", "consensus error"
+        q = round(100 * robust.quantile, 6)
+        return f"explored area, {q:g}% quantile", f"consensus error, {100 - q:g}% quantile"
+
     def scenario(self, scenario: str) -> Scenario:
         """The rover Scenario stored with a scenario's tasks."""
         ref = self.tasks[self.task_ids(scenario)[0]]["task"]["ref"]
