@@ -219,3 +219,18 @@ def test_a_robust_sweep_is_stored_stressed_and_drawn_as_robust(tmp_path):
     np.testing.assert_array_equal(front.f1, r["f1"])
     assert main(["stress", str(out), "--all", "--trials", "6", "--link-loss", "0.1"]) == 0
     assert main(["plot", str(out), "--format", "png"]) == 0
+
+
+def test_an_exported_robust_plan_carries_its_robust_values(robust1):
+    from pareto_rovers.export.plan import build_plan
+
+    x = search_model(robust1).random_starts(1, np.random.default_rng(2))[0]
+    plan = build_plan(robust1, x, method="nsga2", seed=0, rule="point=0", how="point 0")
+    r = RobustRoverProblem(robust1).robust_values(x)
+    assert plan.to_dict()["robust"] == {
+        "f1": float(r["f1"][0]),
+        "f2": float(r["f2"][0]),
+        "kept": float(r["kept"][0]),
+    }
+    nominal = build_plan(robust1.replace(robust=None), x, method="nsga2", seed=0, rule="", how="")
+    assert "robust" not in nominal.to_dict() and nominal.f1 == plan.f1

@@ -47,5 +47,9 @@ def run(args: argparse.Namespace) -> int:
     files = save_plan(prepare_output_dir(out), plan)
     print(f"{scenario}: f1 = {plan.f1:.6g}, f2 = {plan.f2:.6g} ({chosen.method}, seed "
           f"{chosen.seed}; {chosen.how})")  # fmt: skip
+    if plan.robust is not None:
+        r = plan.robust
+        print(f"  robust (its front's values): f1 = {r['f1']:.6g}, f2 = {r['f2']:.6g}, every "
+              f"constraint kept in {100 * r['kept']:.1f}% of trials")  # fmt: skip
     print(f"wrote {files[0]} and {len(files) - 1} rover CSVs (t, x, y, z, yaw)")
     return 0

@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from ..model.objectives import objectives
+from ..model.robust import RobustRoverProblem
 from ..model.scenario import Scenario
 from ..model.swarm import simulate
 
@@ -64,6 +65,10 @@ class Plan:
         ``(T,)``, the leader's ``h_L(1) .. h_L(T)``.
     poses : numpy.ndarray
         ``(m, T+1, 3)``: ``x, y, heading`` of every rover at ``t = 0 .. T``.
+    robust : dict or None
+        A scenario with a ``[robust]`` table: the plan's ``f1`` and ``f2`` at the table's
+        quantiles over its trials and the ``kept`` share of trials that keep every constraint
+        (what its front holds; ``f1``, ``f2`` above are the nominal mission's).
     """
 
     scenario: Scenario
@@ -79,6 +84,7 @@ class Plan:
     weights: np.ndarray
     leader_headings: np.ndarray
     poses: np.ndarray
+    robust: dict[str, float] | None = None
 
     def rover_table(self, agent: int) -> pd.DataFrame:
         """One rover's waypoints ``t, x, y, z, yaw`` (the form Nav2's waypoint follower reads)."""
@@ -128,6 +134,7 @@ class Plan:
             "f2": self.f2,
             "n_cells": self.n_cells,
             "area": self.area,
+            **({} if self.robust is None else {"robust": self.robust}),
             "weights": self.weights.tolist(),
             "leader_headings": self.leader_headings.tolist(),
             "design": self.x.tolist(),
@@ -173,4 +180,13 @@ def build_plan(
         weights=tr.weights[0],
         leader_headings=H[1:, scenario.leader].copy(),
         poses=np.ascontiguousarray(poses),
+        robust=_robust_values(scenario, x),
     )
+
+
+def _robust_values(scenario: Scenario, x: np.ndarray) -> dict[str, float] | None:
+    """A robust scenario's quantiles and kept share of one design (None: nominal scenario)."""
+    if scenario.robust is None:
+        return None
+    r = RobustRoverProblem(scenario).robust_values(x)
+    return {"f1": float(r["f1"][0]), "f2": float(r["f2"][0]), "kept": float(r["kept"][0])}

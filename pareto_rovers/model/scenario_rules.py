@@ -218,8 +218,6 @@ def robust_rule(v: Any, err: Any) -> RobustSettings | None:
         settings = RobustSettings.from_mapping(dict(v))
     except PerturbationError as e:
         raise err(f"robust.{e.key}", e.why) from None
-    except TypeError as e:  # a value of a type the dataclass cannot take at all
-        raise err("robust", str(e)) from None
     if settings.target_tol is None and (settings.heading_noise > 0 or settings.leader_can_fail):
         raise err(
             "robust.target_tol",
