@@ -11,7 +11,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["NAMED_TOPOLOGIES", "neighbour_matrix", "unreachable_followers"]
+__all__ = [
+    "NAMED_TOPOLOGIES",
+    "neighbour_matrix",
+    "unreachable_followers",
+    "leader_hops",
+    "leader_ward_weights",
+]
 
 NAMED_TOPOLOGIES = ("complete", "ring", "line", "star")
 
@@ -86,3 +92,45 @@ def unreachable_followers(neighbours: np.ndarray) -> list[int]:
                 reached[i] = True
                 frontier.append(int(i))
     return [int(i) for i in np.flatnonzero(~reached)]
+
+
+def leader_hops(neighbours: np.ndarray) -> np.ndarray:
+    """``(m,)`` how many "hears" links the leader's heading takes to reach each agent.
+
+    The leader is 0 hops from itself, a follower that hears it 1; ``inf`` for a follower no
+    chain reaches (:func:`unreachable_followers`).
+    """
+    m = neighbours.shape[0]
+    hops = np.full(m, np.inf)
+    hops[m - 1] = 0
+    frontier = [m - 1]
+    while frontier:  # breadth first: each layer one hop further
+        nxt = []
+        for j in frontier:
+            for i in np.flatnonzero(neighbours[:, j]):
+                if np.isinf(hops[i]):
+                    hops[i] = hops[j] + 1
+                    nxt.append(int(i))
+        frontier = nxt
+    return hops
+
+
+def leader_ward_weights(neighbours: np.ndarray) -> np.ndarray | None:
+    """``(m-1, m)`` weights that pass the leader's heading on fastest, or ``None``.
+
+    Each follower's weight is shared equally among the neighbours one hop nearer the leader
+    than itself (:func:`leader_hops`); its own and its other neighbours' weights are 0 (a
+    repair lifts them to the weight bounds). ``None`` when every follower hears the leader
+    (there, all weight on the leader is one corner of the design space, not a start that
+    reaches feasibility sooner).
+    """
+    m = neighbours.shape[0]
+    hops = leader_hops(neighbours)
+    if np.all(hops[: m - 1] <= 1):
+        return None
+    W = np.zeros((m - 1, m))
+    for i in range(m - 1):
+        nearer = [j for j in np.flatnonzero(neighbours[i]) if hops[j] == hops[i] - 1]
+        W[i, nearer] = 1.0 / len(nearer)
+    return W
+

@@ -72,8 +72,10 @@ def evolve_front(
         Seed of the initial population and of pymoo's own generator.
     initial : numpy.ndarray, optional
         Designs placed first in the initial population, for a run that starts from designs
-        known to be good (as the hybrid does); the rest is sampled (rovers: random weights
-        and a random-walk leader path closed on the target).
+        known to be good (as the hybrid does); the rest is sampled
+        (:meth:`~pareto_rovers.solvers.search.SearchModel.population_starts`; rovers: random
+        weights, pulled leader-ward where some follower does not hear the leader, and a
+        random-walk leader path closed on the target).
     **options
         :class:`~pareto_rovers.solvers.options.EvolutionaryOptions`. With a ``budget`` the
         run goes generation after generation until it is spent (``n_gen`` is not used).
@@ -184,7 +186,7 @@ def _initial_population(
     model: SearchModel, n: int, seed: int, initial, stream: Stream = Stream.POPULATION
 ) -> np.ndarray:
     seeds = np.zeros((0, model.n_var)) if initial is None else np.atleast_2d(initial)[:n]
-    rest = model.random_starts(n - len(seeds), child_rng(seed, stream))
+    rest = model.population_starts(n - len(seeds), child_rng(seed, stream))
     return np.vstack([seeds, rest]) if len(rest) else np.asarray(seeds, float)
 
 

@@ -35,6 +35,7 @@ from ..model.problem import RoverProblem, evaluate_designs
 from ..model.repair import close_leader_path, repair_weights
 from ..model.scenario import Scenario
 from ..model.swarm import simulate, tangents
+from ..model.topology import leader_ward_weights
 from ..senses import MIN_SENSES, ROVER_SENSES, Senses
 from .cell_spread import CellAnchor, cell_anchor, cell_spread, cell_spread_gradient
 
@@ -58,6 +59,9 @@ WORKING_SET_MIN_ROWS = 1000
 #: SLSQP keeps rover spacing constraints this far (length units) inside their bounds, so that
 #: its answers, which meet active constraints only to about 1e-10, are exactly feasible.
 SPACING_MARGIN = 1e-7
+#: The share of the way to leader-ward weights an evolutionary start moves, drawn uniformly
+#: from this range per start (:meth:`RoverSearchModel.population_starts`).
+LEADER_WARD_PULL = (0.6, 1.0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -183,6 +187,10 @@ class SearchModel:
         """``n`` random start designs."""
         return rng.uniform(self.lower, self.upper, size=(n, self.n_var))
 
+    def population_starts(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """``n`` designs of an evolutionary initial population (default: random starts)."""
+        return self.random_starts(n, rng)
+
     def initial_guess(self, rng: np.random.Generator) -> np.ndarray:
         """A deterministic-looking first start (middle of the box, slightly dithered)."""
         mid = 0.5 * (self.lower + self.upper)
@@ -262,6 +270,7 @@ class RoverSearchModel(SearchModel):
         self.names = self.layout.names
         self.lower = self.layout.lower
         self.upper = self.layout.upper
+        self._leader_ward = leader_ward_weights(scenario.neighbours)
         self.scaled = spacing_rows(scenario) >= WORKING_SET_MIN_ROWS if scaled is None else scaled
         if self.scaled:
             self.working_margin = WORKING_MARGIN * scenario.step_length
@@ -380,6 +389,26 @@ class RoverSearchModel(SearchModel):
         scale = rng.uniform(0.05, 0.6, size=(n, 1)) * np.sqrt(min(1.0, WALK_STEPS / k))
         walk = np.cumsum(scale * rng.standard_normal((n, k)), axis=1)
         X[:, self.layout.n_weights :] = np.clip(bearing + walk, -np.pi, np.pi)
+        return close_leader_path(s, repair_weights(s, X))
+
+    def population_starts(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """Random starts; where some follower does not hear the leader, pulled leader-ward.
+
+        On such a topology the leader's heading reaches the far followers only through
+        others, and random weights leave them so far behind that no random start keeps the
+        spacing limits (none of 100 on ``configs/swarm16.toml``). There each start's weights
+        move a share ``u ~ U(LEADER_WARD_PULL)`` of the way to
+        :func:`~pareto_rovers.model.topology.leader_ward_weights`, then are projected onto
+        the bounds; the paths are the random starts' own.
+        """
+        X = self.random_starts(n, rng)
+        s = self.scenario
+        W = None if s.fixed_weights is not None or s.symmetric_weights else self._leader_ward
+        if W is None or not n:
+            return X
+        u = rng.uniform(*LEADER_WARD_PULL, size=(n, 1, 1))
+        mixed = (1.0 - u) * self.layout.weights(X) + u * W[None]
+        X = self.layout.encode(mixed, self.layout.headings(X))
         return close_leader_path(s, repair_weights(s, X))
 
     def describe(self, x: np.ndarray) -> dict[str, Any]:
