@@ -133,4 +133,3 @@ def leader_ward_weights(neighbours: np.ndarray) -> np.ndarray | None:
         nearer = [j for j in np.flatnonzero(neighbours[i]) if hops[j] == hops[i] - 1]
         W[i, nearer] = 1.0 / len(nearer)
     return W
-
