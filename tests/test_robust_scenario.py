@@ -219,6 +219,15 @@ def test_a_robust_sweep_is_stored_stressed_and_drawn_as_robust(tmp_path):
     np.testing.assert_array_equal(front.f1, r["f1"])
     assert main(["stress", str(out), "--all", "--trials", "6", "--link-loss", "0.1"]) == 0
     assert main(["plot", str(out), "--format", "png"]) == 0
+    assert main(["explore", str(out)]) == 0  # the robust front matched through nominal f1
+    from pareto_rovers.model.problem import evaluate_designs
+    from pareto_rovers.plots.explorer_data import explorer_data
+
+    (view,) = explorer_data(load_sweep(out), ["sim1"])
+    nominal = evaluate_designs(data.scenario("sim1"), view.designs, margin=False)
+    np.testing.assert_array_equal(view.points["f1_nominal"], nominal.f1)
+    np.testing.assert_array_equal(view.points["f2_nominal"], nominal.f2)
+    assert view.robust is not None
 
 
 def test_an_exported_robust_plan_carries_its_robust_values(robust1):

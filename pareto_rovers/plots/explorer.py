@@ -305,6 +305,7 @@ def _selection_table(v: ScenarioView):
         columns += ["n_cells", "area"]
     if v.robust is not None:
         columns += ["f1_robust", "f2_robust"]
+    columns += [c for c in ("f1_nominal", "f2_nominal") if c in v.points]
     columns += list(v.design_names)
     table = ColumnDataSource({c: [] for c in columns}, name=f"{lb}:selection")
     titles = {"kept_pct": "keeps every constraint (% of trials)"}

@@ -44,6 +44,9 @@ class RoverViews:
         ``(n, 4)``: min x, max x, min y, max y.
     area : numpy.ndarray
         ``(n,)`` bounding-box area.
+    f1, f2 : numpy.ndarray
+        ``(n,)`` the nominal mission's objectives (a robust scenario's points hold its
+        quantiles instead).
     leader, cell_size, start, target
         The scenario's.
     """
@@ -54,6 +57,8 @@ class RoverViews:
     cells: list[np.ndarray]
     bbox: np.ndarray
     area: np.ndarray
+    f1: np.ndarray
+    f2: np.ndarray
     leader: int
     cell_size: float
     start: np.ndarray
@@ -97,7 +102,8 @@ class ScenarioView:
         The scenario's label in the sweep.
     points : pandas.DataFrame
         Every stored point: ``method, seed, f1, f2, n_cells`` (rovers) and ``point`` (its
-        row number, the id the page uses).
+        row number, the id the page uses); a robust scenario's also ``f1_nominal``,
+        ``f2_nominal`` (its ``f1``, ``f2`` are the ``[robust]`` quantiles).
     designs : numpy.ndarray
         ``(n, n_var)`` design vectors, row ``point``.
     design_names : list of str
@@ -188,6 +194,8 @@ def _scenario_view(data: SweepData, label: str, ref, rule=None) -> ScenarioView:
     if rover is not None:
         points["n_cells"] = np.array([len(c) for c in rover.cells], dtype="int64")
         points["area"] = rover.area
+        if data.scenario(label).robust is not None:
+            points["f1_nominal"], points["f2_nominal"] = rover.f1, rover.f2
     robust = None
     if label in data.robust and len(rows):
         robust = _robust_view(data, label, rows, points)
@@ -226,6 +234,8 @@ def _rover_views(data: SweepData, label: str, X: np.ndarray) -> RoverViews:
         cells=cells,
         bbox=bbox,
         area=np.asarray(ob.area, float),
+        f1=np.asarray(ob.f1, float),
+        f2=np.asarray(ob.f2, float),
         leader=s.leader,
         cell_size=float(s.cell_size),
         start=np.asarray(s.start_array, float),
@@ -262,13 +272,15 @@ def _robust_view(data: SweepData, label: str, rows: pd.DataFrame, points: pd.Dat
     """The robust front of a stressed scenario, its points' columns added to ``points``.
 
     The stored robust points are the pooled front's, in its order (ascending f1); they are
-    matched to the stored points by position and checked by method, seed and objectives
-    (a robust front of an older sweep in the same folder is refused).
+    matched to the stored points by position and checked by method, seed and nominal f1
+    (a robust scenario's points: ``f1_nominal``); a robust front of an older sweep in the
+    same folder is refused.
     """
     stored, trials, summary = data.robust[label]
     order = pooled_order(data, label, rows.reset_index(drop=True))
+    nominal = points["f1_nominal" if "f1_nominal" in points else "f1"].to_numpy()
     same = len(order) == len(stored) and (
-        np.array_equal(points["f1"].to_numpy()[order], stored["f1"].to_numpy())
+        np.array_equal(nominal[order], stored["f1"].to_numpy())
         and np.array_equal(points["method"].to_numpy()[order], stored["method"].to_numpy())
         and np.array_equal(points["seed"].to_numpy()[order], stored["run_seed"].to_numpy())
     )
