@@ -36,8 +36,8 @@ sys.path.insert(0, str(ROOT))
 from pareto_rovers import RoverProblem, load_scenario, parse_scenario  # noqa: E402
 from pareto_rovers.solvers import evolve_front  # noqa: E402
 from pareto_rovers.solvers._slsqp import slsqp_run  # noqa: E402
+from pareto_rovers.solvers.rover_search import RoverSearchModel  # noqa: E402
 from pareto_rovers.solvers.scalarize import make_scalar  # noqa: E402
-from pareto_rovers.solvers.search import RoverSearchModel  # noqa: E402
 from pareto_rovers.solvers.starts import make_starts  # noqa: E402
 from pareto_rovers.solvers.streams import Stream  # noqa: E402
 

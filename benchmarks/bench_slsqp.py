@@ -26,8 +26,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run without inst
 from pareto_rovers import evaluate_designs, load_scenario
 from pareto_rovers.solvers import payoff_table
 from pareto_rovers.solvers._slsqp import slsqp_run
+from pareto_rovers.solvers.rover_search import RoverSearchModel
 from pareto_rovers.solvers.scalarize import make_scalar
-from pareto_rovers.solvers.search import RoverSearchModel
 from pareto_rovers.solvers.starts import make_starts
 from pareto_rovers.solvers.streams import Stream
 

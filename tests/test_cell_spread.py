@@ -17,7 +17,7 @@ from pareto_rovers.solvers.cell_spread import (
     cell_spread_gradient,
 )
 from pareto_rovers.solvers.epsilon import solve_epsilon
-from pareto_rovers.solvers.search import RoverSearchModel
+from pareto_rovers.solvers.rover_search import RoverSearchModel
 
 BASE = {"name": "f", "steps": 2, "target": [0.0, 3.0], "min_spacing": 0.2, "max_spacing": 5.0}
 

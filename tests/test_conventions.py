@@ -31,7 +31,8 @@ from pareto_rovers.solvers import (
     weighted_sum_front,
 )
 from pareto_rovers.solvers.hybrid import _spread_seeds
-from pareto_rovers.solvers.search import PymooSearchModel, RoverSearchModel
+from pareto_rovers.solvers.rover_search import RoverSearchModel
+from pareto_rovers.solvers.search import PymooSearchModel
 from pareto_rovers.solvers.starts import make_starts
 from pareto_rovers.solvers.streams import (
     OVERFLOW,

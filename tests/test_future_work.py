@@ -28,8 +28,8 @@ from pareto_rovers.model.swarm import simulate, tangents
 from pareto_rovers.model.value_map import read_value_map
 from pareto_rovers.solvers._slsqp import slsqp_run
 from pareto_rovers.solvers.fixed_weights import fixed_weight_matrix, fixed_weights_front
+from pareto_rovers.solvers.rover_search import RoverSearchModel
 from pareto_rovers.solvers.scalarize import make_scalar
-from pareto_rovers.solvers.search import RoverSearchModel
 from pareto_rovers.solvers.starts import make_starts
 from pareto_rovers.solvers.streams import Stream
 

@@ -21,8 +21,9 @@ from .options import (
 )
 from .payoff import PayoffTable, payoff_table
 from .registry import DEFAULT_METHODS, METHOD_NAMES, METHODS, Method
+from .rover_search import RoverSearchModel
 from .scalarize import SCALARIZATIONS
-from .search import PymooSearchModel, RoverSearchModel, SearchModel, search_model
+from .search import PymooSearchModel, SearchModel, search_model
 from .weighted_sum import solve_weighted_sum, weighted_sum_front
 
 __all__ = [

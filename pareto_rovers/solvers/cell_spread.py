@@ -2,7 +2,7 @@
 
 f1 is ``area * N_cells`` and ``N_cells`` is piecewise constant, so each SLSQP round holds
 ``N_cells`` at ``N0``, its value where the round starts (see
-:class:`~pareto_rovers.solvers.search.RoverSearchModel`). Held fixed alone, it would hide
+:class:`~pareto_rovers.solvers.rover_search.RoverSearchModel`). Held fixed alone, it would hide
 that straightening the paths and bunching the rovers loses cells.
 
 The **cell spread** ``S`` counts the positions (every agent, ``t = 0 .. T``, in cell units) with

@@ -36,7 +36,8 @@ from ..model.scenario import Scenario
 from .budget import Clock
 from .operators import PathBlend
 from .options import EvolutionaryOptions
-from .search import RoverSearchModel, SearchModel, search_model
+from .rover_search import RoverSearchModel
+from .search import SearchModel, search_model
 from .streams import Stream, child_rng
 
 __all__ = ["ALGORITHMS", "evolve_front"]

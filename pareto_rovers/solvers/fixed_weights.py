@@ -33,7 +33,7 @@ from ..model.paper import PAPER_WEIGHTS
 from ..model.scenario import Scenario
 from .hybrid import hybrid_front
 from .options import FixedWeightsOptions, OptionError, PayoffOptions
-from .search import RoverSearchModel
+from .rover_search import RoverSearchModel
 
 __all__ = ["check_fixed_weights", "fixed_weight_matrix", "fixed_weights_front", "fixed_scenario"]
 

@@ -19,7 +19,8 @@ import numpy as np
 from ..front import Front
 from ..model.robust import RobustRoverProblem
 from ..model.scenario import Scenario
-from .search import RoverSearchModel, SearchModel
+from .rover_search import RoverSearchModel
+from .search import SearchModel
 
 __all__ = ["RobustSearchModel"]
 

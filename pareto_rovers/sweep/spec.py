@@ -39,7 +39,8 @@ from ..model.scenario import SCENARIO_KEYS, Scenario, load_scenario, parse_scena
 from ..senses import Senses
 from ..solvers.options import MethodOptions, OptionError, PayoffOptions
 from ..solvers.registry import DEFAULT_METHODS, METHOD_NAMES, METHODS
-from ..solvers.search import PymooSearchModel, RoverSearchModel
+from ..solvers.rover_search import RoverSearchModel
+from ..solvers.search import PymooSearchModel
 from ..solvers.streams import MAX_SEED
 from ..storage import to_jsonable
 
