@@ -244,3 +244,18 @@ def test_an_exported_robust_plan_carries_its_robust_values(robust1):
     }
     nominal = build_plan(robust1.replace(robust=None), x, method="nsga2", seed=0, rule="", how="")
     assert "robust" not in nominal.to_dict() and nominal.f1 == plan.f1
+
+
+def test_fixed_weights_on_a_robust_scenario_holds_robust_values(sim1):
+    from pareto_rovers.solvers.fixed_weights import fixed_weights_front
+
+    robust1 = sim1.replace(robust={"trials": 8, "link_loss": 0.1, "min_share": 0.5})
+    front = fixed_weights_front(
+        robust1, seed=0, weights="uniform", payoff_starts=1,
+        hybrid={"pop_size": 12, "n_gen": 3, "weighted_sum": {"n_weights": 2, "starts": 1},
+                "epsilon": {"n_points": 2, "starts": 1}},
+    )  # fmt: skip
+    assert len(front) > 0 and front.meta["robust"] == robust1.robust.to_dict()
+    r = RobustRoverProblem(robust1).robust_values(front.X)
+    np.testing.assert_array_equal(front.f1, r["f1"])
+    assert r["feasible"].all()

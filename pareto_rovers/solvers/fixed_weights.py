@@ -34,6 +34,7 @@ from ..model.scenario import Scenario
 from .hybrid import hybrid_front
 from .options import FixedWeightsOptions, OptionError, PayoffOptions
 from .rover_search import RoverSearchModel
+from .search import search_model
 
 __all__ = ["check_fixed_weights", "fixed_weight_matrix", "fixed_weights_front", "fixed_scenario"]
 
@@ -165,7 +166,7 @@ def fixed_weights_front(
     X = DesignLayout(target).encode(np.broadcast_to(W, (len(headings), *W.shape)), headings)
     meta = {**inner.meta, "options": opts.to_dict(), "fixed_weights": W.tolist()}
     meta.pop("message", None)
-    return RoverSearchModel(target).front(
+    return search_model(target).front(  # a robust scenario's front: its robust values
         X, method="fixed-weights", seed=seed, meta=meta, trace=inner.trace,
         progress=inner.progress,
     )  # fmt: skip
