@@ -18,7 +18,10 @@ of every pooled front, 200 trials each, the same perturbation; goal at most 2 mi
 temporary folder. Last, NSGA-II (population 200, ``--robust-generations``, the toolkit's
 repair and crossover, the same initial population) on Simulation II's ``RoverProblem`` and on
 its ``RobustRoverProblem`` (64 trials per design, heading noise 0.02, link loss 0.1, target
-within 0.5): the robust run's seconds over the nominal run's (goal at most 5).
+within 0.5): the robust run's seconds over the nominal run's (goal at most 5); and the same
+through the toolkit, ``evolve_front`` on ``configs/sim2_robust.toml`` (its ``[robust]`` table,
+the same perturbation) over ``configs/sim2.toml`` (the archive's exact evaluation of every
+generation included: the robust one is remembered, not simulated again).
 """
 
 from __future__ import annotations
@@ -125,7 +128,27 @@ def main(argv: list[str] | None = None) -> int:
     verdict = "met" if ratio <= ROBUST_GOAL else "NOT met"
     print(f"robust NSGA-II / nominal, Simulation II, {args.robust_generations} generations: "
           f"{ratio:.2f} (goal <= {ROBUST_GOAL:g})  {verdict}")  # fmt: skip
+    ratio = toolkit_ratio(args.robust_generations)
+    ok &= ratio <= ROBUST_GOAL
+    verdict = "met" if ratio <= ROBUST_GOAL else "NOT met"
+    print(f"the same through evolve_front, sim2_robust.toml / sim2.toml: {ratio:.2f} "
+          f"(goal <= {ROBUST_GOAL:g})  {verdict}")  # fmt: skip
     return 0 if ok else 1
+
+
+def toolkit_ratio(generations: int) -> float:
+    """Seconds of ``evolve_front`` on ``sim2_robust.toml`` over ``sim2.toml`` (archive too)."""
+    from pareto_rovers.solvers.evolutionary import evolve_front
+
+    seconds = {}
+    for name in ("sim2", "sim2_robust"):
+        s = load_scenario(REPO / "configs" / f"{name}.toml")
+        t0 = time.perf_counter()
+        evolve_front(s, seed=0, pop_size=200, n_gen=generations)
+        seconds[name] = time.perf_counter() - t0
+    print(f"  evolve_front 200 x {generations}: nominal {seconds['sim2']:.1f} s, robust "
+          f"{seconds['sim2_robust']:.1f} s")  # fmt: skip
+    return seconds["sim2_robust"] / seconds["sim2"]
 
 
 def robust_ratio(generations: int) -> float:
