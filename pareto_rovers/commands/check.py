@@ -59,11 +59,11 @@ def describe(s: Scenario) -> str:
 
 def _robust_text(s: Scenario) -> str:
     r = s.robust
-    q = round(100 * r.quantile, 6)
+    q1, q2 = r.percents
     tol = s.target_tol if r.target_tol is None else r.target_tol
     fails = " (the leader among them)" if r.leader_can_fail else ""
     return (
-        f"f1 at its {q:g}% quantile, f2 at its {100 - q:g}%, over {r.trials} trials of seed "
+        f"f1 at its {q1:g}% quantile, f2 at its {q2:g}%, over {r.trials} trials of seed "
         f"{r.seed}: heading noise {r.heading_noise:g} rad, link loss {r.link_loss:g}, "
         f"{r.rover_loss} lost rover(s){fails}; feasible: nominal constraints and every "
         f"constraint in >= {100 * r.min_share:g}% of trials, target within {tol:g}"

@@ -13,7 +13,12 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from .scenario import Scenario
 
-__all__ = ["Perturbation", "PerturbationError"]
+__all__ = ["Perturbation", "PerturbationError", "finite_number"]
+
+
+def finite_number(v) -> bool:
+    """Whether ``v`` is a finite int or float (not a bool)."""
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,12 +82,9 @@ class PerturbationError(ValueError):
 
 
 def _problem(p: Perturbation) -> tuple[str, str] | None:
-    def real(v) -> bool:
-        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-
-    if not real(p.heading_noise) or p.heading_noise < 0:
+    if not finite_number(p.heading_noise) or p.heading_noise < 0:
         return "heading_noise", f"must be a number >= 0 (radians), got {p.heading_noise!r}"
-    if not real(p.link_loss) or not 0 <= p.link_loss <= 1:
+    if not finite_number(p.link_loss) or not 0 <= p.link_loss <= 1:
         return "link_loss", f"must be a probability in [0, 1], got {p.link_loss!r}"
     if not isinstance(p.rover_loss, int) or isinstance(p.rover_loss, bool) or p.rover_loss < 0:
         return "rover_loss", f"must be an integer >= 0, got {p.rover_loss!r}"

@@ -81,17 +81,7 @@ def unreachable_followers(neighbours: np.ndarray) -> list[int]:
     list of int
         Indices of unreachable followers, ascending (empty when all are reached).
     """
-    m = neighbours.shape[0]
-    reached = np.zeros(m, dtype=bool)
-    reached[m - 1] = True
-    frontier = [m - 1]
-    while frontier:
-        j = frontier.pop()
-        for i in np.flatnonzero(neighbours[:, j]):
-            if not reached[i]:
-                reached[i] = True
-                frontier.append(int(i))
-    return [int(i) for i in np.flatnonzero(~reached)]
+    return [int(i) for i in np.flatnonzero(np.isinf(leader_hops(neighbours)))]
 
 
 def leader_hops(neighbours: np.ndarray) -> np.ndarray:

@@ -9,21 +9,15 @@ checks.
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import Any, ClassVar
 
-from .perturbation import Perturbation, PerturbationError
+from .perturbation import Perturbation, PerturbationError, finite_number
 
-__all__ = ["TrialSettings", "RobustSettings", "ROBUST_KEYS", "finite_number"]
+__all__ = ["TrialSettings", "RobustSettings", "ROBUST_KEYS"]
 
 
 def _whole(v) -> bool:
     return isinstance(v, int) and not isinstance(v, bool)
-
-
-def finite_number(v) -> bool:
-    """Whether ``v`` is a finite int or float (not a bool)."""
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -119,6 +113,12 @@ class RobustSettings(TrialSettings):
     trials: int = 64
     quantile: float = 0.1
     min_share: float = 0.9
+
+    @property
+    def percents(self) -> tuple[float, float]:
+        """The quantiles of f1 and f2 in percent (``10, 90`` at the default)."""
+        q = round(100 * self.quantile, 6)
+        return q, round(100 - q, 6)
 
     def __post_init__(self) -> None:
         super().__post_init__()

@@ -134,8 +134,8 @@ class SweepData:
         robust = self.scenario(scenario).robust
         if robust is None:
             return "explored area", "consensus error"
-        q = round(100 * robust.quantile, 6)
-        return f"explored area, {q:g}% quantile", f"consensus error, {100 - q:g}% quantile"
+        q1, q2 = robust.percents
+        return f"explored area, {q1:g}% quantile", f"consensus error, {q2:g}% quantile"
 
     def scenario(self, scenario: str) -> Scenario:
         """The rover Scenario stored with a scenario's tasks."""
