@@ -16,6 +16,10 @@ and the goals of docs/budgets.md, and draws mean HV with its min-max band agains
 their stored progress; the others are run at every budget (the SLSQP fronts stop their payoff
 table's starts at a share of the budget, and the hybrid splits it over its stages).
 
+``--keep DIR`` keeps the sweep folders (``DIR/budget<B>``) and reuses finished ones: a
+budget's runs may also sit in more folders named ``DIR/budget<B>-<anything>`` (seeds or
+methods swept later), and every one of them is scored.
+
     python benchmarks/bench_budget.py [--budgets 10,30,120,300] [--seeds 0,1,2,3,4]
         [--read-at] [--keep DIR] [--figure docs/budget.png]
 """
@@ -75,6 +79,18 @@ def scores(data: SweepData, method: str, at: Budget | None) -> dict[str, list[fl
     return out
 
 
+def folders(work: Path, budget: int) -> list[Path]:
+    """The finished sweep folders of one budget: ``budget<B>`` and any ``budget<B>-<name>``."""
+    found = [work / f"budget{budget}", *sorted(work.glob(f"budget{budget}-*"))]
+    return [f for f in found if (f / "fronts.parquet").exists()]
+
+
+def add(into: dict[str, dict[str, list[float]]], method: str, got: dict[str, list[float]]):
+    """Append one folder's scores of ``method`` (per scenario) to a budget's results."""
+    for scenario, values in got.items():
+        into.setdefault(method, {}).setdefault(scenario, []).extend(values)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--budgets", default="10,30,120,300", help="seconds per run")
@@ -98,19 +114,18 @@ def main() -> None:
         )
         if not run:
             continue
-        out = work / f"budget{b}"
-        if not (out / "fronts.parquet").exists():
-            wall = sweep(args.config, out, b, run, args.seeds)
+        if not folders(work, b):
+            wall = sweep(args.config, work / f"budget{b}", b, run, args.seeds)
             print(f"budget {b} s: {', '.join(run)} in {wall:.0f} s", flush=True)
-        data = load_sweep(out)
-        for m in run:
-            results[b][m] = scores(data, m, None)
+        for data in map(load_sweep, folders(work, b)):
+            for m in run:
+                add(results[b], m, scores(data, m, None))
     if args.read_at:
-        data = load_sweep(work / f"budget{budgets[-1]}")
-        for b in budgets[:-1]:
-            for m in methods:
-                if m not in PLANNED:
-                    results[b][m] = scores(data, m, Budget(seconds=float(b)))
+        for data in map(load_sweep, folders(work, budgets[-1])):
+            for b in budgets[:-1]:
+                for m in methods:
+                    if m not in PLANNED:
+                        add(results[b], m, scores(data, m, Budget(seconds=float(b))))
     print_tables(results, budgets, methods)
     print_goals(results, budgets)
     if args.figure:

@@ -27,15 +27,13 @@ Everything is checked here, before any task runs; problems raise ``InputError``.
 from __future__ import annotations
 
 import dataclasses
-import importlib
 import itertools
-import tomllib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..model.scenario import SCENARIO_KEYS, Scenario, load_scenario, parse_scenario, read_toml
+from ..model.scenario import SCENARIO_KEYS, parse_scenario, read_toml
 from ..senses import Senses
 from ..solvers.options import MethodOptions, OptionError, PayoffOptions
 from ..solvers.registry import DEFAULT_METHODS, METHOD_NAMES, METHODS
@@ -43,6 +41,7 @@ from ..solvers.rover_search import RoverSearchModel
 from ..solvers.search import PymooSearchModel
 from ..solvers.streams import MAX_SEED
 from ..storage import to_jsonable
+from .problems import expand_grid, resolve
 
 __all__ = [
     "TaskSpec",
@@ -208,7 +207,7 @@ def load_spec(
     use_seeds = list(seeds) if seeds is not None else (file_seeds or [0])
     if budget is not None:
         method_opts = {m: {**method_opts.get(m, {}), "budget": budget} for m in METHODS}
-    problems = _expand_grid(problems, grid, src)
+    problems = expand_grid(problems, grid, src)
     stress = _stress_table(data, problems, src)
     labels = [label for _, label, _ in problems]
     dup = {x for x in labels if labels.count(x) > 1}
@@ -390,7 +389,7 @@ def _parse_sweep(data: dict, path: Path):
     if not isinstance(method_opts, dict):
         raise InputError(src, "methods", "must be a table of [methods.<name>] tables")
     method_opts = {m: validate_options(m, o, src) for m, o in method_opts.items()}
-    problems = [_resolve(ref, path) for ref in refs]
+    problems = [resolve(ref, path) for ref in refs]
     return problems, grid, method_opts, methods, seeds
 
 
@@ -400,91 +399,3 @@ def _nonempty_list(v: Any, src: str, key: str, kind) -> list:
     if kind is not None and not all(isinstance(x, kind) for x in v):
         raise InputError(src, key, f"entries must be {kind.__name__}s")
     return v
-
-
-def _resolve(ref: str, spec_path: Path) -> tuple[str, str, Any]:
-    """A scenario path (relative to the spec), ``pymoo:NAME`` or ``module:attr``."""
-    src, key = str(spec_path), "sweep.scenarios"
-    if ref.startswith("pymoo:"):
-        name = ref.split(":", 1)[1]
-        problem = _pymoo_problem(name, src, key)
-        _check_two_objectives(problem, ref, src, key)
-        return "pymoo", name, name
-    if ":" in ref and not ref.endswith(".toml"):
-        problem = import_problem(ref, src, key)
-        return "import", ref.split(":", 1)[1].lower(), ref
-    scenario_path = (spec_path.parent / ref).resolve()
-    if not scenario_path.exists():
-        raise InputError(src, key, f"scenario file {ref!r} not found (looked in {scenario_path})")
-    scenario = load_scenario(scenario_path)
-    return "rover", scenario.name, scenario
-
-
-def _pymoo_problem(name: str, src: str = "<task>", key: str = "scenario"):
-    from pymoo.problems import get_problem
-
-    try:
-        return get_problem(name)
-    except Exception as e:  # pymoo raises a bare Exception for unknown names
-        raise InputError(src, key, f"unknown pymoo problem {name!r} ({e})") from None
-
-
-def import_problem(ref: str, src: str = "<task>", key: str = "scenario"):
-    """Resolve ``package.module:attr`` to a pymoo Problem (a class is instantiated)."""
-    from pymoo.core.problem import Problem
-
-    module_name, _, attr = ref.partition(":")
-    try:
-        obj = getattr(importlib.import_module(module_name), attr)
-    except (ImportError, AttributeError) as e:
-        raise InputError(src, key, f"cannot import {ref!r} ({e})") from None
-    if isinstance(obj, type):
-        try:
-            obj = obj()
-        except Exception as e:
-            raise InputError(src, key, f"cannot instantiate {ref!r} ({e})") from None
-    if not isinstance(obj, Problem):
-        raise InputError(src, key, f"{ref!r} is not a pymoo Problem")
-    _check_two_objectives(obj, ref, src, key)
-    return obj
-
-
-def _check_two_objectives(problem, ref: str, src: str, key: str) -> None:
-    if problem.n_obj != 2:
-        raise InputError(src, key, f"{ref!r} has {problem.n_obj} objectives; need 2")
-
-
-def _expand_grid(problems, grid: dict[str, list], src: str):
-    if not grid:
-        return problems
-    keys = list(grid)
-    out = []
-    for kind, label, obj in problems:
-        if kind != "rover":
-            out.append((kind, label, obj))  # grids override scenario keys only
-            continue
-        for combo in itertools.product(*(grid[k] for k in keys)):
-            suffix = "-".join(f"{k}-{_label_value(v)}" for k, v in zip(keys, combo, strict=True))
-            changes = dict(zip(keys, combo, strict=True))
-            changes.setdefault("name", f"{obj.name}-{suffix}")
-            try:
-                out.append(("rover", changes["name"], obj.replace(**changes)))
-            except InputError as e:
-                raise InputError(
-                    src, f"grid.{e.key}", f"{e.reason} (scenario {obj.name})"
-                ) from None
-    return out
-
-
-def _label_value(v: Any) -> str:
-    text = repr(v) if isinstance(v, float) else str(v)
-    return "".join(c if c.isalnum() or c in "._-" else "_" for c in text)
-
-
-def build_problem(task: TaskSpec) -> Scenario | Any:
-    """The Scenario or pymoo Problem a task runs on."""
-    if task.kind == "rover":
-        return parse_scenario(tomllib.loads(task.ref), source=task.task_id)
-    if task.kind == "pymoo":
-        return _pymoo_problem(task.ref)
-    return import_problem(task.ref)

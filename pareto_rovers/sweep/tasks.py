@@ -9,7 +9,8 @@ import traceback
 from ..front import Front
 from ..solvers.registry import METHODS
 from ..solvers.search import search_model
-from .spec import TaskSpec, build_problem
+from .problems import build_problem
+from .spec import TaskSpec
 
 __all__ = ["TaskOutcome", "run_task"]
 
