@@ -8,7 +8,7 @@ A page writes a marker on a line of its own and the build puts the table there:
 - ``<!-- options: NAME -->``: the options a user sets for method ``NAME`` (or ``payoff``,
   ``solve``), from its options class;
 - ``<!-- budget-shares -->``: how the hybrid splits a budget across its stages
-  (``hybrid.BUDGET_SHARES``).
+  (``hybrid.SLSQP_SHARES``, ``hybrid.EVOLUTION_SHARES``).
 
 It also turns the Sphinx roles of the numpydoc docstrings (``:class:`~a.b.C```), which
 mkdocstrings leaves as they are, into code, linked where the page documents the object.
@@ -104,7 +104,8 @@ def options_table(name: str) -> str:
 
 
 _STAGE_NAMES = {
-    "payoff": "the payoff table",
+    "probe": "the payoff table's probe (one start per objective)",
+    "payoff": "the full payoff table, when the probe says it fits",
     "weighted_sum": "the weighted-sum front",
     "epsilon": "the epsilon-constraint front",
     "nsga2": "NSGA-II seeded with both fronts",
@@ -114,13 +115,15 @@ _STAGE_NAMES = {
 
 
 def budget_shares_table() -> str:
-    """The hybrid's stages under a budget: where each ends, its own share."""
-    from pareto_rovers.solvers.hybrid import BUDGET_SHARES
+    """The hybrid's stages under a budget: the SLSQP stages' shares, then the rest's split."""
+    from pareto_rovers.solvers.hybrid import EVOLUTION_SHARES, SLSQP_SHARES
 
-    rows = ["| stage | ends when this much is spent | its own share |", "| --- | ---: | ---: |"]
+    rows = ["| stage | its share |", "| --- | --- |"]
+    for stage, share in SLSQP_SHARES.items():
+        rows.append(f"| {_STAGE_NAMES[stage]} | at most {share:.0%} of the budget |")
     before = 0.0
-    for stage, end in BUDGET_SHARES.items():
-        rows.append(f"| {_STAGE_NAMES[stage]} | {end:.0%} | {end - before:.0%} |")
+    for stage, end in EVOLUTION_SHARES.items():
+        rows.append(f"| {_STAGE_NAMES[stage]} | {end - before:.2%} of what the SLSQP stages left |")
         before = end
     return "\n".join(rows)
 

@@ -14,7 +14,7 @@ from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.cli import main
 from pareto_rovers.solvers import OptionError
 from pareto_rovers.solvers.budget import CHECKPOINTS, Budget, Clock, progress_front
-from pareto_rovers.solvers.hybrid import BUDGET_SHARES, hybrid_front
+from pareto_rovers.solvers.hybrid import EVOLUTION_SHARES, SLSQP_SHARES, hybrid_front
 from pareto_rovers.solvers.options import EvolutionaryOptions, PayoffOptions, WeightedSumOptions
 from pareto_rovers.solvers.registry import METHODS
 from pareto_rovers.sweep.results import load_sweep
@@ -213,14 +213,51 @@ def test_the_hybrid_splits_its_budget_by_its_shares(sim1):
     spent = h.meta["evaluations"]
     assert 0.95 * budget <= spent <= 1.05 * budget
     pop = SMALL["hybrid"]["pop_size"]
-    slsqp_end = BUDGET_SHARES["epsilon"] * budget
-    assert st["slsqp_evaluations"] <= slsqp_end * 1.02 + 50
-    assert (
-        st["slsqp_evaluations"] + st["nsga2_evaluations"] <= BUDGET_SHARES["nsga2"] * budget + pop
-    )
+    # one payoff start per objective: the probe is the table, then the two fronts' shares
+    assert st["payoff_full_table"] is False and h.meta["payoff"]["starts"] == 1
+    probe = st["payoff_probe_share"]
+    assert 0 < probe <= SLSQP_SHARES["probe"] + 0.05  # a stage may end one iteration late
+    slsqp_end = probe + SLSQP_SHARES["weighted_sum"] + SLSQP_SHARES["epsilon"]
+    assert st["slsqp_evaluations"] <= slsqp_end * budget * 1.02 + 50
+    left = st["slsqp_evaluations"] / budget
+    nsga2_end = left + (1 - left) * EVOLUTION_SHARES["nsga2"]
+    assert st["slsqp_evaluations"] + st["nsga2_evaluations"] <= nsga2_end * budget + pop + 50
     assert st["focus_evaluations"] > 0 and st["push_evaluations"] > 0
     with pytest.raises(ValueError, match="computes its stages itself"):
         hybrid_front(sim1, stages=(h, h), budget=budget)
+
+
+#: ZDT1 in 3 variables: one SLSQP start per objective costs about 54 evaluations.
+SMALL_ZDT1 = {**SMALL["hybrid"], "pop_size": 8}
+
+
+@pytest.mark.parametrize(
+    ("budget", "payoff_starts", "full"),
+    [
+        (4000, 3, True),  # the probe took ~1.4%: 3 x 1.4% fits twice the table's 25%
+        (400, 3, False),  # the probe ran out of its 5%: it is the table
+        (1500, 40, False),  # the probe took ~3.6%, but 40 starts would not fit
+    ],
+)
+def test_the_hybrid_decides_its_payoff_table_from_its_probe(budget, payoff_starts, full):
+    from pymoo.problems import get_problem
+
+    zdt1 = get_problem("zdt1", n_var=3)
+    h = hybrid_front(zdt1, seed=0, payoff_starts=payoff_starts, budget=budget, **SMALL_ZDT1)
+    st = h.meta["stages"]
+    assert st["payoff_full_table"] is full
+    assert h.meta["payoff"]["starts"] == (payoff_starts if full else 1)
+    probe = st["payoff_probe_share"]
+    if full:
+        assert probe <= SLSQP_SHARES["probe"]
+        assert payoff_starts * probe <= 2 * SLSQP_SHARES["payoff"]
+    elif payoff_starts == 3:
+        assert probe >= SLSQP_SHARES["probe"]
+    else:
+        assert probe < SLSQP_SHARES["probe"] < payoff_starts * probe / 2
+    assert 0.95 * budget <= h.meta["evaluations"] <= 1.05 * budget
+    again = hybrid_front(zdt1, seed=0, payoff_starts=payoff_starts, budget=budget, **SMALL_ZDT1)
+    np.testing.assert_array_equal(again.F, h.F)  # an evaluation budget: the same bits
 
 
 # -- the commands --------------------------------------------------------------------------

@@ -24,11 +24,15 @@ Step 5's guarantee then holds for the SLSQP fronts' designs valued robustly.
 The focused run and the push use half the population and fixed shares of the NSGA-II
 run's generations (:data:`STAGE_GENERATIONS`), so a smaller ``n_gen`` shrinks every stage.
 
-With a ``budget`` the stages share it instead (:data:`BUDGET_SHARES`): each stage ends
-when its cumulative share of the budget is spent, so what a stage leaves goes to the next;
-the stages' own options keep their grids and starts, but not their budgets, and the NSGA-II
-runs go until their share is spent (``n_gen`` is not used). A budgeted hybrid computes its
-SLSQP stages itself: its seconds are its own.
+With a ``budget`` the stages share it instead, the SLSQP stages first
+(:data:`SLSQP_SHARES`), each ending when its own share is spent after the one before: the
+payoff table solves each objective from one start first (the probe); when the probe finished
+within its share and its cost times ``payoff_starts`` is at most twice the table's share, the
+full table follows, else the probe is the table; then the two SLSQP fronts. The evolutionary
+stages split what is left (:data:`EVOLUTION_SHARES`, cumulative). A stage that ends early
+leaves the rest to the next; the stages' own options keep their grids and starts, but not
+their budgets, and the NSGA-II runs go until their share is spent (``n_gen`` is not used). A
+budgeted hybrid computes its SLSQP stages itself: its seconds are its own.
 """
 
 from __future__ import annotations
@@ -51,7 +55,13 @@ from .search import SearchModel, search_model
 from .streams import Stream
 from .weighted_sum import weighted_sum_front
 
-__all__ = ["FOCUS_SHARE", "STAGE_GENERATIONS", "BUDGET_SHARES", "hybrid_front"]
+__all__ = [
+    "FOCUS_SHARE",
+    "STAGE_GENERATIONS",
+    "SLSQP_SHARES",
+    "EVOLUTION_SHARES",
+    "hybrid_front",
+]
 
 #: The focused run searches the top share of NSGA-II's f1 range (the largest areas).
 FOCUS_SHARE = 0.15
@@ -62,23 +72,28 @@ FOCUS_SHARE = 0.15
 #: and the push 3/23.
 STAGE_GENERATIONS = {"focus": 1 / 2, "push": 3 / 8}
 
-#: With a budget: the share of it spent when each stage ends, cumulative.
-BUDGET_SHARES = {
-    "payoff": 0.05,
-    "weighted_sum": 0.10,
-    "epsilon": 0.20,
-    "nsga2": 0.50,
-    "focus": 0.75,
-    "push": 1.0,
-}
+#: With a budget, the SLSQP stages one after the other: the share of the budget each may
+#: take (the payoff table's one-start probe, the full table, the weighted-sum front, the
+#: epsilon-constraint front).
+SLSQP_SHARES = {"probe": 0.05, "payoff": 0.25, "weighted_sum": 0.10, "epsilon": 0.15}
+
+#: With a budget, the evolutionary stages: the share of what the SLSQP stages left that is
+#: spent when each ends, cumulative.
+EVOLUTION_SHARES = {"nsga2": 0.375, "focus": 0.6875, "push": 1.0}
 
 
 class _Stages(NamedTuple):
-    """The SLSQP stages: both fronts and the evaluations they cost (payoff table once)."""
+    """The SLSQP stages: both fronts and the evaluations they cost (payoff table once).
+
+    Under a budget also the share of it the payoff table's probe took and whether the full
+    table followed (``None`` without a budget).
+    """
 
     weighted_sum: Front
     epsilon: Front
     evaluations: int
+    probe_share: float | None = None
+    full_table: bool | None = None
 
 
 class _Run(NamedTuple):
@@ -141,7 +156,12 @@ def hybrid_front(
         raise ValueError("a budgeted hybrid computes its stages itself (its seconds are its own)")
     st = _slsqp_stages(model, opts, seed, stages, PayoffOptions(payoff_starts), clock)
     seeds, F = _seed_designs(model, st.weighted_sum, st.epsilon)
-    with clock.stage(BUDGET_SHARES["nsga2"]):
+    left = clock.fraction()  # 0 without a budget
+
+    def end(stage: str) -> float:
+        return left + (1 - left) * EVOLUTION_SHARES[stage]
+
+    with clock.stage(end("nsga2")):
         evo = _evolve(
             model,
             "nsga2",
@@ -152,7 +172,7 @@ def hybrid_front(
             clock=clock,
         )
     focus_opts, push_opts = _side(opts, "focus"), _side(opts, "push")
-    with clock.stage(BUDGET_SHARES["focus"]):
+    with clock.stage(end("focus")):
         focus = _focus(model, evo.X, evo.F, FOCUS_SHARE, focus_opts, seed, Stream.FOCUS, clock)
     so_far = np.vstack([evo.X, focus.X]), np.vstack([evo.F, focus.F])
     push = _focus(model, *so_far, 0.0, push_opts, seed, Stream.PUSH, clock)
@@ -171,6 +191,8 @@ def hybrid_front(
             "push_points": len(push.X),
             "push_f1_floor": push.floor,
             "slsqp_evaluations": int(st.evaluations),
+            "payoff_probe_share": st.probe_share,
+            "payoff_full_table": st.full_table,
             "nsga2_evaluations": evolved,
             "focus_evaluations": focus.evaluations,
             "push_evaluations": push.evaluations,
@@ -211,16 +233,7 @@ def _slsqp_stages(
     """
     grad = model.gradient_model
     if stages is None and clock.budget is not None:
-        ws_opts = {**opts.weighted_sum.to_dict(), "budget": None}
-        eps_opts = {**opts.epsilon.to_dict(), "budget": None}
-        with clock.stage(BUDGET_SHARES["payoff"]):
-            table = payoff_table(grad, starts=payoff.starts, seed=seed, clock=clock)
-        with clock.stage(BUDGET_SHARES["weighted_sum"]):
-            ws = weighted_sum_front(grad, seed=seed, payoff=table, clock=clock, **ws_opts)
-        with clock.stage(BUDGET_SHARES["epsilon"]):
-            eps = epsilon_constraint_front(grad, seed=seed, payoff=table, clock=clock,
-                                           **eps_opts)  # fmt: skip
-        return _paid(ws, eps)
+        return _budgeted_slsqp_stages(grad, opts, seed, payoff, clock)
     if stages is None:
         table = payoff_table(grad, starts=payoff.starts, seed=seed)
         ws = weighted_sum_front(grad, seed=seed, payoff=table, **opts.weighted_sum.to_dict())
@@ -247,6 +260,34 @@ def _slsqp_stages(
     for front in (ws, eps):
         clock.offer(front.X, front.F, np.ones(len(front), bool))
     return st
+
+
+def _budgeted_slsqp_stages(
+    grad: SearchModel, opts: HybridOptions, seed: int, payoff: PayoffOptions, clock: Clock
+) -> _Stages:
+    """The SLSQP stages on the hybrid's clock, each within its share (module docstring)."""
+    ws_opts = {**opts.weighted_sum.to_dict(), "budget": None}
+    eps_opts = {**opts.epsilon.to_dict(), "budget": None}
+    with clock.stage(SLSQP_SHARES["probe"]):
+        table = payoff_table(grad, starts=1, seed=seed, clock=clock)
+        cut = clock.exhausted()
+    probe, probe_nfev = clock.fraction(), table.nfev
+    full = not cut and payoff.starts > 1 and payoff.starts * probe <= 2 * SLSQP_SHARES["payoff"]
+    if full:
+        with clock.stage(probe + SLSQP_SHARES["payoff"]):
+            table = payoff_table(grad, starts=payoff.starts, seed=seed, clock=clock)
+    start = clock.fraction()
+    with clock.stage(start + SLSQP_SHARES["weighted_sum"]):
+        ws = weighted_sum_front(grad, seed=seed, payoff=table, clock=clock, **ws_opts)
+    with clock.stage(start + SLSQP_SHARES["weighted_sum"] + SLSQP_SHARES["epsilon"]):
+        eps = epsilon_constraint_front(grad, seed=seed, payoff=table, clock=clock,
+                                       **eps_opts)  # fmt: skip
+    paid = _paid(ws, eps)
+    return paid._replace(
+        evaluations=paid.evaluations + (probe_nfev if full else 0),
+        probe_share=float(probe),
+        full_table=bool(full),
+    )
 
 
 def _paid(ws: Front, eps: Front) -> _Stages:
