@@ -270,9 +270,9 @@ def _budgeted_slsqp_stages(
     eps_opts = {**opts.epsilon.to_dict(), "budget": None}
     with clock.stage(SLSQP_SHARES["probe"]):
         table = payoff_table(grad, starts=1, seed=seed, clock=clock)
-        cut = clock.exhausted()
     probe, probe_nfev = clock.fraction(), table.nfev
-    full = not cut and payoff.starts > 1 and payoff.starts * probe <= 2 * SLSQP_SHARES["payoff"]
+    finished = probe < SLSQP_SHARES["probe"]  # within its share, not stopped by it
+    full = finished and payoff.starts > 1 and payoff.starts * probe <= 2 * SLSQP_SHARES["payoff"]
     if full:
         with clock.stage(probe + SLSQP_SHARES["payoff"]):
             table = payoff_table(grad, starts=payoff.starts, seed=seed, clock=clock)
