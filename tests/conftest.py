@@ -1,12 +1,22 @@
-"""Shared test setup: import paths and the hypothesis profiles."""
+"""Shared test setup: import paths, the hypothesis profiles and the session fixtures.
+
+What is costly to build (a sweep, a scenario) is built once per test run, shared by every
+test that only reads it and, under pytest-xdist, by every worker (:func:`built_once`, a file
+lock); a test that changes what it got works on a copy.
+"""
 
 from __future__ import annotations
 
 import os
+import shutil
+import subprocess
 import sys
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
+import pytest
+from filelock import FileLock
 from hypothesis import HealthCheck, settings
 from hypothesis.configuration import set_hypothesis_home_dir
 
@@ -60,6 +70,35 @@ n_gen = 6
 """
 
 
+#: Every front method on Simulation I, its twin ``sim1b`` (another name and a1 = 0.3) and
+#: ZDT1, seeds 0-1, small options: the sweep test_sweep_run and test_hybrid both read.
+FOUR_METHOD_SPEC = """\
+[sweep]
+scenarios = ["sim1.toml", "sim1b.toml", "pymoo:zdt1"]
+methods = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
+seeds = [0, 1]
+
+[payoff]
+starts = 1
+
+[methods.weighted-sum]
+n_weights = 3
+starts = 1
+
+[methods.epsilon-constraint]
+n_points = 3
+starts = 1
+
+[methods.nsga2]
+pop_size = 16
+n_gen = 10
+
+[methods.hybrid]
+pop_size = 16
+n_gen = 10
+"""
+
+
 def task_files(out: Path) -> list[Path]:
     """The stored (finished) task files of a sweep folder, sorted; none if there are none."""
     return sorted(p for p in (out / "tasks").glob("*.parquet") if ".trace." not in p.name)
@@ -80,12 +119,97 @@ def session_processes(sid: int) -> list[int]:
     return found
 
 
-def tiny_sweep(root: Path) -> Path:
-    """Run :data:`TINY_SPEC` into ``root / "tiny"`` the way a user does; its folder."""
+def built_once(tmp_path_factory, name: str, build: Callable[[Path], None]) -> Path:
+    """``root / name``, built by ``build(root / name)`` once per test run, however many workers.
+
+    ``root`` is a folder every pytest-xdist worker of the run shares (the documented
+    pattern: the parent of a worker's base temporary folder); the first worker to ask
+    builds under a file lock, the others wait and read it. What it returns is shared: read
+    it, or copy it before changing anything.
+    """
+    base = tmp_path_factory.getbasetemp()
+    root = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "built-once"
+    root.mkdir(exist_ok=True)
+    with FileLock(str(root / f"{name}.lock")):
+        if not (root / f"{name}.done").exists():
+            build(root / name)
+            (root / f"{name}.done").touch()
+    return root / name
+
+
+def _build_tiny(folder: Path) -> None:
+    """Run :data:`TINY_SPEC` into ``folder / "tiny"`` the way a user does."""
     from pareto_rovers.cli import main
 
-    spec = root / "tiny.toml"
+    folder.mkdir()
+    spec = folder / "tiny.toml"
     spec.write_text(TINY_SPEC)
-    out = root / "tiny"
-    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 0
-    return out
+    assert main(["sweep", str(spec), "--out", str(folder / "tiny"), "--quiet"]) == 0
+
+
+@pytest.fixture(scope="session")
+def tiny_built(tmp_path_factory) -> Path:
+    """The folder holding ``tiny.toml`` (:data:`TINY_SPEC`) and its sweep ``tiny/``: read only."""
+    return built_once(tmp_path_factory, "tiny", _build_tiny)
+
+
+def copy_sweep(built: Path, root: Path) -> Path:
+    """A private copy of a built sweep: ``root / "tiny"`` (and its spec beside it)."""
+    for p in built.iterdir():
+        if p.is_dir():
+            shutil.copytree(p, root / p.name)
+        else:
+            shutil.copy2(p, root / p.name)
+    return root / "tiny"
+
+
+def write_four_method_spec(folder: Path) -> Path:
+    """``spec.toml`` (:data:`FOUR_METHOD_SPEC`) and its two scenario files in ``folder``."""
+    shutil.copy(CONFIGS_DIR / "sim1.toml", folder / "sim1.toml")
+    text = (CONFIGS_DIR / "sim1.toml").read_text(encoding="utf-8")
+    twin = text.replace('name = "sim1"', 'name = "sim1b"').replace("a1 = 0.5", "a1 = 0.3")
+    assert twin != text and twin.count("sim1b") == 1 and "a1 = 0.3" in twin
+    (folder / "sim1b.toml").write_text(twin, encoding="utf-8")
+    spec = folder / "spec.toml"
+    spec.write_text(FOUR_METHOD_SPEC, encoding="utf-8")
+    return spec
+
+
+def _build_four_methods(folder: Path) -> None:
+    """The four-method sweep, uninterrupted and serial, by the CLI in a subprocess."""
+    folder.mkdir()
+    spec = write_four_method_spec(folder)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO_ROOT), str(TESTS_DIR)]))
+    proc = subprocess.run(
+        [sys.executable, "-m", "pareto_rovers.cli", "sweep", str(spec), "--out",
+         str(folder / "uninterrupted"), "--quiet"],
+        capture_output=True, text=True, env=env, cwd=folder, timeout=600,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+
+
+@pytest.fixture(scope="session")
+def four_methods_built(tmp_path_factory) -> Path:
+    """``spec.toml``, its scenarios and its uninterrupted sweep ``uninterrupted/``: read only.
+
+    The sweep's ``sweep.json`` names the spec's path: a run compared with it byte for byte
+    runs this very ``spec.toml`` (writing elsewhere).
+    """
+    return built_once(tmp_path_factory, "four-methods", _build_four_methods)
+
+
+@pytest.fixture(scope="session")
+def sim1():
+    """Simulation I (a frozen :class:`~pareto_rovers.Scenario`)."""
+    from pareto_rovers import load_scenario
+
+    return load_scenario(CONFIGS_DIR / "sim1.toml")
+
+
+@pytest.fixture(scope="session")
+def sim2():
+    """Simulation II (a frozen :class:`~pareto_rovers.Scenario`)."""
+    from pareto_rovers import load_scenario
+
+    return load_scenario(CONFIGS_DIR / "sim2.toml")

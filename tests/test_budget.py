@@ -9,7 +9,6 @@ import pandas as pd
 import pytest
 from conftest import CONFIGS_DIR, TINY_SPEC
 
-from pareto_rovers import load_scenario
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.cli import main
 from pareto_rovers.solvers import OptionError
@@ -30,11 +29,6 @@ SMALL = {
         "epsilon": {"n_points": 3, "starts": 1},
     },
 }
-
-
-@pytest.fixture(scope="module")
-def sim1():
-    return load_scenario(CONFIGS_DIR / "sim1.toml")
 
 
 #: The evaluation budget of the budgeted fronts most tests read.

@@ -85,11 +85,6 @@ def test_anchors_are_equal_when_their_cell_values_are():
     assert a != cell_anchor(s, points([[0.0, 0.0], [3.0, 0.0]]), 1.0)
 
 
-@pytest.fixture(scope="module")
-def sim2():
-    return load_scenario(CONFIGS_DIR / "sim2.toml")
-
-
 @settings(max_examples=15, deadline=None)
 @given(seed=st.integers(0, 2**16), craters=st.booleans())
 def test_spread_gradient_is_the_derivative(sim2, seed, craters):

@@ -8,7 +8,7 @@ import shutil
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR, tiny_sweep
+from conftest import CONFIGS_DIR, copy_sweep
 
 from pareto_rovers import load_scenario
 from pareto_rovers.cli import main
@@ -18,8 +18,8 @@ from pareto_rovers.sweep.results import load_sweep
 
 
 @pytest.fixture(scope="module")
-def sweep_dir(tmp_path_factory):
-    return tiny_sweep(tmp_path_factory.mktemp("paths"))
+def sweep_dir(tiny_built, tmp_path_factory):
+    return copy_sweep(tiny_built, tmp_path_factory.mktemp("paths"))
 
 
 @pytest.fixture

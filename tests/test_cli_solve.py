@@ -53,6 +53,8 @@ def test_bad_scenario_file_exit_2(tmp_path, capsys):
     assert not out.exists()
 
 
+@pytest.mark.slow
+@pytest.mark.timeout(120)
 def test_solve_writes_json_and_parquet(tmp_path):
     out = tmp_path / "sol"
     proc = subprocess.run(

@@ -170,6 +170,8 @@ n_gen = 3
 """
 
 
+@pytest.mark.slow
+@pytest.mark.timeout(120)
 def test_a_user_problem_that_raises_is_reported_everywhere(tmp_path):
     """As tried by a user: sweep exits 1 naming the tasks; compare and report still say so."""
     (tmp_path / "broken_problem.py").write_text(BROKEN, encoding="utf-8")

@@ -13,9 +13,8 @@ import re
 
 import numpy as np
 import pytest
-from conftest import CONFIGS_DIR
 
-from pareto_rovers import evaluate_designs, load_scenario
+from pareto_rovers import evaluate_designs
 from pareto_rovers.front import Front
 from pareto_rovers.senses import MIN_SENSES, ROVER_SENSES, Senses
 from pareto_rovers.solvers import (
@@ -43,12 +42,6 @@ from pareto_rovers.solvers.streams import (
 )
 from pareto_rovers.sweep.runner import fingerprint
 from pareto_rovers.sweep.spec import TaskSpec, stage_tasks
-
-
-@pytest.fixture(scope="module")
-def sim1():
-    return load_scenario(CONFIGS_DIR / "sim1.toml")
-
 
 # ---------------------------------------------------------------------------------------
 # senses

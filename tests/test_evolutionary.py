@@ -24,11 +24,6 @@ HAS_NUMBA = importlib.util.find_spec("numba") is not None
 
 
 @pytest.fixture(scope="module")
-def sim1():
-    return load_scenario(CONFIGS_DIR / "sim1.toml")
-
-
-@pytest.fixture(scope="module")
 def fronts(sim1):
     """Each algorithm once on Simulation I, seed 0."""
     return {a: evolve_front(sim1, algorithm=a, pop_size=POP, n_gen=GEN, seed=0) for a in RUNNABLE}

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import REPO_ROOT, tiny_sweep
+from conftest import REPO_ROOT, copy_sweep
 
 from pareto_rovers import DesignLayout, simulate
 from pareto_rovers.cli import main
@@ -23,7 +23,11 @@ from pareto_rovers.sweep.results import load_sweep
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 playwright = pytest.importorskip("playwright.sync_api")
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed")
+pytestmark = [
+    pytest.mark.slow,
+    pytest.mark.timeout(120),
+    pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed"),
+]
 
 FLAGS = [
     "--no-sandbox",
@@ -37,8 +41,8 @@ FLAGS = [
 
 
 @pytest.fixture(scope="module")
-def sweep_dir(tmp_path_factory):
-    out = tiny_sweep(tmp_path_factory.mktemp("explore"))
+def sweep_dir(tiny_built, tmp_path_factory):
+    out = copy_sweep(tiny_built, tmp_path_factory.mktemp("explore"))
     assert main(["explore", str(out)]) == 0
     return out
 
@@ -285,9 +289,9 @@ def test_explore_refuses_bad_flags(sweep_dir, tmp_path):
 
 
 @pytest.fixture(scope="module")
-def stressed_dir(tmp_path_factory):
+def stressed_dir(tiny_built, tmp_path_factory):
     """A tiny sweep whose pooled fronts were stressed (``stress --all``), then explored."""
-    out = tiny_sweep(tmp_path_factory.mktemp("explore-stressed"))
+    out = copy_sweep(tiny_built, tmp_path_factory.mktemp("explore-stressed"))
     argv = ["stress", str(out), "--all", "--trials", "30", "--heading-noise", "0.02",
             "--target-tol", "1"]  # fmt: skip
     assert main(argv) == 0

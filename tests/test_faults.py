@@ -23,7 +23,10 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT, session_processes, task_files
+import timed_problem
+from conftest import CONFIGS_DIR, REPO_ROOT, TESTS_DIR, session_processes, task_files
+
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(120)]
 
 SPEC = """\
 [sweep]
@@ -42,21 +45,18 @@ starts = 1
 pop_size = 12
 n_gen = 4
 """
-#: A longer sweep, so that Ctrl-C lands while tasks still run.
-SLOW_SPEC = """\
-[sweep]
-scenarios = ["sim1.toml"]
-methods = ["nsga2"]
-seeds = [0, 1, 2, 3, 4, 5, 6, 7]
-
-[methods.nsga2]
-pop_size = 40
-n_gen = 80
-"""
+#: Tasks of the timed sweep (``timed_problem.SPEC``), the one stopped and resumed.
+N_TIMED = len(timed_problem.SEEDS)
 
 
-def cli(*args: str, cwd: Path, preexec=None, timeout: float = 600) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), MPLCONFIGDIR=str(cwd / ".mpl"))
+def cli_env(cwd: Path) -> dict[str, str]:
+    """The environment of the CLI in a subprocess: this checkout, and ``timed_problem``."""
+    path = os.pathsep.join([str(REPO_ROOT), str(TESTS_DIR)])
+    return dict(os.environ, PYTHONPATH=path, MPLCONFIGDIR=str(cwd / ".mpl"))
+
+
+def cli(*args: str, cwd: Path, preexec=None, timeout: float = 120) -> subprocess.CompletedProcess:
+    env = cli_env(cwd)
     return subprocess.run(
         [sys.executable, "-m", "pareto_rovers.cli", *args],
         capture_output=True,
@@ -113,7 +113,7 @@ def work(tmp_path_factory) -> Path:
     folder = tmp_path_factory.mktemp("faults")
     shutil.copy(CONFIGS_DIR / "sim1.toml", folder / "sim1.toml")
     (folder / "spec.toml").write_text(SPEC, encoding="utf-8")
-    (folder / "slow.toml").write_text(SLOW_SPEC, encoding="utf-8")
+    (folder / "slow.toml").write_text(timed_problem.SPEC, encoding="utf-8")
     proc = cli("sweep", "spec.toml", "--out", "done", "--quiet", cwd=folder)
     assert proc.returncode == 0, proc.stderr
     return folder
@@ -199,8 +199,8 @@ def test_report_with_figures_blocked_by_a_file_is_refused(work, tmp_path):
 
 
 def _start_slow_sweep(work: Path, out: Path | str, *flags: str, preexec=None) -> subprocess.Popen:
-    """Start the slow sweep in its own session and wait until a task has finished."""
-    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), MPLCONFIGDIR=str(work / ".mpl"))
+    """Start the timed sweep in its own session and wait until a task has finished."""
+    env = cli_env(work)
     cmd = [sys.executable, "-m", "pareto_rovers.cli", "sweep", "slow.toml", "--out", str(out),
            "--quiet", *flags]  # fmt: skip
 
@@ -221,7 +221,7 @@ def _start_slow_sweep(work: Path, out: Path | str, *flags: str, preexec=None) ->
         start_new_session=True,
         preexec_fn=child,
     )
-    deadline = time.monotonic() + 300
+    deadline = time.monotonic() + 60
     while time.monotonic() < deadline and proc.poll() is None:
         if task_files(work / out):
             break
@@ -250,7 +250,7 @@ def _stopped_in_one_line(proc, stdout: str, stderr: str, out: Path, code: int) -
     lines = stderr.strip().splitlines()
     assert len(lines) == 1, stderr
     finished = len(task_files(out))
-    assert 1 <= finished < 8
+    assert 1 <= finished < N_TIMED
     assert not list(out.rglob("*.tmp")), "a temporary file was left"
     _no_process_left(proc.pid)
     return lines[0], finished
@@ -259,14 +259,14 @@ def _stopped_in_one_line(proc, stdout: str, stderr: str, out: Path, code: int) -
 def _resume_gives_the_reference(work: Path, out: Path, finished: int, reference: Path) -> None:
     again = cli("sweep", "slow.toml", "--out", str(out), "--quiet", "--resume", cwd=work)
     assert again.returncode == 0, again.stderr
-    assert f"({8 - finished} run now, {finished} already finished, 0 failed)" in again.stdout
+    assert f"({N_TIMED - finished} run now, {finished} already finished, 0 failed)" in again.stdout
     for name in ("fronts.parquet", "traces.parquet", "sweep.json"):
         assert (out / name).read_bytes() == (reference / name).read_bytes(), name
 
 
 @pytest.fixture(scope="module")
 def slow_reference(work) -> Path:
-    """The slow sweep, undisturbed (on two processes: the files do not depend on it)."""
+    """The timed sweep, undisturbed (on two processes: the files do not depend on it)."""
     proc = cli("sweep", "slow.toml", "--out", "undisturbed", "--quiet", "--workers", "2", cwd=work)
     assert proc.returncode == 0, proc.stderr
     return work / "undisturbed"
@@ -294,7 +294,7 @@ def test_a_stopped_sweep_keeps_finished_tasks_and_resume_completes(work, stop, s
         proc.send_signal(sig)
     stdout, stderr = proc.communicate(timeout=120)
     line, finished = _stopped_in_one_line(proc, stdout, stderr, out, code)
-    assert line == f"{words}: {finished} of 8 tasks finished; run again with --resume"
+    assert line == f"{words}: {finished} of {N_TIMED} tasks finished; run again with --resume"
     _resume_gives_the_reference(work, out, finished, slow_reference)
 
 
@@ -306,7 +306,7 @@ def test_a_sweep_started_with_nohup_survives_the_hangup(work, slow_reference):
     os.killpg(proc.pid, signal.SIGHUP)  # the terminal closes
     stdout, stderr = proc.communicate(timeout=300)
     assert proc.returncode == 0, stderr
-    assert stderr == "" and "(8 run now, 0 already finished, 0 failed)" in stdout
+    assert stderr == "" and f"({N_TIMED} run now, 0 already finished, 0 failed)" in stdout
     for name in ("fronts.parquet", "traces.parquet", "sweep.json"):
         assert (out / name).read_bytes() == (slow_reference / name).read_bytes(), name
 
@@ -326,7 +326,7 @@ def test_a_folder_made_read_only_mid_sweep_ends_in_one_line(work, slow_reference
     line, finished = _stopped_in_one_line(proc, stdout, stderr, out, 1)
     assert line.startswith(f"error: cannot write {out}/"), line
     assert line.endswith(
-        f" (permission denied): {finished} of 8 tasks finished; run again with --resume"
+        f" (permission denied): {finished} of {N_TIMED} tasks finished; run again with --resume"
     ), line
     _resume_gives_the_reference(work, out, finished, slow_reference)
 
@@ -351,7 +351,7 @@ def test_truncated_task_file_is_recomputed_on_resume(work, tmp_path):
 
 
 def test_two_sweeps_on_one_folder_end_with_the_right_fronts(work):
-    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), MPLCONFIGDIR=str(work / ".mpl"))
+    env = cli_env(work)
     cmd = [sys.executable, "-m", "pareto_rovers.cli", "sweep", "spec.toml", "--out", "twice",
            "--resume", "--quiet"]  # fmt: skip
     procs = [
@@ -405,7 +405,6 @@ DYING = """\
 import os
 
 from pymoo.core.problem import Problem
-
 
 class Dying(Problem):
     def __init__(self):

@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT, TINY_SPEC, task_files, tiny_sweep
+from conftest import CONFIGS_DIR, REPO_ROOT, TINY_SPEC, copy_sweep, task_files
 
 from pareto_rovers.cli import main
 from pareto_rovers.storage import files
@@ -54,8 +54,8 @@ class FillingDisk:
 
 
 @pytest.fixture(scope="module")
-def sweep_dir(tmp_path_factory) -> Path:
-    return tiny_sweep(tmp_path_factory.mktemp("disk"))
+def sweep_dir(tiny_built, tmp_path_factory) -> Path:
+    return copy_sweep(tiny_built, tmp_path_factory.mktemp("disk"))
 
 
 #: Every command that writes, as ``(sweep folder, output path) -> argv``; the sweep folder
@@ -223,6 +223,8 @@ def small_tmpfs(tmp_path):
         subprocess.run(["umount", str(where)], capture_output=True)
 
 
+@pytest.mark.slow
+@pytest.mark.timeout(120)
 def test_a_sweep_on_a_real_full_disk_resumes_once_there_is_room(sweep_dir, small_tmpfs, tmp_path):
     spec = tmp_path / "tiny.toml"
     spec.write_text(TINY_SPEC)

@@ -2,16 +2,14 @@
 
 from __future__ import annotations
 
-import shutil
-
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR
+from conftest import FOUR_METHOD_SPEC, write_four_method_spec
 from pymoo.problems import get_problem
 from reference_model import reference_evaluate
 
-from pareto_rovers import evaluate_designs, load_scenario
+from pareto_rovers import evaluate_designs
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.front import nondominated_mask
 from pareto_rovers.solvers import (
@@ -33,31 +31,6 @@ from pareto_rovers.sweep.spec import load_spec
 WS = {"n_weights": 3, "starts": 1}
 EPS = {"n_points": 3, "starts": 1}
 EVO = {"pop_size": 16, "n_gen": 10}
-SPEC = """\
-[sweep]
-scenarios = {scenarios}
-methods = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
-seeds = [0]
-
-[payoff]
-starts = 1
-
-[methods.weighted-sum]
-n_weights = 3
-starts = 1
-
-[methods.epsilon-constraint]
-n_points = 3
-starts = 1
-
-[methods.nsga2]
-pop_size = 16
-n_gen = 10
-
-[methods.hybrid]
-pop_size = 16
-n_gen = 10
-"""
 
 
 def untimed(meta: dict) -> dict:
@@ -65,27 +38,22 @@ def untimed(meta: dict) -> dict:
 
 
 @pytest.fixture(scope="module")
-def sim1():
-    return load_scenario(CONFIGS_DIR / "sim1.toml")
-
-
-@pytest.fixture(scope="module")
-def sweeps(tmp_path_factory):
-    """Sweep A: sim1 and its twin (other name and a1); sweep B: the twin alone."""
+def sweeps(four_methods_built, tmp_path_factory):
+    """Sweep A: sim1, its twin sim1b (other name and a1) and ZDT1 (conftest's, read only);
+    sweep B: the twin alone, seed 0."""
     folder = tmp_path_factory.mktemp("dedup")
-    shutil.copy(CONFIGS_DIR / "sim1.toml", folder / "sim1.toml")
-    text = (CONFIGS_DIR / "sim1.toml").read_text(encoding="utf-8")
-    twin = text.replace('name = "sim1"', 'name = "twin"').replace("a1 = 0.5", "a1 = 0.3")
-    assert "a1 = 0.3" in twin and 'name = "twin"' in twin
-    (folder / "twin.toml").write_text(twin, encoding="utf-8")
-    (folder / "a.toml").write_text(SPEC.format(scenarios='["sim1.toml", "twin.toml"]'))
-    (folder / "b.toml").write_text(SPEC.format(scenarios='["twin.toml"]'))
-    out = {}
-    for name in ("a", "b"):
-        out[name] = folder / f"out_{name}"
-        result = run_sweep(load_spec(folder / f"{name}.toml"), out[name], SerialExecutor())
-        assert result.failed == 0
-    return out
+    write_four_method_spec(folder)
+    spec_b = folder / "b.toml"
+    spec_b.write_text(
+        FOUR_METHOD_SPEC.replace('"sim1.toml", "sim1b.toml", "pymoo:zdt1"', '"sim1b.toml"').replace(
+            "seeds = [0, 1]", "seeds = [0]"
+        ),
+        encoding="utf-8",
+    )
+    assert '["sim1b.toml"]' in spec_b.read_text() and "seeds = [0]\n" in spec_b.read_text()
+    result = run_sweep(load_spec(spec_b), folder / "out_b", SerialExecutor())
+    assert result.failed == 0
+    return {"a": four_methods_built / "uninterrupted", "b": folder / "out_b"}
 
 
 @pytest.fixture(scope="module")
@@ -246,33 +214,38 @@ def test_the_side_stages_take_fixed_shares_of_the_generations(sim1, by_itself):
 
 def test_twin_in_the_same_sweep_equals_the_twin_alone(sweeps):
     a, b = load_sweep(sweeps["a"]), load_sweep(sweeps["b"])
-    assert a.scenarios == ["sim1", "twin"] and b.scenarios == ["twin"]
-    fa = a.fronts[a.fronts["scenario"] == "twin"].reset_index(drop=True)
-    fb = b.fronts.reset_index(drop=True)
+    assert a.scenarios == ["sim1", "sim1b", "zdt1"] and b.scenarios == ["sim1b"]
+
+    def seed0(df, scenario):
+        return df[(df["scenario"] == scenario) & (df["seed"] == 0)].reset_index(drop=True)
+
+    fa = seed0(a.fronts, "sim1b").dropna(axis=1, how="all")
+    fb = b.fronts.reset_index(drop=True).dropna(axis=1, how="all")
     assert len(fb) > 0
     pd.testing.assert_frame_equal(fa, fb, check_exact=True)
     # the same as sim1's, relabelled
-    fs = a.fronts[a.fronts["scenario"] == "sim1"].reset_index(drop=True)
+    fs = seed0(a.fronts, "sim1").dropna(axis=1, how="all")
     pd.testing.assert_frame_equal(
         fa.drop(columns="scenario"), fs.drop(columns="scenario"), check_exact=True
     )
     for table in ("traces", "progress"):
-        ta, tb = getattr(a, table), getattr(b, table)
-        ta = ta[ta["scenario"] == "twin"].reset_index(drop=True)
+        ta, tb = seed0(getattr(a, table), "sim1b"), getattr(b, table)
         keep = [c for c in tb.columns if c != "seconds"]  # progress seconds are wall time
         pd.testing.assert_frame_equal(ta[keep], tb[keep], check_exact=True)
     cols = ["task_id", "scenario", "method", "seed", "status", "evaluations", "n_points",
             "message"]  # fmt: skip
-    ra = a.runs[a.runs["scenario"] == "twin"][cols].reset_index(drop=True)
+    ra = seed0(a.runs, "sim1b")[cols]
     pd.testing.assert_frame_equal(ra, b.runs[cols], check_exact=True)
-    for p in (sweeps["b"] / "csv").glob("*.csv"):
+    csv_b = sorted((sweeps["b"] / "csv").glob("*.csv"))
+    assert len(csv_b) == 4
+    for p in csv_b:
         assert (sweeps["a"] / "csv" / p.name).read_bytes() == p.read_bytes(), p.name
     # the twin's tasks were copies, not recomputations; its stored scenario keeps its a1
-    assert a.tasks["twin__hybrid__seed0"]["reused_from"] == "sim1__hybrid__seed0"
-    assert "reused_from" not in b.tasks["twin__hybrid__seed0"]
-    assert a.scenario("twin").a1 == 0.3 and a.scenario("twin").name == "twin"
-    _, meta = read_parquet_with_meta(sweeps["a"] / "tasks" / "twin__nsga2__seed0.parquet")
-    assert meta["task"]["scenario"] == "twin"
+    assert a.tasks["sim1b__hybrid__seed0"]["reused_from"] == "sim1__hybrid__seed0"
+    assert "reused_from" not in b.tasks["sim1b__hybrid__seed0"]
+    assert a.scenario("sim1b").a1 == 0.3 and a.scenario("sim1b").name == "sim1b"
+    _, meta = read_parquet_with_meta(sweeps["a"] / "tasks" / "sim1b__nsga2__seed0.parquet")
+    assert meta["task"]["scenario"] == "sim1b"
 
 
 def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path):

@@ -23,11 +23,6 @@ from pareto_rovers.solvers.search import search_model
 
 
 @pytest.fixture(scope="module")
-def sim2():
-    return load_scenario(CONFIGS_DIR / "sim2.toml")
-
-
-@pytest.fixture(scope="module")
 def ring8():
     return load_scenario(CONFIGS_DIR / "swarm8.toml")
 

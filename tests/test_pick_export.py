@@ -4,13 +4,11 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import REPO_ROOT, tiny_sweep
+from conftest import copy_sweep
 
 from pareto_rovers import simulate
 from pareto_rovers.analysis.selection import Rule, choose_point
@@ -20,8 +18,8 @@ from pareto_rovers.sweep.results import load_sweep
 
 
 @pytest.fixture(scope="module")
-def sweep_dir(tmp_path_factory):
-    out = tiny_sweep(tmp_path_factory.mktemp("pick"))
+def sweep_dir(tiny_built, tmp_path_factory):
+    out = copy_sweep(tiny_built, tmp_path_factory.mktemp("pick"))
     return out
 
 
@@ -103,14 +101,9 @@ def test_bad_rules_are_refused(text, reason):
 
 
 @pytest.mark.parametrize("cmd", ["pick", "export", "explore", "plot", "animate"])
-def test_bad_by_exits_2_with_one_line(sweep_dir, cmd, tmp_path):
-    proc = subprocess.run(
-        [sys.executable, "-m", "pareto_rovers.cli", cmd, str(sweep_dir), "--scenario", "sim1",
-         "--by", "a1=7"],
-        capture_output=True, text=True, cwd=REPO_ROOT, timeout=120,
-    )  # fmt: skip
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
+def test_bad_by_exits_2_with_one_line(sweep_dir, cmd, capsys):
+    assert main([cmd, str(sweep_dir), "--scenario", "sim1", "--by", "a1=7"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1 and "--by" in lines[0] and "a1" in lines[0]
 
 

@@ -6,7 +6,7 @@ import stat
 
 import numpy as np
 import pytest
-from conftest import tiny_sweep
+from conftest import copy_sweep
 from matplotlib.image import imread
 from PIL import Image
 
@@ -25,8 +25,8 @@ from pareto_rovers.sweep.results import load_sweep
 
 
 @pytest.fixture(scope="module")
-def sweep_dir(tmp_path_factory):
-    out = tiny_sweep(tmp_path_factory.mktemp("plots"))
+def sweep_dir(tiny_built, tmp_path_factory):
+    out = copy_sweep(tiny_built, tmp_path_factory.mktemp("plots"))
     return out
 
 

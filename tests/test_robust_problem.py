@@ -4,19 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import CONFIGS_DIR
 
-from pareto_rovers import RoverProblem, load_scenario
+from pareto_rovers import RoverProblem
 from pareto_rovers.analysis.robust import robust_front
 from pareto_rovers.model.perturbation import PerturbationError
 from pareto_rovers.model.repair import RoverRepair
 from pareto_rovers.model.robust import RobustRoverProblem, RobustSettings
 from pareto_rovers.solvers.search import search_model
-
-
-@pytest.fixture(scope="module")
-def sim2():
-    return load_scenario(CONFIGS_DIR / "sim2.toml")
 
 
 def designs(scenario, n, seed=0):

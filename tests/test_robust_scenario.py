@@ -26,11 +26,6 @@ ROBUST = {"trials": 12, "heading_noise": 0.02, "link_loss": 0.1, "target_tol": 0
 
 
 @pytest.fixture(scope="module")
-def sim1():
-    return load_scenario(CONFIGS_DIR / "sim1.toml")
-
-
-@pytest.fixture(scope="module")
 def robust1(sim1):
     return sim1.replace(robust=ROBUST)
 

@@ -413,6 +413,8 @@ def test_check_without_files_is_a_usage_error(capsys):
     assert code == 2 and out == "" and err.count("\n") == 1 and err.startswith("error: ")
 
 
+@pytest.mark.slow
+@pytest.mark.timeout(120)
 def test_subprocess_bad_scenario(tmp_path):
     path = tmp_path / "bad.toml"
     path.write_text(toml_text(weight_min="0.3"), encoding="utf-8")
@@ -432,6 +434,8 @@ def test_subprocess_bad_scenario(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["bad.toml"]
 
 
+@pytest.mark.slow
+@pytest.mark.timeout(120)
 def test_subprocess_good_scenarios(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     files = [str(CONFIGS / f"sim{i}.toml") for i in (1, 2, 3)]

@@ -2,12 +2,11 @@
 
 import numpy as np
 import pytest
-from conftest import CONFIGS_DIR
 from pymoo.core.problem import Problem
 from pymoo.problems import get_problem
 from reference_model import reference_evaluate
 
-from pareto_rovers import DesignLayout, evaluate_designs, load_scenario
+from pareto_rovers import DesignLayout, evaluate_designs
 from pareto_rovers.front import KEY_COLUMNS, nondominated_mask
 from pareto_rovers.solvers import (
     epsilon_constraint_front,
@@ -20,11 +19,6 @@ from pareto_rovers.solvers.rover_search import RoverSearchModel
 from pareto_rovers.solvers.search import PymooSearchModel
 from pareto_rovers.solvers.starts import make_starts
 from pareto_rovers.solvers.streams import Stream
-
-
-@pytest.fixture(scope="module")
-def sim1():
-    return load_scenario(CONFIGS_DIR / "sim1.toml")
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,6 @@ import pytest
 from conftest import CONFIGS_DIR
 
 import pareto_rovers
-from pareto_rovers import load_scenario
 from pareto_rovers.front import KEY_COLUMNS, KEY_DTYPES, MIN_SENSES, ROVER_SENSES, Front
 from pareto_rovers.solvers.evolutionary import evolve_front
 from pareto_rovers.storage import (
@@ -45,11 +44,6 @@ AWKWARD = np.array(
 
 def bits(a) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(a, dtype=np.float64)).view(np.uint64)
-
-
-@pytest.fixture(scope="module")
-def sim1():
-    return load_scenario(CONFIGS_DIR / "sim1.toml")
 
 
 @pytest.fixture(scope="module")

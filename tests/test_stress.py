@@ -7,9 +7,8 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR, TINY_SPEC, tiny_sweep
+from conftest import TINY_SPEC, copy_sweep
 
-from pareto_rovers import load_scenario
 from pareto_rovers.analysis.selection import Rule, choose_point
 from pareto_rovers.analysis.stress import STRESS_COLUMNS, StressSettings, stress_design
 from pareto_rovers.cli import main
@@ -19,18 +18,13 @@ from pareto_rovers.sweep.results import load_sweep
 
 
 @pytest.fixture(scope="module")
-def sweep_dir(tmp_path_factory):
-    return tiny_sweep(tmp_path_factory.mktemp("stress"))
+def sweep_dir(tiny_built, tmp_path_factory):
+    return copy_sweep(tiny_built, tmp_path_factory.mktemp("stress"))
 
 
 @pytest.fixture(scope="module")
 def chosen(sweep_dir):
     return choose_point(load_sweep(sweep_dir), "sim1", rule=Rule.parse("knee"))
-
-
-@pytest.fixture(scope="module")
-def sim1():
-    return load_scenario(CONFIGS_DIR / "sim1.toml")
 
 
 def test_a_nominal_stress_gives_the_plans_own_values_in_every_trial(sim1, chosen):
@@ -118,7 +112,8 @@ def test_a_stress_table_in_the_sweep_file_sets_the_defaults(tmp_path, capsys):
     rovers_only = TINY_SPEC.replace(', "pymoo:zdt1"', "")
     spec.write_text(rovers_only + "\n[stress]\nheading_noise = 0.03\ntrials = 40\n")
     out = tmp_path / "tiny"
-    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 0
+    cheap = ["--methods", "weighted-sum", "--seeds", "0"]  # a front to choose from is enough
+    assert main(["sweep", str(spec), "--out", str(out), "--quiet", *cheap]) == 0
     assert main(["stress", str(out), "--scenario", "sim1", "--seed", "2"]) == 0
     summary = json.loads((out / "stress" / "sim1" / "stress.json").read_text())
     assert summary["trials"] == 40 and summary["perturbation"]["heading_noise"] == 0.03

@@ -1,10 +1,11 @@
 """Sweeps run the way a user runs them: the CLI in a subprocess, killed, resumed, distributed.
 
-One spec runs a few times (module-scoped fixtures): an uninterrupted serial run is the
-reference; a run SIGKILLed mid-way and resumed, a run on two local processes and a run on a
-real Dask ``LocalCluster`` (also with a busy worker killed mid-sweep) must leave the same
-bytes; a cluster whose scheduler goes away ends the sweep in one line, and a resume on a new
-cluster completes it. The reference run's stored rover points are then re-checked by the
+The four-method sweep of conftest (its uninterrupted serial run is the reference, shared
+with test_hybrid) runs again SIGKILLed mid-way and resumed, on two local processes and on a
+real Dask ``LocalCluster``: each must leave the same bytes. The Dask faults (a busy worker
+killed mid-sweep; a scheduler that goes away, then a resume on another cluster) run the
+timed problem of ``timed_problem.py``, whose tasks take a known short time, against its own
+undisturbed run. The reference run's stored rover points are then re-checked by the
 plain-loop reference model.
 """
 
@@ -23,7 +24,15 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT, task_files
+import timed_problem
+from conftest import (
+    CONFIGS_DIR,
+    FOUR_METHOD_SPEC,
+    REPO_ROOT,
+    TESTS_DIR,
+    task_files,
+    write_four_method_spec,
+)
 from reference_model import reference_evaluate, reference_recheck
 
 from pareto_rovers import evaluate_designs, load_scenario
@@ -32,42 +41,22 @@ from pareto_rovers.front import KEY_COLUMNS, nondominated_mask
 from pareto_rovers.storage import read_parquet_with_meta
 from pareto_rovers.sweep.results import load_sweep
 
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(240)]
+
 METHODS = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
 SEEDS = [0, 1]
 SCENARIOS = ["sim1", "sim1b", "zdt1"]
 N_TASKS = len(SCENARIOS) * len(METHODS) * len(SEEDS)
-SPEC = """\
-[sweep]
-scenarios = ["sim1.toml", "sim1b.toml", "pymoo:zdt1"]
-methods = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
-seeds = [0, 1]
-
-[payoff]
-starts = 1
-
-[methods.weighted-sum]
-n_weights = 3
-starts = 1
-
-[methods.epsilon-constraint]
-n_points = 3
-starts = 1
-
-[methods.nsga2]
-pop_size = 16
-n_gen = 10
-
-[methods.hybrid]
-pop_size = 16
-n_gen = 10
-"""
+#: The sweep every run here makes (conftest's, shared with test_hybrid).
+SPEC = FOUR_METHOD_SPEC
 #: Files every run must leave byte for byte the same (plus every csv/*.csv).
 IDENTICAL = ["fronts.parquet", "traces.parquet", "sweep.json"]
 
 
 def cli_env() -> dict[str, str]:
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO_ROOT), env.get("PYTHONPATH", "")) if p)
+    parts = (str(REPO_ROOT), str(TESTS_DIR), env.get("PYTHONPATH", ""))
+    env["PYTHONPATH"] = os.pathsep.join(p for p in parts if p)
     return env
 
 
@@ -95,12 +84,12 @@ def snapshot(folder: Path) -> dict[str, tuple[int, str]]:
     }
 
 
-def assert_same_sweep_files(a: Path, b: Path) -> None:
+def assert_same_sweep_files(a: Path, b: Path, n_tasks: int = N_TASKS) -> None:
     for name in IDENTICAL:
         assert (a / name).read_bytes() == (b / name).read_bytes(), name
     csv_a = sorted(p.name for p in (a / "csv").glob("*.csv"))
     csv_b = sorted(p.name for p in (b / "csv").glob("*.csv"))
-    assert csv_a == csv_b and len(csv_a) == N_TASKS
+    assert csv_a == csv_b and len(csv_a) == n_tasks
     for name in csv_a:
         assert (a / "csv" / name).read_bytes() == (b / "csv" / name).read_bytes(), name
     runs_a, meta_a = read_parquet_with_meta(a / "runs.parquet")
@@ -120,32 +109,27 @@ def one_error_line(err: str) -> str:
 
 
 @pytest.fixture(scope="module")
-def spec(tmp_path_factory) -> Path:
-    folder = tmp_path_factory.mktemp("sweep_spec")
-    shutil.copy(CONFIGS_DIR / "sim1.toml", folder / "sim1.toml")
-    text = (CONFIGS_DIR / "sim1.toml").read_text(encoding="utf-8")
-    twin = text.replace('name = "sim1"', 'name = "sim1b"').replace("a1 = 0.5", "a1 = 0.3")
-    assert twin != text and twin.count("sim1b") == 1 and "a1 = 0.3" in twin
-    (folder / "sim1b.toml").write_text(twin, encoding="utf-8")
-    path = folder / "spec.toml"
-    path.write_text(SPEC, encoding="utf-8")
-    return path
+def spec(four_methods_built) -> Path:
+    """The shared spec file (read only: runs compared with the reference run use it)."""
+    return four_methods_built / "spec.toml"
 
 
 @pytest.fixture(scope="module")
-def reference_run(spec) -> Path:
-    """An uninterrupted serial run."""
-    out = spec.parent / "uninterrupted"
-    proc = run_cli(spec, out)
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stderr == ""
-    return out
+def work(tmp_path_factory) -> Path:
+    """This module's folder for the sweeps it runs."""
+    return tmp_path_factory.mktemp("sweep_run")
 
 
 @pytest.fixture(scope="module")
-def resumed_run(spec, reference_run):
+def reference_run(four_methods_built) -> Path:
+    """An uninterrupted serial run (conftest's; stderr was empty)."""
+    return four_methods_built / "uninterrupted"
+
+
+@pytest.fixture(scope="module")
+def resumed_run(spec, work, reference_run):
     """A run SIGKILLed once a task file exists, then resumed; also what the kill left."""
-    out = spec.parent / "killed"
+    out = work / "killed"
     proc = subprocess.Popen(
         sweep_cmd(spec, out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
         env=cli_env(), cwd=spec.parent,
@@ -285,11 +269,11 @@ def test_non_empty_out_is_refused_without_resume(spec, reference_run, capsys):
 
 
 @pytest.mark.parametrize("change", ["other-spec", "seeds-flag", "methods-flag"])
-def test_resume_with_a_different_spec_is_refused(spec, reference_run, capsys, change):
+def test_resume_with_a_different_spec_is_refused(spec, reference_run, capsys, change, tmp_path):
     before = snapshot(reference_run)
     args = ["sweep", str(spec), "--out", str(reference_run), "--resume", "--quiet"]
     if change == "other-spec":
-        other = spec.parent / "spec_other.toml"
+        other = write_four_method_spec(tmp_path)
         other.write_text(SPEC.replace("n_gen = 10\n", "n_gen = 11\n", 1), encoding="utf-8")
         args[1] = str(other)
     elif change == "seeds-flag":
@@ -321,19 +305,25 @@ def test_resume_into_a_folder_without_a_sweep_is_refused(spec, tmp_path, capsys)
 # ---------------------------------------------------------------------------------------
 
 
-def test_two_local_processes_give_identical_files(spec, reference_run):
-    out = spec.parent / "workers2"
+def test_two_local_processes_give_identical_files(spec, work, reference_run):
+    out = work / "workers2"
     proc = run_cli(spec, out, "--workers", "2")
     assert proc.returncode == 0, proc.stderr
     assert "on 2 local processes" in proc.stdout
     assert_same_sweep_files(reference_run, out)
 
 
-def test_dask_local_cluster_gives_identical_files(spec, reference_run):
-    out = spec.parent / "dask"
-    with _local_cluster() as cluster:
-        address = cluster.scheduler_address
-        proc = run_cli(spec, out, "--scheduler", address)
+@pytest.fixture(scope="module")
+def cluster():
+    """One Dask ``LocalCluster`` for the tests that do not kill or close it."""
+    with _local_cluster() as c:
+        yield c
+
+
+def test_dask_local_cluster_gives_identical_files(spec, work, reference_run, cluster):
+    out = work / "dask"
+    address = cluster.scheduler_address
+    proc = run_cli(spec, out, "--scheduler", address)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert f"on Dask scheduler {address}" in proc.stdout
     assert_same_sweep_files(reference_run, out)
@@ -362,10 +352,31 @@ def _wait(proc: subprocess.Popen, condition, what: str) -> None:
         time.sleep(0.02)
 
 
-def test_a_dask_worker_killed_mid_sweep_changes_no_front(spec, reference_run):
-    out = spec.parent / "dask-worker-killed"
+#: Tasks of the timed sweep (``timed_problem``: a known short time each), the one the Dask
+#: fault tests stop and resume.
+N_TIMED = len(timed_problem.SEEDS)
+
+
+@pytest.fixture(scope="module")
+def timed_spec(work) -> Path:
+    path = work / "timed.toml"
+    path.write_text(timed_problem.SPEC, encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def timed_reference(timed_spec) -> Path:
+    """The timed sweep, undisturbed (on two local processes: the files do not depend on it)."""
+    out = timed_spec.parent / "timed-reference"
+    proc = run_cli(timed_spec, out, "--workers", "2")
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def test_a_dask_worker_killed_mid_sweep_changes_no_front(timed_spec, work, timed_reference):
+    out = work / "dask-worker-killed"
     with _local_cluster() as cluster:
-        proc = _start_sweep(spec, out, "--scheduler", cluster.scheduler_address)
+        proc = _start_sweep(timed_spec, out, "--scheduler", cluster.scheduler_address)
         try:
             busy: list = []
 
@@ -389,27 +400,27 @@ def test_a_dask_worker_killed_mid_sweep_changes_no_front(spec, reference_run):
         finally:
             if proc.poll() is None:
                 proc.kill()
-    assert busy[1] < N_TASKS, "every task had finished before the kill"
+    assert busy[1] < N_TIMED, "every task had finished before the kill"
     assert proc.returncode == 0, stderr[-3000:]
-    assert f"({N_TASKS} run now, 0 already finished, 0 failed)" in stdout
-    assert_same_sweep_files(reference_run, out)
+    assert f"({N_TIMED} run now, 0 already finished, 0 failed)" in stdout
+    assert_same_sweep_files(timed_reference, out, N_TIMED)
 
 
 def test_a_lost_scheduler_ends_in_one_line_and_resume_on_a_new_cluster_completes(
-    spec, reference_run
+    timed_spec, work, timed_reference, cluster
 ):
-    out = spec.parent / "dask-scheduler-lost"
-    cluster = _local_cluster()
+    out = work / "dask-scheduler-lost"
+    lost = _local_cluster()
     try:
-        address = cluster.scheduler_address
-        proc = _start_sweep(spec, out, "--scheduler", address)
+        address = lost.scheduler_address
+        proc = _start_sweep(timed_spec, out, "--scheduler", address)
         try:
             _wait(proc, lambda: task_files(out), "a task had finished")
         finally:
-            cluster.close()
+            lost.close()
         stdout, stderr = proc.communicate(timeout=120)
     finally:
-        cluster.close()
+        lost.close()
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == 1, stderr[-3000:]
@@ -417,16 +428,16 @@ def test_a_lost_scheduler_ends_in_one_line_and_resume_on_a_new_cluster_completes
     line = one_error_line(stderr)
     finished = len(task_files(out))
     assert line == (
-        f"error: lost the Dask scheduler {address}: {finished} of {N_TASKS} tasks finished; "
+        f"error: lost the Dask scheduler {address}: {finished} of {N_TIMED} tasks finished; "
         "run again with --resume"
     )
-    assert 1 <= finished < N_TASKS
+    assert 1 <= finished < N_TIMED
     assert not list(out.rglob("*.tmp"))
-    with _local_cluster() as again:
-        resumed = run_cli(spec, out, "--resume", "--scheduler", again.scheduler_address)
+    # resumed on another cluster (the shared one: its scheduler was never this sweep's)
+    resumed = run_cli(timed_spec, out, "--resume", "--scheduler", cluster.scheduler_address)
     assert resumed.returncode == 0, resumed.stderr[-3000:]
-    assert f"{N_TASKS - finished} run now, {finished} already finished, 0 failed" in resumed.stdout
-    assert_same_sweep_files(reference_run, out)
+    assert f"{N_TIMED - finished} run now, {finished} already finished, 0 failed" in resumed.stdout
+    assert_same_sweep_files(timed_reference, out, N_TIMED)
 
 
 def test_unreachable_scheduler_is_refused_before_anything_is_written(

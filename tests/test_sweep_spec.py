@@ -246,6 +246,8 @@ def test_missing_spec_argument_is_refused(folder, capsys):
     refuse(folder, capsys, ["sweep"], "pareto-rovers sweep", None, "required")
 
 
+@pytest.mark.slow
+@pytest.mark.timeout(120)
 def test_bad_spec_via_a_subprocess(folder):
     spec = folder / "bad.toml"
     spec.write_text(HEAD + M.format("nsga2", "pop_size = 2"), encoding="utf-8")
