@@ -3,23 +3,12 @@
 m rovers: m-1 followers steer by consensus over their neighbours' headings, the last one,
 the leader, steers a designed path. Explored area (maximized) trades against heading
 disagreement (minimized). See ``docs/model.md`` for every convention.
+
+The public names load on first use (``from pareto_rovers import RoverProblem``), so that
+``import pareto_rovers`` itself loads no numerical library.
 """
 
-from .errors import InputError
-from .front import Front
-from .model.constraints import Constraints, constraint_names, constraints
-from .model.design import DesignLayout
-from .model.objectives import Objectives, objectives
-from .model.problem import Evaluation, RoverProblem, evaluate_designs
-from .model.repair import (
-    RoverRepair,
-    WeightRepair,
-    close_leader_path,
-    project_capped_simplex,
-    repair_weights,
-)
-from .model.scenario import Scenario, load_scenario, parse_scenario
-from .model.swarm import Trajectory, simulate
+from ._lazy import lazy_exports
 
 __version__ = "0.5.0.dev0"
 
@@ -46,3 +35,24 @@ __all__ = [
     "repair_weights",
     "simulate",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        ".errors": ["InputError"],
+        ".front": ["Front"],
+        ".model.constraints": ["Constraints", "constraint_names", "constraints"],
+        ".model.design": ["DesignLayout"],
+        ".model.objectives": ["Objectives", "objectives"],
+        ".model.problem": ["Evaluation", "RoverProblem", "evaluate_designs"],
+        ".model.repair": [
+            "RoverRepair",
+            "WeightRepair",
+            "close_leader_path",
+            "project_capped_simplex",
+            "repair_weights",
+        ],
+        ".model.scenario": ["Scenario", "load_scenario", "parse_scenario"],
+        ".model.swarm": ["Trajectory", "simulate"],
+    },
+)

@@ -1,10 +1,18 @@
-"""Argument types that refuse bad values with a reason (argparse turns them into errors)."""
+"""Argument types that refuse bad values with a reason (argparse turns them into errors).
+
+Only the standard library and the package's light modules are imported: ``--help`` and a bad
+flag are answered without loading numpy, pandas, pymoo or matplotlib.
+"""
 
 from __future__ import annotations
 
 import argparse
 import math
 from collections.abc import Sequence
+
+from ..analysis.rules import Rule
+from ..solvers.constants import MAX_SEED
+from ..solvers.options import Budget
 
 __all__ = [
     "unit_interval",
@@ -39,10 +47,8 @@ def _int(text: str) -> int:
         raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
 
 
-def budget_arg(text: str):
+def budget_arg(text: str) -> Budget:
     """A budget: seconds (``"90s"``, ``"2min"``) or evaluations (an integer)."""
-    from ..solvers.budget import Budget
-
     value: str | int = text
     if text.strip().isdigit():
         value = int(text)
@@ -113,8 +119,6 @@ def _comma_list(text: str, item) -> list:
 
 def seed(text: str) -> int:
     """A seed: an integer in ``[0, 2**32)`` (see :mod:`pareto_rovers.solvers.streams`)."""
-    from ..solvers.streams import MAX_SEED
-
     v = nonnegative_int(text)
     if v >= MAX_SEED:
         raise argparse.ArgumentTypeError(f"must be < 2**32, got {text}")
@@ -145,10 +149,8 @@ def name_list(options: Sequence[str]):
     return parse
 
 
-def rule(text: str):
+def rule(text: str) -> Rule:
     """A selection rule (``knee``, ``a1=A``, ``ref=F1,F2``, ``point=N``)."""
-    from ..analysis.selection import Rule
-
     try:
         return Rule.parse(text)
     except ValueError as e:

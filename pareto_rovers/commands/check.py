@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
-from ..model.constraints import constraint_names
-from ..model.design import DesignLayout
-from ..model.scenario import Scenario, load_scenario
+if TYPE_CHECKING:
+    from ..model.design import DesignLayout
+    from ..model.scenario import Scenario
 
 NAME = "check"
 HELP = "validate scenario files and print what they resolve to"
@@ -19,6 +20,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate every file first, then print each summary."""
+    from ..model.scenario import load_scenario
+
     scenarios = [load_scenario(p) for p in args.scenarios]
     for s in scenarios:
         print(describe(s))
@@ -27,6 +30,9 @@ def run(args: argparse.Namespace) -> int:
 
 def describe(s: Scenario) -> str:
     """Human-readable summary of what a scenario resolved to."""
+    from ..model.constraints import constraint_names
+    from ..model.design import DesignLayout
+
     layout = DesignLayout(s)
     g_names = constraint_names(s)
     topo = s.topology if isinstance(s.topology, str) else "custom matrix"

@@ -23,7 +23,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _ref(text: str) -> tuple[float, float]:
-    from ..analysis.selection import Rule
+    from ..analysis.rules import Rule
 
     try:
         return Rule.parse(f"ref={text}").ref

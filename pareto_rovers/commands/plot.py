@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ..plots.figures import FORMATS
+from ..plots.formats import FORMATS
 from .args import add_choice_arguments, name_list
 
 NAME = "plot"

@@ -4,18 +4,17 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-import pandas as pd
-
-from ..errors import InputError
-from ..export.plan import build_plan
-from ..model.paper import PAPER_RUNS
-from ..model.scenario import Scenario, load_scenario
+from ..solvers.constants import SCALARIZATIONS
 from ..solvers.options import SOLVE_DEFAULTS
-from ..solvers.scalarize import SCALARIZATIONS, make_scalar
-from ..storage import check_writable_dir, prepare_output_dir, save_plan, save_solution
 from .args import budget_arg, positive_int, seed, unit_interval
+
+if TYPE_CHECKING:
+    import numpy as np
+    import pandas as pd
+
+    from ..model.scenario import Scenario
 
 NAME = "solve"
 HELP = "solve one weighted sum with multistart SLSQP (the paper's method) and save it"
@@ -50,9 +49,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, solve, print the report, write solution.json, solution.parquet, the plan."""
+    from ..errors import InputError
+    from ..export.plan import build_plan
     from ..model.design import DesignLayout
+    from ..model.scenario import load_scenario
     from ..solvers import payoff_table, solve_weighted_sum
     from ..solvers.budget import Clock
+    from ..solvers.scalarize import make_scalar
+    from ..storage import check_writable_dir, prepare_output_dir, save_plan, save_solution
 
     scenario = load_scenario(args.scenario)
     if scenario.robust is not None:
@@ -98,6 +102,9 @@ def run(args: argparse.Namespace) -> int:
 
 def solution_records(scenario: Scenario, res, args) -> tuple[pd.DataFrame, dict]:
     """The one-row table and the JSON record of a solve."""
+    import numpy as np
+    import pandas as pd
+
     from ..model.design import DesignLayout
 
     names = DesignLayout(scenario).names
@@ -150,6 +157,10 @@ def weight_table(W: np.ndarray) -> str:
 
 def report(scenario: Scenario, res, payoff) -> str:
     """The short text report of a solve."""
+    import numpy as np
+
+    from ..model.paper import PAPER_RUNS
+
     verdict = "feasible" if res.feasible else "NOT feasible"
     lines = [
         f"{scenario.name}: weighted sum, a1 = {res.a1:g}, {res.scalarization} scalarization",

@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import logging
-import sys
 from pathlib import Path
 
-from ..solvers.registry import METHOD_NAMES
+from ..solvers.constants import METHOD_NAMES
 from .args import budget_arg, name_list, positive_int, seed_list
 
 NAME = "sweep"
@@ -39,6 +37,9 @@ def run(args: argparse.Namespace) -> int:
     A sweep stopped early (Ctrl-C, a stop signal, a lost scheduler, a failed write) raises
     :class:`~pareto_rovers.errors.SweepInterrupted`, which the CLI reports in one line.
     """
+    import logging
+    import sys
+
     from tqdm import tqdm
 
     from ..storage import check_writable_dir, prepare_output_dir

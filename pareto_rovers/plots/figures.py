@@ -9,6 +9,7 @@ from ..analysis.selection import Chosen
 from ..storage import save_figure
 from ..sweep.results import SweepData
 from .convergence import convergence_data, plot_convergence
+from .formats import FORMATS
 from .fronts import front_overlay_data, plot_front_overlay
 from .headings import heading_data, plot_headings
 from .paths import path_data, plot_paths
@@ -18,7 +19,6 @@ from .weights import plot_weights, weights_data
 __all__ = ["FIGURE_KINDS", "FORMATS", "render_figures"]
 
 FIGURE_KINDS = ("paths", "headings", "fronts", "convergence", "weights")
-FORMATS = ("png", "pdf", "svg")
 
 
 def render_figures(

@@ -1,30 +1,11 @@
 """Solvers: each front method returns a :class:`~pareto_rovers.front.Front`.
 
 The methods a sweep runs, with their options and how figures draw them, are one table:
-:data:`~pareto_rovers.solvers.registry.METHODS`.
+:data:`~pareto_rovers.solvers.registry.METHODS`. The names below load on first use, so that
+importing the package (for its names and defaults) loads no solver.
 """
 
-from .epsilon import epsilon_constraint_front, solve_epsilon
-from .evolutionary import ALGORITHMS, evolve_front
-from .fixed_weights import fixed_weights_front
-from .hybrid import hybrid_front
-from .options import (
-    EpsilonOptions,
-    EvolutionaryOptions,
-    FixedWeightsOptions,
-    HybridOptions,
-    MethodOptions,
-    OptionError,
-    PayoffOptions,
-    SolveOptions,
-    WeightedSumOptions,
-)
-from .payoff import PayoffTable, payoff_table
-from .registry import DEFAULT_METHODS, METHOD_NAMES, METHODS, Method
-from .rover_search import RoverSearchModel
-from .scalarize import SCALARIZATIONS
-from .search import PymooSearchModel, SearchModel, search_model
-from .weighted_sum import solve_weighted_sum, weighted_sum_front
+from .._lazy import lazy_exports
 
 __all__ = [
     "ALGORITHMS",
@@ -56,3 +37,30 @@ __all__ = [
     "solve_weighted_sum",
     "weighted_sum_front",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        ".constants": ["DEFAULT_METHODS", "METHOD_NAMES", "SCALARIZATIONS"],
+        ".epsilon": ["epsilon_constraint_front", "solve_epsilon"],
+        ".evolutionary": ["ALGORITHMS", "evolve_front"],
+        ".fixed_weights": ["fixed_weights_front"],
+        ".hybrid": ["hybrid_front"],
+        ".options": [
+            "EpsilonOptions",
+            "EvolutionaryOptions",
+            "FixedWeightsOptions",
+            "HybridOptions",
+            "MethodOptions",
+            "OptionError",
+            "PayoffOptions",
+            "SolveOptions",
+            "WeightedSumOptions",
+        ],
+        ".payoff": ["PayoffTable", "payoff_table"],
+        ".registry": ["METHODS", "Method"],
+        ".rover_search": ["RoverSearchModel"],
+        ".search": ["PymooSearchModel", "SearchModel", "search_model"],
+        ".weighted_sum": ["solve_weighted_sum", "weighted_sum_front"],
+    },
+)

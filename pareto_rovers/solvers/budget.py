@@ -1,7 +1,8 @@
 """Budgets: how much a run may spend, and the archive of everything it found on the way.
 
-A :class:`Budget` is seconds of wall time (``"90s"``, ``"2min"``, ``"1.5h"``) or a number of
-evaluations (``200000``: designs simulated, as every method counts them in its ``meta``). A
+A :class:`~pareto_rovers.solvers.options.Budget` (declared with the method options) is
+seconds of wall time (``"90s"``, ``"2min"``, ``"1.5h"``) or a number of evaluations
+(``200000``: designs simulated, as every method counts them in its ``meta``). A
 :class:`Clock` runs one method's run against its budget (or against none): it counts the
 evaluations the run pays, says when the budget is spent, and keeps the run's
 :class:`Archive`, every feasible non-dominated design any stage met, with the moment each
@@ -18,9 +19,7 @@ every machine; a time budget does not (a faster machine goes further).
 
 from __future__ import annotations
 
-import dataclasses
 import math
-import re
 import time
 from typing import Any
 
@@ -28,6 +27,7 @@ import numpy as np
 import pandas as pd
 
 from ..front import nondominated_mask
+from .options import Budget
 
 __all__ = [
     "Budget",
@@ -50,83 +50,6 @@ PROGRESS_DTYPES = {
     "f1": "float64",
     "f2": "float64",
 }
-
-_UNITS = {"s": 1.0, "sec": 1.0, "min": 60.0, "m": 60.0, "h": 3600.0}
-_TIME = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(s|sec|min|m|h)\s*$")
-
-
-@dataclasses.dataclass(frozen=True)
-class Budget:
-    """Seconds of wall time or a number of evaluations (exactly one of them).
-
-    Attributes
-    ----------
-    seconds : float or None
-        Wall time.
-    evaluations : int or None
-        Designs simulated.
-    """
-
-    seconds: float | None = None
-    evaluations: int | None = None
-
-    @classmethod
-    def parse(cls, value: Any) -> Budget | None:
-        """A budget from an option value: ``"90s"``, ``"2min"``, ``"1.5h"``, ``200000``.
-
-        ``None`` stays ``None`` (no budget).
-
-        Raises
-        ------
-        ValueError
-            Anything else (the message says what is accepted).
-        """
-        if value is None or isinstance(value, Budget):
-            return value
-        if isinstance(value, int) and not isinstance(value, bool):
-            if value < 1:
-                raise ValueError(f"must be at least 1 evaluation, got {value}")
-            return cls(evaluations=int(value))
-        if isinstance(value, str):
-            m = _TIME.match(value)
-            if m:
-                seconds = float(m.group(1)) * _UNITS[m.group(2)]
-                if seconds > 0 and math.isfinite(seconds):
-                    return cls(seconds=seconds)
-        raise ValueError(
-            'must be seconds ("90s", "2min", "1.5h") or a number of evaluations '
-            f"(an integer), got {value!r}"
-        )
-
-    @property
-    def unit(self) -> str:
-        """``"seconds"`` or ``"evaluations"``."""
-        return "seconds" if self.seconds is not None else "evaluations"
-
-    @property
-    def amount(self) -> float:
-        """The budget in its unit."""
-        return float(self.seconds if self.seconds is not None else self.evaluations)
-
-    def canonical(self) -> str | int:
-        """The option value that means this budget: ``"90s"`` or ``200000``."""
-        if self.seconds is not None:
-            return f"{self.seconds:g}s"
-        return int(self.evaluations)
-
-    def __str__(self) -> str:
-        if self.seconds is not None:
-            return f"{self.seconds:g} s"
-        return f"{self.evaluations} evaluations"
-
-
-def check_budget(value: Any) -> str | None:
-    """Why ``value`` is not a budget option (``None``: it is one, or no budget)."""
-    try:
-        Budget.parse(value)
-    except ValueError as e:
-        return str(e)
-    return None
 
 
 class Archive:

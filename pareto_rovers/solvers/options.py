@@ -7,18 +7,25 @@ solvers build theirs from keyword arguments, the sweep validates a spec's
 resolved options, so a stored stage and a recomputed one cannot differ (like scipy's
 per-method option tables, which reject anything else). The documentation's option tables
 are generated from these declarations (:func:`option_rows`).
+
+A :class:`Budget`, the value of every method's ``budget`` option, is declared here too. The
+module needs the standard library only, so that the command line reads its defaults without
+loading the solvers.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
+import re
 from collections.abc import Callable, Mapping
 from typing import Any, TypeVar
 
-from .budget import Budget, check_budget
-from .scalarize import SCALARIZATIONS
+from .constants import SCALARIZATIONS
 
 __all__ = [
+    "Budget",
+    "check_budget",
     "OptionError",
     "OptionTable",
     "MethodOptions",
@@ -36,6 +43,83 @@ __all__ = [
 
 Check = Callable[[Any], "str | None"]
 OptionsT = TypeVar("OptionsT", bound="OptionTable")
+
+_UNITS = {"s": 1.0, "sec": 1.0, "min": 60.0, "m": 60.0, "h": 3600.0}
+_TIME = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(s|sec|min|m|h)\s*$")
+
+
+@dataclasses.dataclass(frozen=True)
+class Budget:
+    """Seconds of wall time or a number of evaluations (exactly one of them).
+
+    Attributes
+    ----------
+    seconds : float or None
+        Wall time.
+    evaluations : int or None
+        Designs simulated.
+    """
+
+    seconds: float | None = None
+    evaluations: int | None = None
+
+    @classmethod
+    def parse(cls, value: Any) -> Budget | None:
+        """A budget from an option value: ``"90s"``, ``"2min"``, ``"1.5h"``, ``200000``.
+
+        ``None`` stays ``None`` (no budget).
+
+        Raises
+        ------
+        ValueError
+            Anything else (the message says what is accepted).
+        """
+        if value is None or isinstance(value, Budget):
+            return value
+        if isinstance(value, int) and not isinstance(value, bool):
+            if value < 1:
+                raise ValueError(f"must be at least 1 evaluation, got {value}")
+            return cls(evaluations=int(value))
+        if isinstance(value, str):
+            m = _TIME.match(value)
+            if m:
+                seconds = float(m.group(1)) * _UNITS[m.group(2)]
+                if seconds > 0 and math.isfinite(seconds):
+                    return cls(seconds=seconds)
+        raise ValueError(
+            'must be seconds ("90s", "2min", "1.5h") or a number of evaluations '
+            f"(an integer), got {value!r}"
+        )
+
+    @property
+    def unit(self) -> str:
+        """``"seconds"`` or ``"evaluations"``."""
+        return "seconds" if self.seconds is not None else "evaluations"
+
+    @property
+    def amount(self) -> float:
+        """The budget in its unit."""
+        return float(self.seconds if self.seconds is not None else self.evaluations)
+
+    def canonical(self) -> str | int:
+        """The option value that means this budget: ``"90s"`` or ``200000``."""
+        if self.seconds is not None:
+            return f"{self.seconds:g}s"
+        return int(self.evaluations)
+
+    def __str__(self) -> str:
+        if self.seconds is not None:
+            return f"{self.seconds:g} s"
+        return f"{self.evaluations} evaluations"
+
+
+def check_budget(value: Any) -> str | None:
+    """Why ``value`` is not a budget option (``None``: it is one, or no budget)."""
+    try:
+        Budget.parse(value)
+    except ValueError as e:
+        return str(e)
+    return None
 
 
 class OptionError(ValueError):

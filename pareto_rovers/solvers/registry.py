@@ -18,6 +18,7 @@ from typing import Any
 
 from ..front import Front
 from ..palette import OKABE_ITO
+from .constants import DEFAULT_METHODS, METHOD_NAMES
 from .epsilon import epsilon_constraint_front
 from .evolutionary import evolve_front
 from .fixed_weights import check_fixed_weights, fixed_weights_front
@@ -222,10 +223,6 @@ _ENTRIES = (
 
 #: Every method, by name, in help order.
 METHODS: dict[str, Method] = {m.name: m for m in _ENTRIES}
-#: Method names, in help order.
-METHOD_NAMES = tuple(METHODS)
-#: What a sweep runs when it names no methods.
-DEFAULT_METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
 
 
 def method(name: str) -> Method:

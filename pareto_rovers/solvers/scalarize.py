@@ -13,10 +13,9 @@ import numpy as np
 
 from ..arrays import unit_spans
 from ..senses import ROVER_SENSES, Senses
+from .constants import SCALARIZATIONS
 
 __all__ = ["SCALARIZATIONS", "normalized", "paper", "make_scalar"]
-
-SCALARIZATIONS = ("normalized", "paper")
 
 
 def normalized(F, a1, ideal_min, nadir_min):

@@ -20,6 +20,8 @@ import enum
 
 import numpy as np
 
+from .constants import MAX_SEED
+
 __all__ = ["Stream", "STREAM_NUMBERS", "OVERFLOW", "MAX_SEED", "stream_entropy", "child_rng"]
 
 
@@ -56,9 +58,6 @@ STREAM_NUMBERS: dict[Stream, tuple[int, int]] = {
 }
 #: Second entropy word of an index beyond its purpose's numbered range (no number is it).
 OVERFLOW = 2**32 - 1
-#: Seeds are below this: a larger one would take two entropy words and could meet another
-#: seed's stream.
-MAX_SEED = 2**32
 
 
 def stream_entropy(seed: int, purpose: Stream, index: int = 0, part: int = 0) -> tuple[int, ...]:

@@ -9,30 +9,10 @@
 - :mod:`.stress`: a stressed plan (stress.parquet, stress.json, its figure) and a robust
   front (robust.parquet, robust_trials.parquet, robust.json).
 
-Nothing else in the package opens a file for writing.
+Nothing else in the package opens a file for writing. The names below load on first use.
 """
 
-from .files import (
-    atomic_write_bytes,
-    atomic_write_text,
-    check_writable_dir,
-    prepare_output_dir,
-    save_figure,
-)
-from .fronts import FORMAT, front_metadata, load_front, save_front, validate_front_table
-from .plan import save_plan
-from .solution import SOLUTION_FORMAT, save_solution
-from .stress import ROBUST_FORMAT, STRESS_FORMAT, save_robust, save_stress
-from .sweep_folder import FRONTS_FORMAT, RUN_COLUMNS, SweepFolder, SweepTables, TaskRecord
-from .tables import (
-    csv_text,
-    read_json,
-    read_parquet_with_meta,
-    to_jsonable,
-    versions,
-    write_json,
-    write_parquet,
-)
+from .._lazy import lazy_exports
 
 __all__ = [
     "FORMAT",
@@ -65,3 +45,36 @@ __all__ = [
     "write_json",
     "write_parquet",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        ".files": [
+            "atomic_write_bytes",
+            "atomic_write_text",
+            "check_writable_dir",
+            "prepare_output_dir",
+            "save_figure",
+        ],
+        ".fronts": ["FORMAT", "front_metadata", "load_front", "save_front", "validate_front_table"],
+        ".plan": ["save_plan"],
+        ".solution": ["SOLUTION_FORMAT", "save_solution"],
+        ".stress": ["ROBUST_FORMAT", "STRESS_FORMAT", "save_robust", "save_stress"],
+        ".sweep_folder": [
+            "FRONTS_FORMAT",
+            "RUN_COLUMNS",
+            "SweepFolder",
+            "SweepTables",
+            "TaskRecord",
+        ],
+        ".tables": [
+            "csv_text",
+            "read_json",
+            "read_parquet_with_meta",
+            "to_jsonable",
+            "versions",
+            "write_json",
+            "write_parquet",
+        ],
+    },
+)

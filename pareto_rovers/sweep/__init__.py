@@ -1,7 +1,9 @@
-"""Sweeps: specs to tasks, executors (local processes, Dask), resumable runs, stored fronts."""
+"""Sweeps: specs to tasks, executors (local processes, Dask), resumable runs, stored fronts.
 
-from .spec import SweepSpec, TaskSpec, load_spec
-from .tasks import TaskOutcome, run_task
+The names below load on first use.
+"""
+
+from .._lazy import lazy_exports
 
 __all__ = [
     "SweepSpec",
@@ -10,3 +12,11 @@ __all__ = [
     "load_spec",
     "run_task",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        ".spec": ["SweepSpec", "TaskSpec", "load_spec"],
+        ".tasks": ["TaskOutcome", "run_task"],
+    },
+)
