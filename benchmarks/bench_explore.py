@@ -45,9 +45,9 @@ def main() -> None:
     from playwright.sync_api import sync_playwright
 
     exe = Path(sys.executable).parent / "pareto-rovers"
-    page_file = Path(args.sweep) / "explore.html"
+    page_file = Path(args.sweep) / "explore.html"  # where explore writes it
     t0 = time.perf_counter()
-    subprocess.run([str(exe), "explore", args.sweep, "--out", str(page_file)], check=True)
+    subprocess.run([str(exe), "explore", args.sweep, "--out", args.sweep], check=True)
     written = time.perf_counter() - t0
     size = page_file.stat().st_size / 1e6
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")

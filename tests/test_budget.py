@@ -287,7 +287,7 @@ def test_sweep_budget_reaches_every_task_and_its_progress_is_stored(budget_sweep
 
 def test_compare_scores_every_run_at_the_same_budget(budget_sweep, capsys):
     out = budget_sweep / "cmp"
-    assert main(["compare", str(budget_sweep), "--budget", "1000", "--out", str(out)]) == 0
+    assert main(["compare", str(budget_sweep), "--at", "1000", "--out", str(out)]) == 0
     at = pd.read_csv(out / "compare.csv")
     assert main(["compare", str(budget_sweep), "--out", str(out)]) == 0
     whole = pd.read_csv(out / "compare.csv")

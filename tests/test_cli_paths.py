@@ -72,8 +72,8 @@ def test_sweep_methods_and_seeds_flags_end_to_end(in_tmp, capsys):
 
 
 def test_explore_flags(sweep_dir, tmp_path, capsys):
-    page = tmp_path / "one.html"
-    argv = ["explore", str(sweep_dir), "--out", str(page), "--scenario", "sim1"]
+    page = tmp_path / "one" / "explore.html"  # --out is the folder of the page
+    argv = ["explore", str(sweep_dir), "--out", str(page.parent), "--scenario", "sim1"]
     assert main([*argv, "--ref", "9000,5", "--by", "knee"]) == 0
     html = page.read_text()
     assert "sim1:pick:ref" in html and "sim1:pick:by" in html
@@ -86,7 +86,7 @@ def test_explore_flags(sweep_dir, tmp_path, capsys):
     assert "sim1:front" in html and "zdt1:front" in html
     # a point beyond the pooled front is one line naming the flag, nothing written
     capsys.readouterr()
-    bad = tmp_path / "bad.html"
+    bad = tmp_path / "bad"
     assert main(["explore", str(sweep_dir), "--out", str(bad), "--point", "100000"]) == 2
     assert capsys.readouterr().err.startswith("error: --point: ") and not bad.exists()
 
@@ -104,9 +104,9 @@ def test_point_flag_of_plot_animate_and_export(sweep_dir, tmp_path, capsys):
     assert (plan["f1"], plan["f2"]) == (first["f1"], first["f2"])
     assert main(["plot", str(sweep_dir), "--scenario", "sim1", "--point", "0"]) == 0
     assert (sweep_dir / "figures" / "paths_sim1.png").exists()
-    gif = tmp_path / "sim1.gif"
+    gif = tmp_path / "anim" / "swarm_sim1.gif"  # --out is the folder of the GIF
     assert main(["animate", str(sweep_dir), "--scenario", "sim1", "--point", "0",
-                 "--out", str(gif)]) == 0  # fmt: skip
+                 "--out", str(gif.parent)]) == 0  # fmt: skip
     assert gif.read_bytes()[:6] in (b"GIF87a", b"GIF89a")
     # default export folder: DIR/plans/<scenario>
     assert main(["export", str(sweep_dir), "--scenario", "sim1", "--point", "0"]) == 0

@@ -127,7 +127,9 @@ COMMANDS = {
     "sweep": lambda out: ["sweep", "spec.toml", "--out", out, "--quiet"],
     "solve": lambda out: ["solve", "sim1.toml", "--starts", "1", "--out", out],
     "plot": lambda out: ["plot", "done", "--out", out],
-    "animate": lambda out: ["animate", "done", "--scenario", "sim1", "--out", f"{out}/a.gif"],
+    "animate": lambda out: ["animate", "done", "--scenario", "sim1", "--out", out],
+    "explore": lambda out: ["explore", "done", "--out", out],
+    "report": lambda out: ["report", "done", "--out", out],
     "compare": lambda out: ["compare", "done", "--out", out],
 }
 

@@ -72,7 +72,7 @@ COMMANDS = {
     "compare": lambda d, out: ["compare", str(d), "--out", str(out)],
     "plot": lambda d, out: ["plot", str(d), "--out", str(out), "--scenario", "sim1"],
     "report": lambda d, out: ["report", str(d)],
-    "explore": lambda d, out: ["explore", str(d), "--out", str(out / "explore.html")],
+    "explore": lambda d, out: ["explore", str(d), "--out", str(out)],
     "export": lambda d, out: ["export", str(d), "--scenario", "sim1", "--out", str(out)],
     "animate": lambda d, out: [
         "animate",
@@ -80,7 +80,7 @@ COMMANDS = {
         "--scenario",
         "sim1",
         "--out",
-        str(out / "swarm.gif"),
+        str(out),
     ],  # fmt: skip
 }
 

@@ -212,8 +212,16 @@ def test_explorer_page_of_a_scenario_without_points(data):
     assert "<html" in explorer_page(views, "empty").lower()
 
 
-def test_explore_out_must_not_be_a_folder(sweep_dir, tmp_path, capsys):
+def test_explore_out_is_a_folder_never_a_page(sweep_dir, tmp_path, capsys):
     folder = tmp_path / "page.html"
     folder.mkdir()
     assert main(["explore", str(sweep_dir), "--out", str(folder)]) == 2
     assert "is a folder" in capsys.readouterr().err
+    assert not list(folder.iterdir())
+    # a folder named so is where the page goes; a folder in the page's way is refused
+    assert main(["explore", str(sweep_dir), "--out", str(tmp_path / "pages")]) == 0
+    assert (tmp_path / "pages" / "explore.html").is_file()
+    (tmp_path / "blocked" / "explore.html").mkdir(parents=True)
+    capsys.readouterr()
+    assert main(["explore", str(sweep_dir), "--out", str(tmp_path / "blocked")]) == 2
+    assert "explore.html: is a folder" in capsys.readouterr().err

@@ -163,15 +163,15 @@ def test_plot_bad_flags(sweep_dir, capsys, argv, word):
 
 
 def test_animate_writes_a_gif_with_t_plus_one_frames(sweep_dir, data):
-    gif = sweep_dir / "swarm.gif"
-    assert main(["animate", str(sweep_dir), "--scenario", "sim1", "--out", str(gif)]) == 0
+    gif = sweep_dir / "anim" / "swarm_sim1.gif"
+    assert main(["animate", str(sweep_dir), "--scenario", "sim1", "--out", str(gif.parent)]) == 0
     with Image.open(gif) as im:
         assert im.n_frames == data.scenario("sim1").steps + 1
     # written by the one atomic writer: the usual permissions, no temporary file left
     umask = os.umask(0o022)
     os.umask(umask)
     assert stat.S_IMODE(gif.stat().st_mode) == 0o666 & ~umask
-    assert not list(sweep_dir.glob(".swarm.gif.*"))
+    assert not list(gif.parent.glob(".swarm_sim1.gif.*"))
     d = animation_data(path_data(data.scenario("sim1"), choose_point(data, "sim1").x))
     assert sum(len(c) for c in d.new_cells) == len(d.path.cells)  # every cell enters once
 
@@ -181,6 +181,7 @@ def test_animate_refuses_generic_and_bad_names(sweep_dir, capsys):
     assert main(["animate", str(sweep_dir), "--scenario", "sim1", "--out", "x.png"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2
+    assert "not a rover scenario" in err[0] and "--out: is a folder" in err[1]
 
 
 def test_report_references_only_files_that_exist(sweep_dir):

@@ -10,10 +10,13 @@ from __future__ import annotations
 import dataclasses
 import math
 
-__all__ = ["Rule", "RULE_FORMS"]
+__all__ = ["Rule", "RULE_FORMS", "DEFAULT_CHOICE"]
 
 #: The forms ``--by`` takes.
 RULE_FORMS = ("knee", "a1=A", "ref=F1,F2", "point=N")
+#: What is chosen when no rule is given (``Rule()``), in the words every help text and page
+#: uses.
+DEFAULT_CHOICE = "the weighted-sum choice at the scenario's a1"
 
 
 @dataclasses.dataclass(frozen=True)

@@ -1,11 +1,13 @@
 """Which stored solution to show: a rule (``--by``) applied to a stored sweep.
 
-Rules (:meth:`Rule.parse`): ``a1=A`` (the weighted-sum choice at ``a1 = A``; the default,
-with the scenario's own ``a1``), ``knee`` (pymoo's ``HighTradeoffPoints`` on the pooled
-front), ``ref=F1,F2`` (the pooled-front point nearest a reference point in natural units by
-pymoo's achievement scalarizing function ``ASF``), ``point=N`` (entry N of the pooled front;
-``--point N`` is the same). pymoo's decision making minimizes: every rule works on the
-minimized objectives normalized by the pooled front's ideal and nadir (0 ideal, 1 nadir).
+Rules (:meth:`Rule.parse`): ``a1=A`` (the weighted-sum choice at ``a1 = A``), ``knee``
+(pymoo's ``HighTradeoffPoints`` on the pooled front), ``ref=F1,F2`` (the pooled-front point
+nearest a reference point in natural units by pymoo's achievement scalarizing function
+``ASF``), ``point=N`` (entry N of the pooled front; ``--point N`` is the same). Without a
+rule (``Rule()``), the choice is the weighted-sum choice at the scenario's a1
+(:data:`~pareto_rovers.analysis.rules.DEFAULT_CHOICE`). pymoo's decision making minimizes:
+every rule works on the minimized objectives normalized by the pooled front's ideal and nadir
+(0 ideal, 1 nadir).
 
 The ``a1`` choice is the weighted-sum point (of a method whose registry entry is
 ``scalarized``) that minimizes the scenario's normalized weighted sum
@@ -16,8 +18,8 @@ that minimizes the same sum on the union's ideal and nadir (the front point near
 weighted-sum choice after normalization). ``point=N`` picks entry N of the scenario's pooled
 non-dominated front (all methods and seeds, sorted by ascending f1).
 
-Every command that shows a chosen solution (plot, animate, report) chooses it here, before
-anything is drawn or written.
+Every command that shows a chosen solution (pick, export, stress, plot, animate, explore,
+report) chooses it here, before anything is drawn or written.
 """
 
 from __future__ import annotations

@@ -1,5 +1,9 @@
-"""Argument types that refuse bad values with a reason (argparse turns them into errors).
+"""The arguments the commands share, declared once, and types that refuse bad values.
 
+Every command that takes a sweep folder, ``--scenario``, ``--out`` or a point choice declares
+it here (:func:`add_dir_argument`, :func:`add_scenario_argument`, :func:`add_out_argument`,
+:func:`add_choice_arguments`), so that each flag has one spelling and one meaning everywhere.
+A type refuses a bad value with a reason (argparse turns it into an error naming the flag).
 Only the standard library and the package's light modules are imported: ``--help`` and a bad
 flag are answered without loading numpy, pandas, pymoo or matplotlib.
 """
@@ -8,13 +12,21 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from pathlib import Path
 
-from ..analysis.rules import Rule
+from ..analysis.rules import DEFAULT_CHOICE, Rule
 from ..solvers.constants import MAX_SEED
 from ..solvers.options import Budget
 
 __all__ = [
+    "FILE_SUFFIXES",
+    "add_dir_argument",
+    "add_scenario_argument",
+    "add_out_argument",
+    "add_choice_arguments",
+    "refuse_flag",
+    "out_folder",
     "unit_interval",
     "open_unit_interval",
     "nonnegative_float",
@@ -26,8 +38,14 @@ __all__ = [
     "name_list",
     "rule",
     "budget_arg",
-    "add_choice_arguments",
 ]
+
+#: Suffixes of the files commands write (and of a few more): an ``--out`` ending in one is
+#: refused, ``--out`` being a folder.
+FILE_SUFFIXES = (
+    ".html", ".htm", ".gif", ".png", ".pdf", ".svg", ".jpg", ".jpeg", ".csv", ".json",
+    ".parquet", ".md", ".txt", ".toml", ".yaml", ".yml",
+)  # fmt: skip
 
 
 def _float(text: str) -> float:
@@ -157,6 +175,66 @@ def rule(text: str) -> Rule:
         raise argparse.ArgumentTypeError(str(e)) from None
 
 
+def out_folder(writes: str | None = None) -> Callable[[str], Path]:
+    """A type accepting an output folder: a path that does not end in a file's suffix.
+
+    Parameters
+    ----------
+    writes : str, optional
+        The file the command writes in the folder, for the refusal (``"explore.html"``).
+    """
+
+    def parse(text: str) -> Path:
+        path = Path(text)
+        if path.suffix.lower() in FILE_SUFFIXES:
+            inside = f" ({writes} is written in it)" if writes else ""
+            raise argparse.ArgumentTypeError(f"is a folder{inside}, not a file: got {text!r}")
+        return path
+
+    parse.__name__ = "folder"
+    return parse
+
+
+def add_dir_argument(p: argparse.ArgumentParser) -> None:
+    """The positional ``DIR``: a sweep's output folder, read (and written in where said)."""
+    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
+
+
+def add_scenario_argument(p: argparse.ArgumentParser) -> None:
+    """``--scenario NAME``: only this scenario of ``DIR``.
+
+    Optional everywhere. A command that works on one scenario takes the sweep's only one
+    when it has one, and refuses otherwise (:func:`~pareto_rovers.commands.common.one_scenario`).
+    """
+    p.add_argument(
+        "--scenario",
+        metavar="NAME",
+        help="only this scenario of DIR (without it: every scenario, or DIR's only one where "
+        "the command needs one)",
+    )
+
+
+def add_out_argument(p: argparse.ArgumentParser, default: str, writes: str | None = None) -> None:
+    """``--out FOLDER``: the output folder, never a file.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    default : str
+        Where the command writes without ``--out`` (for the help).
+    writes : str, optional
+        The file the command writes in the folder (for the help and the refusal).
+    """
+    what = f", where {writes} is written" if writes else ""
+    p.add_argument(
+        "--out",
+        type=out_folder(writes),
+        metavar="FOLDER",
+        help=f"output folder{what} (default {default})",
+    )
+
+
 def add_choice_arguments(p: argparse.ArgumentParser) -> None:
     """``--by RULE`` and its shorthand ``--point N`` (one or the other)."""
     g = p.add_mutually_exclusive_group()
@@ -164,7 +242,28 @@ def add_choice_arguments(p: argparse.ArgumentParser) -> None:
         "--by",
         type=rule,
         metavar="RULE",
-        help="how the shown solution is chosen: knee, a1=A, ref=F1,F2 or point=N "
-        "(default: a1 = the scenario's)",
+        help=f"how the point is chosen: knee, a1=A, ref=F1,F2 or point=N (default: "
+        f"{DEFAULT_CHOICE})",
     )
-    g.add_argument("--point", type=nonnegative_int, help="point N of the pooled front (by f1)")
+    g.add_argument(
+        "--point",
+        type=nonnegative_int,
+        metavar="N",
+        help="point N of the pooled front (by f1): --by point=N",
+    )
+
+
+class _Refused(argparse.Action):
+    """A flag that is refused with a reason (an argparse error naming it)."""
+
+    def __init__(self, option_strings, dest, why: str, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs="?", help=argparse.SUPPRESS, **kwargs)
+        self.why = why
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        raise argparse.ArgumentError(self, self.why)
+
+
+def refuse_flag(p: argparse.ArgumentParser, flag: str, why: str) -> None:
+    """Refuse ``flag`` (with or without a value) in one line saying ``why``; not in the help."""
+    p.add_argument(flag, action=_Refused, why=why, dest=f"refused_{flag.lstrip('-')}")

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from .args import budget_arg
+from .args import add_dir_argument, add_out_argument, budget_arg, refuse_flag
 
 NAME = "compare"
 HELP = "hypervolume, IGD+, coverage, points and spacing of a stored sweep; front overlays"
@@ -13,19 +12,20 @@ HELP = "hypervolume, IGD+, coverage, points and spacing of a stored sweep; front
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
-    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
+    add_dir_argument(p)
+    add_out_argument(p, "DIR/compare for the tables, DIR/figures for the front figures")
     p.add_argument(
-        "--out",
-        type=Path,
-        help="output folder of the tables and the front figures (default: DIR/compare for "
-        "the tables, DIR/figures for the figures)",
-    )
-    p.add_argument(
-        "--budget",
+        "--at",
         type=budget_arg,
         metavar="B",
         help='score every run by the front it held at B: seconds ("30s", "2min") or '
         "evaluations (an integer), read off its stored progress",
+    )
+    refuse_flag(
+        p,
+        "--budget",
+        "compare reads a run as it stood at a budget with --at B (--budget limits a run, in "
+        "sweep and solve)",
     )
 
 
@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     chosen = chosen_points(data, data.scenarios, None)
     out = prepare_output_dir(args.out if args.out is not None else args.dir / "compare")
     figures = out if args.out is not None else prepare_output_dir(args.dir / "figures")
-    cmp = compare_sweep(data, args.budget)
+    cmp = compare_sweep(data, args.at)
     atomic_write_text(out / "compare.csv", csv_text(cmp.runs))
     atomic_write_text(out / "coverage.csv", csv_text(cmp.coverage))
     md = summary_markdown(cmp, data.path.name)

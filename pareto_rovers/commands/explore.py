@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from .args import add_choice_arguments
+from ..analysis.rules import Rule
+from .args import add_choice_arguments, add_dir_argument, add_out_argument, add_scenario_argument
 
 NAME = "explore"
 HELP = "write an interactive front explorer page (one HTML file, works offline)"
@@ -13,9 +13,9 @@ HELP = "write an interactive front explorer page (one HTML file, works offline)"
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
-    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
-    p.add_argument("--out", type=Path, help="HTML file (default DIR/explore.html)")
-    p.add_argument("--scenario", help="only this scenario")
+    add_dir_argument(p)
+    add_out_argument(p, "DIR", "explore.html")
+    add_scenario_argument(p)
     p.add_argument(
         "--ref", type=_ref, metavar="F1,F2", help="also mark the point nearest this reference"
     )
@@ -23,8 +23,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _ref(text: str) -> tuple[float, float]:
-    from ..analysis.rules import Rule
-
     try:
         return Rule.parse(f"ref={text}").ref
     except ValueError:
@@ -37,23 +35,23 @@ def run(args: argparse.Namespace) -> int:
     from ..errors import InputError
     from ..plots.explorer import explorer_page
     from ..plots.explorer_data import explorer_data
-    from ..storage import atomic_write_text, check_writable_dir
+    from ..storage import atomic_write_text, check_writable_dir, prepare_output_dir
     from ..sweep.results import load_sweep
     from .common import choice_rule, resolve_scenarios
 
     data = load_sweep(args.dir)
     scenarios = resolve_scenarios(data, args.scenario)
-    out = args.out if args.out is not None else args.dir / "explore.html"
-    if out.suffix.lower() not in (".html", ".htm"):
-        raise InputError("--out", None, f"must end in .html, got {out.name!r}")
+    folder = args.out if args.out is not None else args.dir
+    check_writable_dir(folder)
+    out = folder / "explore.html"
     if out.is_dir():
-        raise InputError("--out", None, f"{out} is a folder, not a file")
-    check_writable_dir(out.parent)
+        raise InputError(str(out), None, "is a folder where the page goes")
     try:
         views = explorer_data(data, scenarios, args.ref, choice_rule(args))
     except NoSuchPoint as e:
         raise InputError("--point" if args.point is not None else "--by", None, str(e)) from None
     page = explorer_page(views, f"pareto_rovers: {data.path.name}")
+    prepare_output_dir(folder)
     atomic_write_text(out, page)
     n = sum(len(v.points) for v in views)
     print(f"wrote {out} ({len(page) / 1e6:.1f} MB, {len(views)} scenario(s), {n} points)")

@@ -1,11 +1,10 @@
-"""``pareto-rovers export DIR --scenario NAME [--by RULE]``: the chosen plan, for robots."""
+"""``pareto-rovers export DIR [--scenario NAME] [--by RULE]``: the chosen plan, for robots."""
 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from .args import add_choice_arguments
+from .args import add_choice_arguments, add_dir_argument, add_out_argument, add_scenario_argument
 
 NAME = "export"
 HELP = "write the chosen solution's plan: plan.json and one waypoint CSV per rover"
@@ -13,28 +12,24 @@ HELP = "write the chosen solution's plan: plan.json and one waypoint CSV per rov
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
-    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
-    p.add_argument("--scenario", required=True, help="a rover scenario of DIR")
+    add_dir_argument(p)
+    add_scenario_argument(p)
     add_choice_arguments(p)
-    p.add_argument("--out", type=Path, help="output folder (default DIR/plans/<scenario>)")
+    add_out_argument(p, "DIR/plans/<scenario>", "plan.json")
 
 
 def run(args: argparse.Namespace) -> int:
     """Choose, simulate, write the plan atomically."""
-    from ..analysis.selection import Rule
-    from ..errors import InputError
     from ..export.plan import build_plan
     from ..storage import check_writable_dir, prepare_output_dir, save_plan
     from ..sweep.results import load_sweep
-    from .common import choice_rule, chosen_points, resolve_scenarios
+    from .common import chosen_points, one_rule, one_scenario
 
     data = load_sweep(args.dir)
-    [scenario] = resolve_scenarios(data, args.scenario)
-    if not data.is_rover(scenario):
-        raise InputError("--scenario", None, f"{scenario!r} is not a rover scenario")
+    scenario = one_scenario(data, args.scenario, rover=True)
     out = args.out if args.out is not None else args.dir / "plans" / scenario
     check_writable_dir(out)
-    rule = choice_rule(args) or Rule(a1=data.scenario(scenario).a1)
+    rule = one_rule(args, data, scenario)
     chosen = chosen_points(data, [scenario], args.point, rule)[scenario]
     plan = build_plan(
         data.scenario(scenario),

@@ -1,11 +1,10 @@
-"""``pareto-rovers pick DIR --scenario NAME --by RULE``: print a chosen point and why."""
+"""``pareto-rovers pick DIR [--scenario NAME] [--by RULE]``: print a chosen point and why."""
 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from .args import add_choice_arguments
+from .args import add_choice_arguments, add_dir_argument, add_scenario_argument
 
 NAME = "pick"
 HELP = "choose a point of a stored front (knee, a1=A, ref=F1,F2, point=N) and print it"
@@ -13,20 +12,20 @@ HELP = "choose a point of a stored front (knee, a1=A, ref=F1,F2, point=N) and pr
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
-    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
-    p.add_argument("--scenario", required=True, help="a scenario of DIR")
+    add_dir_argument(p)
+    add_scenario_argument(p)
     add_choice_arguments(p)
 
 
 def run(args: argparse.Namespace) -> int:
     """Choose, print."""
-    from ..analysis.selection import Rule
     from ..sweep.results import load_sweep
-    from .common import chosen_points, resolve_scenarios
+    from .common import chosen_points, one_rule, one_scenario
 
     data = load_sweep(args.dir)
-    [scenario] = resolve_scenarios(data, args.scenario)
-    chosen = chosen_points(data, [scenario], args.point, args.by or Rule())[scenario]
+    scenario = one_scenario(data, args.scenario)
+    rule = one_rule(args, data, scenario)
+    chosen = chosen_points(data, [scenario], args.point, rule)[scenario]
     print(describe_choice(data, scenario, chosen))
     return 0
 

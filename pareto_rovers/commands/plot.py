@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from ..plots.formats import FORMATS
-from .args import add_choice_arguments, name_list
+from .args import (
+    add_choice_arguments,
+    add_dir_argument,
+    add_out_argument,
+    add_scenario_argument,
+    name_list,
+)
 
 NAME = "plot"
 HELP = "draw paths, headings, fronts, convergence and weights from a stored sweep"
@@ -14,15 +19,15 @@ HELP = "draw paths, headings, fronts, convergence and weights from a stored swee
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
-    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
-    p.add_argument("--out", type=Path, help="figure folder (default DIR/figures)")
+    add_dir_argument(p)
+    add_out_argument(p, "DIR/figures")
     p.add_argument(
         "--format",
         type=name_list(FORMATS),
         default=["png"],
-        help="comma-separated: png (default), pdf, svg",
+        help=f"comma-separated: {', '.join(FORMATS)} (default png)",
     )
-    p.add_argument("--scenario", help="only this scenario")
+    add_scenario_argument(p)
     add_choice_arguments(p)
 
 

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 from ..solvers.constants import SCALARIZATIONS
 from ..solvers.options import SOLVE_DEFAULTS
-from .args import budget_arg, positive_int, seed, unit_interval
+from .args import add_out_argument, budget_arg, positive_int, seed, unit_interval
 
 if TYPE_CHECKING:
     import numpy as np
@@ -44,7 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=SOLVE_DEFAULTS.scalarization,
         help=f"{' or '.join(SCALARIZATIONS)} (default {SOLVE_DEFAULTS.scalarization})",
     )
-    p.add_argument("--out", type=Path, help="output folder (default results/solve/<name>)")
+    add_out_argument(p, "results/solve/<scenario name>")
 
 
 def run(args: argparse.Namespace) -> int:

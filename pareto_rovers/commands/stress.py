@@ -1,4 +1,4 @@
-"""``pareto-rovers stress DIR --scenario NAME --by RULE``: how a chosen plan fares perturbed.
+"""``pareto-rovers stress DIR [--scenario NAME] [--by RULE]``: how a chosen plan fares perturbed.
 
 ``--all`` stresses every point of the pooled fronts instead (every rover scenario, or the one
 ``--scenario`` names) and writes each scenario's robust front.
@@ -7,10 +7,12 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from .args import (
     add_choice_arguments,
+    add_dir_argument,
+    add_out_argument,
+    add_scenario_argument,
     nonnegative_float,
     nonnegative_int,
     open_unit_interval,
@@ -37,8 +39,8 @@ FLAGS = {
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
-    p.add_argument("dir", type=Path, metavar="DIR", help="a sweep's output folder")
-    p.add_argument("--scenario", help="a rover scenario of DIR (required without --all)")
+    add_dir_argument(p)
+    add_scenario_argument(p)
     add_choice_arguments(p)
     p.add_argument(
         "--all",
@@ -87,11 +89,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="target tolerance a trial is judged by (default: the scenario's)",
     )
     p.add_argument("--seed", type=seed, help="seed of the trials (default 0)")
-    p.add_argument(
-        "--out",
-        type=Path,
-        help="output folder (default DIR/stress/<scenario>; with --all, DIR/stress)",
-    )
+    add_out_argument(p, "DIR/stress/<scenario>; with --all, DIR/stress, a folder per scenario")
 
 
 def settings_of(args: argparse.Namespace, table: dict, source: str):
@@ -123,8 +121,6 @@ def _check_flags(args: argparse.Namespace) -> None:
         raise InputError(flag, None, "--all stresses every point of the pooled front; drop it")
     if not args.all and args.quantile is not None:
         raise InputError("--quantile", None, "only with --all (a robust front)")
-    if not args.all and args.scenario is None:
-        raise InputError("--scenario", None, "required (or --all for every scenario)")
 
 
 def _settings(args: argparse.Namespace):
@@ -171,13 +167,13 @@ def _run_all(args: argparse.Namespace) -> int:
     from ..errors import InputError
     from ..storage import check_writable_dir, prepare_output_dir, save_robust
     from ..sweep.results import load_sweep
-    from .common import resolve_scenarios
+    from .common import one_scenario
 
     data = load_sweep(args.dir)
-    names = resolve_scenarios(data, args.scenario)
-    if args.scenario is not None and not data.is_rover(args.scenario):
-        raise InputError("--scenario", None, f"{args.scenario!r} is not a rover scenario")
-    names = [n for n in names if data.is_rover(n)]
+    if args.scenario is not None:
+        names = [one_scenario(data, args.scenario, rover=True)]
+    else:
+        names = [n for n in data.scenarios if data.is_rover(n)]
     if not names:
         raise InputError(str(args.dir), None, "holds no rover scenario to stress")
     settings = _settings(args)
@@ -212,25 +208,21 @@ def _run_all(args: argparse.Namespace) -> int:
 
 def _run_one(args: argparse.Namespace) -> int:
     """Choose, stress, print the quantiles, write the files atomically."""
-    from ..analysis.selection import Rule
     from ..analysis.stress import fan_positions, stress_design
-    from ..errors import InputError
     from ..plots.paths import path_data
     from ..plots.stress import plot_stress
     from ..storage import check_writable_dir, prepare_output_dir, save_stress
     from ..sweep.results import load_sweep
-    from .common import choice_rule, chosen_points, resolve_scenarios
+    from .common import chosen_points, one_rule, one_scenario
 
     data = load_sweep(args.dir)
-    [scenario] = resolve_scenarios(data, args.scenario)
-    if not data.is_rover(scenario):
-        raise InputError("--scenario", None, f"{scenario!r} is not a rover scenario")
+    scenario = one_scenario(data, args.scenario, rover=True, other="--all")
     settings = _settings(args)
     s = data.scenario(scenario)
     _check_perturbation(args, settings, s)
     out = args.out if args.out is not None else args.dir / "stress" / scenario
     check_writable_dir(out)
-    rule = choice_rule(args) or Rule(a1=s.a1)
+    rule = one_rule(args, data, scenario)
     chosen = chosen_points(data, [scenario], args.point, rule)[scenario]
     result = stress_design(s, chosen.x, settings.perturbation, trials=settings.trials,
                            seed=settings.seed, target_tol=settings.target_tol)  # fmt: skip

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from ..solvers.constants import METHOD_NAMES
-from .args import budget_arg, name_list, positive_int, seed_list
+from .args import add_out_argument, budget_arg, name_list, positive_int, seed_list
 
 NAME = "sweep"
 HELP = "run every method and seed on every problem of a sweep (or scenario) file"
@@ -15,7 +14,7 @@ HELP = "run every method and seed on every problem of a sweep (or scenario) file
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
     p.add_argument("spec", metavar="SPEC.toml", help="sweep file or scenario file")
-    p.add_argument("--out", type=Path, help="output folder (default results/<spec name>)")
+    add_out_argument(p, "results/<spec name>")
     p.add_argument("--methods", type=name_list(METHOD_NAMES), help="comma-separated methods")
     p.add_argument("--seeds", type=seed_list, help="comma-separated seeds, e.g. 0,1,2")
     p.add_argument(
@@ -39,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
     """
     import logging
     import sys
+    from pathlib import Path
 
     from tqdm import tqdm
 

@@ -1,13 +1,15 @@
 """``report.html``: one static page about a stored sweep, for sending to a colleague.
 
-It needs no server and no network: figures are referenced by paths relative to the sweep
-folder, tables are inline HTML. Built only from stored results; every task is listed with its
-status, and failed tasks with their messages.
+It needs no server and no network: figures are referenced by paths relative to the page's
+folder (the sweep folder unless ``report --out`` says otherwise), tables are inline HTML.
+Built only from stored results; every task is listed with its status, and failed tasks with
+their messages.
 """
 
 from __future__ import annotations
 
 import html
+import os
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -63,6 +65,7 @@ def build_report(
     chosen: Mapping[str, Chosen | None],
     figures: Mapping[str, list[Path]],
     versions: Mapping[str, str],
+    folder: Path | None = None,
 ) -> str:
     """The HTML text of the report.
 
@@ -75,9 +78,12 @@ def build_report(
     chosen : mapping
         Per scenario, the chosen solution (``selection.choose_points``) or ``None``.
     figures : mapping
-        Per scenario, the figure files (inside ``data.path``) to show.
+        Per scenario, the figure files to show.
     versions : mapping
         Package versions to print.
+    folder : Path, optional
+        The folder the page is written to, which the figures' paths are relative to
+        (default: the sweep's folder).
     """
     failed = int((data.runs["status"] == "failed").sum())
     parts = [
@@ -95,7 +101,7 @@ def build_report(
         _comparison_section(data, cmp),
         _payoff_section(data),
         _weights_section(data, chosen),
-        _figures_section(data, figures),
+        _figures_section(figures, data.path if folder is None else folder),
         _settings_section(data),
         "</body></html>",
     ]
@@ -205,12 +211,12 @@ def _weights_section(data: SweepData, chosen: Mapping[str, Chosen | None]) -> st
     return "\n".join(out)
 
 
-def _figures_section(data: SweepData, figures: Mapping[str, list[Path]]) -> str:
+def _figures_section(figures: Mapping[str, list[Path]], folder: Path) -> str:
     out = ["<h2>Figures</h2>"]
     for scenario, files in figures.items():
         out.append(f"<h3>{_e(scenario)}</h3>")
         for f in files:
-            rel = f.relative_to(data.path).as_posix()
+            rel = Path(os.path.relpath(f, folder)).as_posix()
             out.append(
                 f"<figure><img src='{_e(rel)}' alt='{_e(f.stem)}'>"
                 f"<figcaption>{_e(f.stem)}</figcaption></figure>"
