@@ -1,11 +1,13 @@
 """Which stored solution to show: a rule (``--by``) applied to a stored sweep.
 
-Rules (:meth:`Rule.parse`): ``a1=A`` (the weighted-sum choice at ``a1 = A``; the default,
-with the scenario's own ``a1``), ``knee`` (pymoo's ``HighTradeoffPoints`` on the pooled
-front), ``ref=F1,F2`` (the pooled-front point nearest a reference point in natural units by
-pymoo's achievement scalarizing function ``ASF``), ``point=N`` (entry N of the pooled front;
-``--point N`` is the same). pymoo's decision making minimizes: every rule works on the
-minimized objectives normalized by the pooled front's ideal and nadir (0 ideal, 1 nadir).
+Rules (:meth:`Rule.parse`): ``a1=A`` (the weighted-sum choice at ``a1 = A``), ``knee``
+(pymoo's ``HighTradeoffPoints`` on the pooled front), ``ref=F1,F2`` (the pooled-front point
+nearest a reference point in natural units by pymoo's achievement scalarizing function
+``ASF``), ``point=N`` (entry N of the pooled front; ``--point N`` is the same). Without a
+rule (``Rule()``), the choice is the weighted-sum choice at the scenario's a1
+(:data:`~pareto_rovers.analysis.rules.DEFAULT_CHOICE`). pymoo's decision making minimizes:
+every rule works on the minimized objectives normalized by the pooled front's ideal and nadir
+(0 ideal, 1 nadir).
 
 The ``a1`` choice is the weighted-sum point (of a method whose registry entry is
 ``scalarized``) that minimizes the scenario's normalized weighted sum
@@ -16,8 +18,8 @@ that minimizes the same sum on the union's ideal and nadir (the front point near
 weighted-sum choice after normalization). ``point=N`` picks entry N of the scenario's pooled
 non-dominated front (all methods and seeds, sorted by ascending f1).
 
-Every command that shows a chosen solution (plot, animate, report) chooses it here, before
-anything is drawn or written.
+Every command that shows a chosen solution (pick, export, stress, plot, animate, explore,
+report) chooses it here, before anything is drawn or written.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from ..solvers.registry import METHODS
 from ..solvers.scalarize import normalized
 from ..sweep.results import SweepData
 from .indicators import bounds_of, normalize
+from .rules import RULE_FORMS, Rule
 
 __all__ = [
     "Chosen",
@@ -45,77 +48,9 @@ __all__ = [
     "choose_points",
 ]
 
-#: The forms ``--by`` takes.
-RULE_FORMS = ("knee", "a1=A", "ref=F1,F2", "point=N")
-
 
 class NoSuchPoint(ValueError):
     """The asked-for point does not exist (no feasible point, or N beyond the front)."""
-
-
-@dataclasses.dataclass(frozen=True)
-class Rule:
-    """How a point is chosen; see the module docstring.
-
-    Attributes
-    ----------
-    kind : {"a1", "knee", "ref", "point"}
-    a1 : float or None
-        For ``"a1"``: the weight of f1 (``None``: the scenario's).
-    ref : (float, float) or None
-        For ``"ref"``: the reference point, natural units.
-    point : int or None
-        For ``"point"``: the index on the pooled front.
-    """
-
-    kind: str = "a1"
-    a1: float | None = None
-    ref: tuple[float, float] | None = None
-    point: int | None = None
-
-    @classmethod
-    def parse(cls, text: str) -> Rule:
-        """Read ``knee``, ``a1=0.3``, ``ref=25000,3`` or ``point=4``.
-
-        Raises
-        ------
-        ValueError
-            Anything else, with the reason.
-        """
-        key, sep, value = str(text).strip().partition("=")
-        forms = ", ".join(RULE_FORMS)
-        if key == "knee" and not sep:
-            return cls("knee")
-        if not sep or key not in ("a1", "ref", "point"):
-            raise ValueError(f"{text!r} is not a rule (use one of {forms})")
-        try:
-            if key == "a1":
-                a1 = float(value)
-                if not 0.0 <= a1 <= 1.0:
-                    raise ValueError
-                return cls("a1", a1=a1)
-            if key == "ref":
-                f1, f2 = (float(v) for v in value.split(","))
-                if not np.isfinite([f1, f2]).all():
-                    raise ValueError
-                return cls("ref", ref=(f1, f2))
-            point = int(value)
-            if point < 0:
-                raise ValueError
-            return cls("point", point=point)
-        except ValueError:
-            want = {"a1": "a number in [0, 1]", "ref": "two finite numbers F1,F2",
-                    "point": "an integer >= 0"}[key]  # fmt: skip
-            raise ValueError(f"{text!r}: {key} needs {want}") from None
-
-    def __str__(self) -> str:
-        if self.kind == "knee":
-            return "knee"
-        if self.kind == "ref":
-            return f"ref={self.ref[0]:g},{self.ref[1]:g}"
-        if self.kind == "point":
-            return f"point={self.point}"
-        return "a1" if self.a1 is None else f"a1={self.a1:g}"
 
 
 @dataclasses.dataclass(frozen=True)
