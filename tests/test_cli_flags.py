@@ -8,7 +8,7 @@ import shlex
 from pathlib import Path
 
 import pytest
-from conftest import REPO_ROOT, TINY_SPEC, tiny_sweep
+from conftest import REPO_ROOT, TINY_SPEC, copy_sweep
 
 from pareto_rovers.analysis.rules import DEFAULT_CHOICE
 from pareto_rovers.cli import COMMANDS, build_parser, main
@@ -17,9 +17,9 @@ COMMANDS_DIR = REPO_ROOT / "pareto_rovers" / "commands"
 
 
 @pytest.fixture(scope="module")
-def two(tmp_path_factory) -> Path:
+def two(tiny_built, tmp_path_factory) -> Path:
     """A sweep of two scenarios (Simulation I and ZDT1)."""
-    return tiny_sweep(tmp_path_factory.mktemp("two"))
+    return copy_sweep(tiny_built, tmp_path_factory.mktemp("two"))
 
 
 @pytest.fixture(scope="module")
@@ -29,7 +29,8 @@ def one(tmp_path_factory) -> Path:
     spec = root / "one.toml"
     spec.write_text(TINY_SPEC.replace(', "pymoo:zdt1"', ""))
     out = root / "one"
-    assert main(["sweep", str(spec), "--out", str(out), "--quiet"]) == 0
+    cheap = ["--methods", "weighted-sum", "--seeds", "0"]  # one front to choose from
+    assert main(["sweep", str(spec), "--out", str(out), "--quiet", *cheap]) == 0
     return out
 
 

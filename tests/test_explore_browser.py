@@ -7,14 +7,12 @@ Bokeh's own views report for the points and legend entries.
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import REPO_ROOT, copy_sweep
+from conftest import copy_sweep
 
 from pareto_rovers import DesignLayout, simulate
 from pareto_rovers.cli import main
@@ -272,18 +270,14 @@ def test_generic_problem_shows_design_bars(page):
     assert len(bars["top"]) == 30 and min(bars["top"]) >= 0.0
 
 
-def test_explore_refuses_bad_flags(sweep_dir, tmp_path):
+def test_explore_refuses_bad_flags(sweep_dir, tmp_path, capsys):
     for flags, key in (
         (["--ref", "1"], "--ref"),
         (["--out", str(tmp_path / "page.txt")], "--out"),
         (["--scenario", "nope"], "--scenario"),
     ):
-        proc = subprocess.run(
-            [sys.executable, "-m", "pareto_rovers.cli", "explore", str(sweep_dir), *flags],
-            capture_output=True, text=True, cwd=REPO_ROOT, timeout=120,
-        )  # fmt: skip
-        assert proc.returncode == 2
-        lines = proc.stderr.strip().splitlines()
+        assert main(["explore", str(sweep_dir), *flags]) == 2
+        lines = capsys.readouterr().err.strip().splitlines()
         assert len(lines) == 1 and key in lines[0]
     assert not (tmp_path / "page.txt").exists()
 
