@@ -41,7 +41,7 @@ sys.path.insert(0, str(REPO))
 from pareto_rovers import RoverProblem, load_scenario  # noqa: E402
 from pareto_rovers.analysis.stress import stress_design  # noqa: E402
 from pareto_rovers.model.perturbation import Perturbation  # noqa: E402
-from pareto_rovers.solvers.search import search_model  # noqa: E402
+from pareto_rovers.solvers.search_models import search_model  # noqa: E402
 
 PERTURBATION = Perturbation(heading_noise=0.02, link_loss=0.1, rover_loss=1)
 GOALS = {"sim2": 0.5, "swarm16": 5.0}

@@ -316,7 +316,7 @@ def test_the_focused_stage_searches_the_largest_areas(by_itself):
 
 def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
     from pareto_rovers.solvers.hybrid import _focus
-    from pareto_rovers.solvers.search import search_model
+    from pareto_rovers.solvers.search_models import search_model
     from pareto_rovers.solvers.streams import Stream
 
     model = search_model(sim1)

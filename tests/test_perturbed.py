@@ -19,7 +19,7 @@ from pareto_rovers.model.perturbed import (
     trial_rng,
 )
 from pareto_rovers.model.swarm import simulate
-from pareto_rovers.solvers.search import search_model
+from pareto_rovers.solvers.search_models import search_model
 
 
 @pytest.fixture(scope="module")

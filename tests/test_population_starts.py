@@ -9,7 +9,7 @@ from conftest import CONFIGS_DIR
 from pareto_rovers import load_scenario
 from pareto_rovers.model.problem import evaluate_designs
 from pareto_rovers.model.topology import leader_hops, leader_ward_weights, neighbour_matrix
-from pareto_rovers.solvers.search import search_model
+from pareto_rovers.solvers.search_models import search_model
 
 
 def test_hops_and_leader_ward_weights_on_a_ring_by_hand():

@@ -11,7 +11,7 @@ from pareto_rovers.analysis.robust import robust_front
 from pareto_rovers.model.perturbation import PerturbationError
 from pareto_rovers.model.repair import RoverRepair
 from pareto_rovers.model.robust import RobustRoverProblem, RobustSettings
-from pareto_rovers.solvers.search import search_model
+from pareto_rovers.solvers.search_models import search_model
 
 
 @pytest.fixture(scope="module")

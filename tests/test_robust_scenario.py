@@ -18,7 +18,7 @@ from pareto_rovers.solvers.evolutionary import evolve_front
 from pareto_rovers.solvers.hybrid import hybrid_front
 from pareto_rovers.solvers.robust_search import RobustSearchModel
 from pareto_rovers.solvers.rover_search import RoverSearchModel
-from pareto_rovers.solvers.search import search_model
+from pareto_rovers.solvers.search_models import search_model
 from pareto_rovers.solvers.weighted_sum import weighted_sum_front
 from pareto_rovers.sweep.spec import load_spec
 

@@ -48,7 +48,7 @@ def test_a_nominal_stress_gives_the_plans_own_values_in_every_trial(sim1, chosen
 def test_feasible_is_the_toolkits_rule_when_nothing_is_perturbed(sim1, chosen):
     from pareto_rovers.model.perturbed import simulate_trials
     from pareto_rovers.model.trial_measures import measure
-    from pareto_rovers.solvers.search import search_model
+    from pareto_rovers.solvers.search_models import search_model
 
     X = np.vstack([chosen.x, search_model(sim1).random_starts(300, np.random.default_rng(0))])
     got = measure(sim1, simulate_trials(sim1, X, Perturbation(), trials=1))

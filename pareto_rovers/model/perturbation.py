@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import TYPE_CHECKING, Any
-
-if TYPE_CHECKING:
-    from .scenario import Scenario
+from typing import Any, Protocol
 
 __all__ = ["Perturbation", "PerturbationError", "finite_number"]
+
+
+class _Rovers(Protocol):
+    """What :meth:`Perturbation.check` reads of a scenario: its number of rovers."""
+
+    n_agents: int
 
 
 def finite_number(v) -> bool:
@@ -54,8 +57,14 @@ class Perturbation:
         """Whether nothing is perturbed (the trials are the nominal trajectory)."""
         return self.heading_noise == 0 and self.link_loss == 0 and self.rover_loss == 0
 
-    def check(self, scenario: Scenario) -> None:
+    def check(self, scenario: _Rovers) -> None:
         """Refuse a perturbation the scenario cannot take (``rover_loss`` too large).
+
+        Parameters
+        ----------
+        scenario : Scenario
+            The :class:`~pareto_rovers.model.scenario.Scenario` (only its ``n_agents`` is
+            read).
 
         Raises
         ------

@@ -23,7 +23,8 @@ from .payoff import PayoffTable, payoff_table
 from .registry import DEFAULT_METHODS, METHOD_NAMES, METHODS, Method
 from .rover_search import RoverSearchModel
 from .scalarize import SCALARIZATIONS
-from .search import PymooSearchModel, SearchModel, search_model
+from .search import PymooSearchModel, SearchModel
+from .search_models import search_model
 from .weighted_sum import solve_weighted_sum, weighted_sum_front
 
 __all__ = [

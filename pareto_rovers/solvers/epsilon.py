@@ -19,7 +19,8 @@ from ._slsqp import multistart
 from .budget import Clock
 from .options import EpsilonOptions, PayoffOptions
 from .payoff import PAYOFF_SHARE, PayoffTable, payoff_table
-from .search import SearchModel, search_model
+from .search import SearchModel
+from .search_models import search_model
 from .starts import make_starts
 from .streams import Stream
 from .warm_start import Candidate, Walk, reach_again

@@ -37,7 +37,8 @@ from .budget import Clock
 from .operators import PathBlend
 from .options import EvolutionaryOptions
 from .rover_search import RoverSearchModel
-from .search import SearchModel, search_model
+from .search import SearchModel
+from .search_models import search_model
 from .streams import Stream, child_rng
 
 __all__ = ["ALGORITHMS", "evolve_front"]

@@ -34,7 +34,7 @@ from ..model.scenario import Scenario
 from .hybrid import hybrid_front
 from .options import FixedWeightsOptions, OptionError, PayoffOptions
 from .rover_search import RoverSearchModel
-from .search import search_model
+from .search_models import search_model
 
 __all__ = ["check_fixed_weights", "fixed_weight_matrix", "fixed_weights_front", "fixed_scenario"]
 

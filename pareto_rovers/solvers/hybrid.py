@@ -51,7 +51,8 @@ from .epsilon import epsilon_constraint_front
 from .evolutionary import _evolve
 from .options import EvolutionaryOptions, HybridOptions, PayoffOptions
 from .payoff import payoff_table
-from .search import SearchModel, search_model
+from .search import SearchModel
+from .search_models import search_model
 from .streams import Stream
 from .weighted_sum import weighted_sum_front
 

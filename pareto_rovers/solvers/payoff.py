@@ -14,7 +14,8 @@ from ..senses import Senses
 from ._slsqp import multistart, slsqp_run
 from .budget import Clock
 from .options import PayoffOptions
-from .search import SearchModel, search_model
+from .search import SearchModel
+from .search_models import search_model
 from .starts import make_starts
 from .streams import Stream
 

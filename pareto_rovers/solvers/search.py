@@ -5,7 +5,8 @@ exact minimized objectives, a smooth version of them for finite differences, equ
 inequality constraints. Three kinds exist:
 :class:`~pareto_rovers.solvers.rover_search.RoverSearchModel` (the mission),
 :class:`~pareto_rovers.solvers.robust_search.RobustSearchModel` (the mission's ``[robust]``
-quantiles) and :class:`PymooSearchModel` (any 2-objective pymoo ``Problem``).
+quantiles) and :class:`PymooSearchModel` (any 2-objective pymoo ``Problem``);
+:func:`~pareto_rovers.solvers.search_models.search_model` picks one for a problem.
 """
 
 from __future__ import annotations
@@ -17,8 +18,6 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from ..front import Front
-from ..model.problem import RoverProblem
-from ..model.scenario import Scenario
 from ..senses import MIN_SENSES, Senses
 
 __all__ = [
@@ -26,7 +25,6 @@ __all__ = [
     "SearchDerivatives",
     "SearchModel",
     "PymooSearchModel",
-    "search_model",
 ]
 
 
@@ -242,26 +240,3 @@ class PymooSearchModel(SearchModel):
         ok = np.all(G <= 0, axis=1) & np.all(np.abs(H) <= self.eq_tol, axis=1)
         ok &= np.all((X >= self.lower) & (X <= self.upper), axis=1)
         return F[:, 0], F[:, 1], ok
-
-
-def search_model(target: Scenario | Problem | SearchModel, name: str | None = None) -> SearchModel:
-    """The search model of a scenario, a pymoo problem, or a model passed through.
-
-    A :class:`~pareto_rovers.model.problem.RoverProblem` is recognised and treated as its
-    scenario; a scenario with a ``[robust]`` table gets a
-    :class:`~pareto_rovers.solvers.robust_search.RobustSearchModel`.
-    """
-    if isinstance(target, SearchModel):
-        return target
-    from .robust_search import RobustSearchModel  # both build on this module
-    from .rover_search import RoverSearchModel
-
-    if isinstance(target, Scenario) and target.robust is not None:
-        return RobustSearchModel(target)
-    if isinstance(target, Scenario):
-        return RoverSearchModel(target)
-    if isinstance(target, RoverProblem):
-        return RoverSearchModel(target.scenario)
-    if isinstance(target, Problem):
-        return PymooSearchModel(target, name=name)
-    raise TypeError(f"cannot optimize a {type(target).__name__}: need a Scenario or pymoo Problem")

@@ -18,7 +18,8 @@ from .budget import Clock
 from .options import SOLVE_DEFAULTS, PayoffOptions, SolveOptions, WeightedSumOptions
 from .payoff import PAYOFF_SHARE, PayoffTable, payoff_table
 from .scalarize import make_scalar
-from .search import SearchModel, search_model
+from .search import SearchModel
+from .search_models import search_model
 from .starts import make_starts
 from .streams import Stream
 from .warm_start import Candidate, Walk

@@ -14,15 +14,20 @@ import importlib
 import itertools
 import tomllib
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from ..errors import InputError
 from ..model.scenario import Scenario, load_scenario, parse_scenario
 
-if TYPE_CHECKING:
-    from .spec import TaskSpec
-
 __all__ = ["resolve", "expand_grid", "import_problem", "build_problem"]
+
+
+class _ProblemTask(Protocol):
+    """What :func:`build_problem` reads of a task: its id, kind and problem text."""
+
+    task_id: str
+    kind: str
+    ref: str
 
 
 def resolve(ref: str, spec_path: Path) -> tuple[str, str, Any]:
@@ -127,8 +132,15 @@ def _label_value(v: Any) -> str:
     return "".join(c if c.isalnum() or c in "._-" else "_" for c in text)
 
 
-def build_problem(task: TaskSpec) -> Scenario | Any:
-    """The Scenario or pymoo Problem a task runs on."""
+def build_problem(task: _ProblemTask) -> Scenario | Any:
+    """The Scenario or pymoo Problem a task runs on.
+
+    Parameters
+    ----------
+    task : TaskSpec
+        The :class:`~pareto_rovers.sweep.spec.TaskSpec` (its ``task_id``, ``kind`` and
+        ``ref`` are read).
+    """
     if task.kind == "rover":
         return parse_scenario(tomllib.loads(task.ref), source=task.task_id)
     if task.kind == "pymoo":

@@ -8,7 +8,7 @@ import traceback
 
 from ..front import Front
 from ..solvers.registry import METHODS
-from ..solvers.search import search_model
+from ..solvers.search_models import search_model
 from .problems import build_problem
 from .spec import TaskSpec
 
