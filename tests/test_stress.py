@@ -11,10 +11,11 @@ from conftest import CONFIGS_DIR, TINY_SPEC, tiny_sweep
 
 from pareto_rovers import load_scenario
 from pareto_rovers.analysis.selection import Rule, choose_point
-from pareto_rovers.analysis.stress import STRESS_COLUMNS, StressSettings, stress_design
+from pareto_rovers.analysis.stress import STRESS_COLUMNS, stress_design
 from pareto_rovers.cli import main
 from pareto_rovers.model.perturbation import Perturbation, PerturbationError
 from pareto_rovers.model.problem import evaluate_designs
+from pareto_rovers.model.trial_settings import StressSettings
 from pareto_rovers.sweep.results import load_sweep
 
 
@@ -183,6 +184,13 @@ def test_settings_refuse_unknown_keys_and_bad_values():
     for bad in ({"seed": -1}, {"target_tol": -1.0}, {"trials": 1.5}):
         with pytest.raises(PerturbationError):
             StressSettings.from_mapping(bad)
+
+
+def test_stress_settings_live_in_the_model_and_keep_their_analysis_path():
+    from pareto_rovers.analysis import stress
+
+    assert stress.StressSettings is StressSettings and stress.STRESS_KEYS == StressSettings.KEYS
+    assert StressSettings().trials == stress.DEFAULT_TRIALS
 
 
 # -- robust fronts (stress --all) -------------------------------------------------------------

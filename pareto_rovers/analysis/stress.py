@@ -4,7 +4,9 @@
 in chunks (memory stays bounded whatever the number of trials) and measures each trial: f1,
 f2, the leader's miss of the target, the two spacing slacks and whether the trial keeps every
 constraint. :func:`stress_design` does it for one chosen plan and returns a
-:class:`StressResult` with the nominal values beside the trials'.
+:class:`StressResult` with the nominal values beside the trials'. What a stress perturbs and
+how many trials it runs (:class:`~pareto_rovers.model.trial_settings.StressSettings`) is
+settled in the model, beside the ``[robust]`` table's settings; this module re-exports it.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from ..model.perturbation import Perturbation
 from ..model.perturbed import simulate_trials
 from ..model.scenario import Scenario
 from ..model.trial_measures import MEASURES, measure
-from ..model.trial_settings import TrialSettings
+from ..model.trial_settings import DEFAULT_TRIALS, STRESS_KEYS, StressSettings
 
 __all__ = [
     "STRESS_COLUMNS",
@@ -40,27 +42,10 @@ __all__ = [
 STRESS_COLUMNS = ("trial", *MEASURES, "feasible")
 #: The quantiles a stress prints and stores.
 QUANTILES = (0.05, 0.5, 0.95)
-#: Trials of one plan by default.
-DEFAULT_TRIALS = 1000
 #: Trial paths a stress figure draws.
 FAN_TRIALS = 200
 #: Trajectory columns (designs x trials) simulated at once: bounds the memory of a stress.
 CHUNK_COLUMNS = 1024
-
-
-@dataclasses.dataclass(frozen=True)
-class StressSettings(TrialSettings):
-    """A stress as a sweep file's ``[stress]`` table or the ``stress`` flags give it.
-
-    The fields of :class:`~pareto_rovers.model.trial_settings.TrialSettings`; ``trials``
-    defaults to :data:`DEFAULT_TRIALS`.
-    """
-
-    trials: int = DEFAULT_TRIALS
-
-
-#: The keys of a ``[stress]`` table.
-STRESS_KEYS = StressSettings.KEYS
 
 
 def stress_designs(

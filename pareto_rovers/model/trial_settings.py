@@ -1,9 +1,7 @@
 """Settings of a set of perturbed trials: how many, from which seed, what goes wrong.
 
-:class:`TrialSettings` is what a ``[stress]`` table
-(:class:`~pareto_rovers.analysis.stress.StressSettings`) and a ``[robust]`` table
-(:class:`~pareto_rovers.model.robust.RobustSettings`) share; each adds its own fields and
-checks.
+:class:`TrialSettings` is what a ``[stress]`` table (:class:`StressSettings`) and a
+``[robust]`` table (:class:`RobustSettings`) share; each adds its own fields and checks.
 """
 
 from __future__ import annotations
@@ -13,7 +11,17 @@ from typing import Any, ClassVar
 
 from .perturbation import Perturbation, PerturbationError, finite_number
 
-__all__ = ["TrialSettings", "RobustSettings", "ROBUST_KEYS"]
+__all__ = [
+    "TrialSettings",
+    "StressSettings",
+    "STRESS_KEYS",
+    "DEFAULT_TRIALS",
+    "RobustSettings",
+    "ROBUST_KEYS",
+]
+
+#: Trials of one stressed plan by default (a ``[stress]`` table's ``trials``).
+DEFAULT_TRIALS = 1000
 
 
 def _whole(v) -> bool:
@@ -90,6 +98,21 @@ class TrialSettings:
     def to_table(self) -> dict[str, Any]:
         """The fields as a TOML table (``target_tol`` left out when it is the scenario's)."""
         return {k: v for k, v in self.to_dict().items() if v is not None}
+
+
+@dataclasses.dataclass(frozen=True)
+class StressSettings(TrialSettings):
+    """A stress as a sweep file's ``[stress]`` table or the ``stress`` flags give it.
+
+    The fields of :class:`~pareto_rovers.model.trial_settings.TrialSettings`; ``trials``
+    defaults to :data:`DEFAULT_TRIALS`.
+    """
+
+    trials: int = DEFAULT_TRIALS
+
+
+#: The keys of a ``[stress]`` table.
+STRESS_KEYS = StressSettings.KEYS
 
 
 @dataclasses.dataclass(frozen=True)

@@ -237,8 +237,8 @@ def load_spec(
 
 def _stress_table(data: dict, problems, src: str) -> dict[str, Any]:
     """The ``[stress]`` table, checked (rover scenarios only)."""
-    from ..analysis.stress import StressSettings
     from ..model.perturbation import PerturbationError
+    from ..model.trial_settings import StressSettings
 
     if "stress" not in data:
         return {}
