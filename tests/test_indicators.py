@@ -28,6 +28,13 @@ def test_reference_point_is_1_1():
     assert REFERENCE == 1.1
 
 
+def test_the_hypervolume_lives_below_the_solvers_and_analysis_re_exports_it():
+    from pareto_rovers import hypervolume as hv
+
+    for name in hv.__all__:
+        assert getattr(hv, name) is globals()[name], name
+
+
 def test_normalize_maps_ideal_to_0_and_nadir_to_1():
     np.testing.assert_allclose(normalize(RAW, IDEAL, NADIR), [[0, 1], [0.5, 0.5], [1, 0]])
     # a zero range is replaced by 1: only the shift applies on that axis

@@ -28,8 +28,8 @@ from pymoo.core.termination import Termination
 from pymoo.optimize import minimize
 from pymoo.util.ref_dirs import get_reference_directions
 
-from ..analysis.indicators import bounds_of, hypervolume
 from ..front import Front, nondominated_mask
+from ..hypervolume import bounds_of, hypervolume
 from ..model.problem import RoverProblem
 from ..model.repair import RoverRepair
 from ..model.scenario import Scenario
