@@ -21,7 +21,16 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 from .senses import MIN_SENSES, ROVER_SENSES, Senses
 
-__all__ = ["Front", "KEY_COLUMNS", "KEY_DTYPES", "ROVER_SENSES", "MIN_SENSES", "nondominated_mask"]
+__all__ = [
+    "Front",
+    "KEY_COLUMNS",
+    "KEY_DTYPES",
+    "PROGRESS_COLUMNS",
+    "PROGRESS_DTYPES",
+    "ROVER_SENSES",
+    "MIN_SENSES",
+    "nondominated_mask",
+]
 
 KEY_COLUMNS = ("scenario", "method", "seed", "f1", "f2", "feasible")
 KEY_DTYPES = {
@@ -31,6 +40,16 @@ KEY_DTYPES = {
     "f1": "float64",
     "f2": "float64",
     "feasible": "bool",
+}
+#: Columns of a progress table (:attr:`Front.progress`): one row per point of the front at
+#: each checkpoint (a checkpoint whose front is empty has one row with NaN objectives).
+PROGRESS_COLUMNS = ["checkpoint", "seconds", "evaluations", "f1", "f2"]
+PROGRESS_DTYPES = {
+    "checkpoint": "int64",
+    "seconds": "float64",
+    "evaluations": "int64",
+    "f1": "float64",
+    "f2": "float64",
 }
 
 
@@ -69,9 +88,9 @@ class Front:
         Evolutionary runs: one row per generation (``generation``, ``evaluations``, ``hv``,
         ``n_points``).
     progress : pandas.DataFrame, optional
-        The run's front as it stood at fixed fractions of its budget (``checkpoint``,
-        ``seconds``, ``evaluations``, ``f1``, ``f2``; see
-        :mod:`pareto_rovers.solvers.budget`), for figures and scores at any cost.
+        The run's front as it stood at fixed fractions of its budget
+        (:data:`PROGRESS_COLUMNS`; see :mod:`pareto_rovers.solvers.budget`), for figures and
+        scores at any cost.
     """
 
     data: pd.DataFrame

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..front import nondominated_mask
+from ..front import PROGRESS_COLUMNS, PROGRESS_DTYPES, nondominated_mask
 
 __all__ = [
     "Budget",
@@ -40,16 +40,6 @@ __all__ = [
 
 #: Checkpoints of a run's progress: the front at k / CHECKPOINTS of its budget, k = 1..
 CHECKPOINTS = 64
-#: Columns of a progress table: one row per point of the front at each checkpoint (a
-#: checkpoint whose front is empty has one row with NaN objectives).
-PROGRESS_COLUMNS = ["checkpoint", "seconds", "evaluations", "f1", "f2"]
-PROGRESS_DTYPES = {
-    "checkpoint": "int64",
-    "seconds": "float64",
-    "evaluations": "int64",
-    "f1": "float64",
-    "f2": "float64",
-}
 
 _UNITS = {"s": 1.0, "sec": 1.0, "min": 60.0, "m": 60.0, "h": 3600.0}
 _TIME = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(s|sec|min|m|h)\s*$")

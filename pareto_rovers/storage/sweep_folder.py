@@ -30,8 +30,7 @@ from typing import Any
 
 import pandas as pd
 
-from ..front import KEY_COLUMNS, KEY_DTYPES, Front
-from ..solvers.budget import PROGRESS_COLUMNS, PROGRESS_DTYPES
+from ..front import KEY_COLUMNS, KEY_DTYPES, PROGRESS_COLUMNS, PROGRESS_DTYPES, Front
 from .files import TMP_SUFFIX, atomic_write_text, exclusive_lock
 from .fronts import front_metadata, load_front, validate_front_table
 from .tables import csv_text, read_json, read_parquet_with_meta, versions, write_json, write_parquet
