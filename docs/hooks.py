@@ -72,6 +72,7 @@ def scenario_key_table() -> str:
 
 def methods_table() -> str:
     """Every registered method: name, what it does, how figures label it, what it needs."""
+    from pareto_rovers.plots.style import method_style
     from pareto_rovers.solvers.registry import METHODS
 
     rows = [
@@ -83,7 +84,8 @@ def methods_table() -> str:
         if m.rovers_only:
             needs = (needs + "; " if needs else "") + "rover scenarios"
         robust = "optimizes it" if m.robust else "refuses it"
-        rows.append(f"| `{m.name}` | {m.summary} | {m.label} | {needs} | {robust} |")
+        label = method_style(m.name)["label"]
+        rows.append(f"| `{m.name}` | {m.summary} | {label} | {needs} | {robust} |")
     return "\n".join(rows)
 
 

@@ -1,6 +1,7 @@
 """The Okabe-Ito palette: colours safe for the common colour-vision deficiencies.
 
-The methods' colours (the registry) and the figures' agent colours come from here.
+The figures' colours (of the methods and of the rovers, :mod:`pareto_rovers.plots.style`)
+come from here.
 """
 
 from __future__ import annotations

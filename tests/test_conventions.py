@@ -373,21 +373,30 @@ def test_computation_writes_no_file(sim1, tmp_path, monkeypatch):
 
 
 def test_every_method_is_one_complete_registry_entry():
-    """Names, labels, colours and markers are distinct; every marker has its Bokeh glyph;
-    every evolutionary algorithm is a method; stage methods exist and fill options fields."""
-    from pareto_rovers.plots.style import BOKEH_MARKERS, method_style
+    """Every evolutionary algorithm is a method; stage methods exist and fill options fields."""
     from pareto_rovers.solvers import ALGORITHMS, METHODS
 
     entries = list(METHODS.values())
-    for attr in ("name", "label", "color", "marker"):
-        values = [getattr(m, attr) for m in entries]
-        assert len(set(values)) == len(values), attr
     assert set(ALGORITHMS) <= set(METHODS)
     for m in entries:
-        assert re.fullmatch(r"#[0-9A-F]{6}", m.color) and m.marker in BOKEH_MARKERS
-        assert method_style(m.name) == {"color": m.color, "marker": m.marker, "label": m.label}
         fields = {f.name for f in dataclasses.fields(m.options)}
         for field, stage in m.stages.items():
             assert field in fields and stage in METHODS, (m.name, field)
         assert not m.reuses_stages or m.stages, m.name
         assert m.summary and (m.extra is None) == (not m.requires)
+
+
+def test_every_method_has_one_style_and_every_style_a_method():
+    """The plots' table and the registry name the same methods; labels, colours and markers
+    are distinct, and every marker has its Bokeh glyph."""
+    from pareto_rovers.plots.style import BOKEH_MARKERS, METHOD_STYLES, method_style
+    from pareto_rovers.solvers import METHODS
+
+    assert set(METHOD_STYLES) == set(METHODS)
+    for attr in ("label", "color", "marker"):
+        values = [st[attr] for st in METHOD_STYLES.values()]
+        assert len(set(values)) == len(values), attr
+    for name, st in METHOD_STYLES.items():
+        assert set(st) == {"label", "color", "marker"}, name
+        assert re.fullmatch(r"#[0-9A-F]{6}", st["color"]) and st["marker"] in BOKEH_MARKERS
+        assert method_style(name) == st and method_style(name) is not st

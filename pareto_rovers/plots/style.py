@@ -1,8 +1,9 @@
 """One place for sizes, fonts and agent colours of every figure.
 
-Colours are the Okabe-Ito palette (safe for the common colour-vision deficiencies). A
-method's colour, marker and label are its registry entry's
-(:data:`~pareto_rovers.solvers.registry.METHODS`).
+Colours are the Okabe-Ito palette (safe for the common colour-vision deficiencies). How
+every figure draws a method, its label, colour and marker, is :data:`METHOD_STYLES`, keyed by
+the names of the registry (:data:`~pareto_rovers.solvers.registry.METHODS`) without loading
+it.
 """
 
 from __future__ import annotations
@@ -15,9 +16,9 @@ import matplotlib as mpl
 from matplotlib.figure import Figure
 
 from ..palette import OKABE_ITO
-from ..solvers.registry import METHODS
 
 __all__ = [
+    "METHOD_STYLES",
     "method_style",
     "bokeh_marker",
     "BOKEH_MARKERS",
@@ -51,6 +52,21 @@ RC = {
 }
 
 
+#: Every method's legend label, colour and matplotlib marker, by method name: one entry per
+#: method of the registry. Each method has its own marker too, so figures survive grey-scale
+#: printing.
+METHOD_STYLES: dict[str, dict[str, str]] = {
+    "weighted-sum": {"color": OKABE_ITO["blue"], "marker": "o", "label": "weighted sum"},
+    "epsilon-constraint": {"color": OKABE_ITO["orange"], "marker": "s", "label": "ε-constraint"},
+    "nsga2": {"color": OKABE_ITO["green"], "marker": "^", "label": "NSGA-II"},
+    "hybrid": {"color": OKABE_ITO["vermillion"], "marker": "D", "label": "hybrid"},
+    "nsga3": {"color": OKABE_ITO["purple"], "marker": "v", "label": "NSGA-III"},
+    "moead": {"color": OKABE_ITO["sky"], "marker": "P", "label": "MOEA/D"},
+    "smsemoa": {"color": OKABE_ITO["grey"], "marker": "X", "label": "SMS-EMOA"},
+    "agemoea2": {"color": OKABE_ITO["black"], "marker": "*", "label": "AGE-MOEA2"},
+    "fixed-weights": {"color": OKABE_ITO["yellow"], "marker": "p", "label": "fixed weights"},
+}
+
 #: Bokeh's names for the methods' matplotlib markers (the explorer page's glyphs).
 BOKEH_MARKERS = {
     "o": "circle",
@@ -72,10 +88,10 @@ def bokeh_marker(method: str) -> str:
 
 def method_style(method: str) -> dict[str, Any]:
     """Colour, marker and legend label of a method (grey circle for unknown names)."""
-    entry = METHODS.get(method)
+    entry = METHOD_STYLES.get(method)
     if entry is None:
         return {"color": OKABE_ITO["grey"], "marker": "o", "label": method}
-    return {"color": entry.color, "marker": entry.marker, "label": entry.label}
+    return dict(entry)
 
 
 def agent_color(i: int, leader: int) -> str:

@@ -1,11 +1,12 @@
-"""Every method the toolkit runs, in one table: its options, how it runs, how it is drawn.
+"""Every method the toolkit runs, in one table: its options, how it runs, what it needs.
 
-A :class:`Method` holds all the toolkit knows of a method: the class of its options, the
-function that computes its front, its label, colour and marker in every figure, which other
-methods' option tables fill its stage options, and whether a sweep hands it those methods'
-stored fronts. The sweep, the runner, the figures, compare, report and the documentation all
-read :data:`METHODS`; nothing else switches on a method's name. Adding a method is one
-module with its front function and one entry here.
+A :class:`Method` holds all the solvers know of a method: the class of its options, the
+function that computes its front, which other methods' option tables fill its stage options,
+and whether a sweep hands it those methods' stored fronts. The sweep, the runner, compare,
+selection and the documentation read :data:`METHODS`; nothing else switches on a method's
+name. How figures draw a method (its label, colour and marker) is the plots' own table,
+keyed by the same names (:data:`~pareto_rovers.plots.style.METHOD_STYLES`). Adding a method
+is one module with its front function, one entry here and one style there.
 """
 
 from __future__ import annotations
@@ -17,7 +18,6 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from ..front import Front
-from ..palette import OKABE_ITO
 from .epsilon import epsilon_constraint_front
 from .evolutionary import evolve_front
 from .fixed_weights import check_fixed_weights, fixed_weights_front
@@ -35,14 +35,10 @@ from .weighted_sum import weighted_sum_front
 
 __all__ = ["Method", "METHODS", "METHOD_NAMES", "DEFAULT_METHODS", "method"]
 
-# Colours from the Okabe-Ito palette; each method also has its own marker, so figures survive
-# grey-scale printing.
-_C = OKABE_ITO
-
 
 @dataclasses.dataclass(frozen=True)
 class Method:
-    """One method: what it takes, how it runs, how it is shown.
+    """One method: what it takes, how it runs, what it needs.
 
     Attributes
     ----------
@@ -54,8 +50,6 @@ class Method:
         Its options (their declaration is the only place of their defaults).
     front : callable
         ``front(target, *, seed, **kwargs, **options) -> Front``.
-    label, color, marker : str
-        Legend label, colour (hex) and matplotlib marker in every figure.
     stages : mapping of str to str
         Stage options: option field -> the method whose ``[methods.<name>]`` table fills it.
     reuses_stages : bool
@@ -89,9 +83,6 @@ class Method:
     summary: str
     options: type[MethodOptions]
     front: Callable[..., Front]
-    label: str
-    color: str
-    marker: str
     stages: Mapping[str, str] = dataclasses.field(default_factory=dict)
     reuses_stages: bool = False
     payoff: bool = False
@@ -133,15 +124,12 @@ class Method:
         return self.front(target, **kwargs, **options.to_dict())
 
 
-def _evolutionary(name: str, summary: str, label: str, color: str, marker: str, **kw) -> Method:
+def _evolutionary(name: str, summary: str, **kw) -> Method:
     return Method(
         name=name,
         summary=summary,
         options=EvolutionaryOptions,
         front=functools.partial(evolve_front, algorithm=name),
-        label=label,
-        color=color,
-        marker=marker,
         robust=True,
         **kw,
     )
@@ -153,9 +141,6 @@ _ENTRIES = (
         summary="the paper's method: one weighted sum per weight a1, multistart SLSQP",
         options=WeightedSumOptions,
         front=weighted_sum_front,
-        label="weighted sum",
-        color=_C["blue"],
-        marker="o",
         payoff=True,
         scalarized=True,
         cost=1,
@@ -165,53 +150,30 @@ _ENTRIES = (
         summary="the best f2 with f1 bounded, bounds over the payoff range, multistart SLSQP",
         options=EpsilonOptions,
         front=epsilon_constraint_front,
-        label="ε-constraint",
-        color=_C["orange"],
-        marker="s",
         payoff=True,
         cost=2,
     ),
-    _evolutionary(
-        "nsga2",
-        "pymoo's NSGA-II with the rover repair and path crossover",
-        "NSGA-II",
-        _C["green"],
-        "^",
-    ),
+    _evolutionary("nsga2", "pymoo's NSGA-II with the rover repair and path crossover"),
     Method(
         name="hybrid",
         summary="NSGA-II seeded with both SLSQP fronts, a focused run and a push",
         options=HybridOptions,
         front=hybrid_front,
-        label="hybrid",
-        color=_C["vermillion"],
-        marker="D",
         stages={"weighted_sum": "weighted-sum", "epsilon": "epsilon-constraint"},
         reuses_stages=True,
         payoff=True,
         robust=True,
         cost=3,
     ),
-    _evolutionary("nsga3", "pymoo's NSGA-III", "NSGA-III", _C["purple"], "v"),
-    _evolutionary("moead", "pymoo's MOEA/D (constraints as a penalty)", "MOEA/D", _C["sky"], "P"),
-    _evolutionary("smsemoa", "pymoo's SMS-EMOA", "SMS-EMOA", _C["grey"], "X"),
-    _evolutionary(
-        "agemoea2",
-        "pymoo's AGE-MOEA2",
-        "AGE-MOEA2",
-        _C["black"],
-        "*",
-        extra="agemoea2",
-        requires=("numba",),
-    ),
+    _evolutionary("nsga3", "pymoo's NSGA-III"),
+    _evolutionary("moead", "pymoo's MOEA/D (constraints as a penalty)"),
+    _evolutionary("smsemoa", "pymoo's SMS-EMOA"),
+    _evolutionary("agemoea2", "pymoo's AGE-MOEA2", extra="agemoea2", requires=("numba",)),
     Method(
         name="fixed-weights",
         summary="the hybrid on the leader's path alone, the weights held at a rule's matrix",
         options=FixedWeightsOptions,
         front=fixed_weights_front,
-        label="fixed weights",
-        color=_C["yellow"],
-        marker="p",
         stages={"hybrid": "hybrid"},
         payoff=True,
         rovers_only=True,
