@@ -43,7 +43,7 @@ from best_known import load_best_known  # noqa: E402
 
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.solvers.budget import Budget, progress_front  # noqa: E402
-from pareto_rovers.sweep.results import SweepData, load_sweep  # noqa: E402
+from pareto_rovers.storage.sweep_results import SweepData, load_sweep  # noqa: E402
 
 METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
 PLANNED = ("weighted-sum", "epsilon-constraint", "hybrid")  # methods that plan by their budget

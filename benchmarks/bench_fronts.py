@@ -38,7 +38,7 @@ from best_known import load_best_known  # noqa: E402
 
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.front import nondominated_mask  # noqa: E402
-from pareto_rovers.sweep.results import load_sweep  # noqa: E402
+from pareto_rovers.storage.sweep_results import load_sweep  # noqa: E402
 
 
 def supported(F: np.ndarray) -> np.ndarray:

@@ -34,7 +34,7 @@ sys.path.insert(0, str(REPO))
 
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.front import nondominated_mask  # noqa: E402
-from pareto_rovers.sweep.results import load_sweep  # noqa: E402
+from pareto_rovers.storage.sweep_results import load_sweep  # noqa: E402
 
 PLANS = {"sim2": "nominal plan (sim2)", "sim2_robust": "robust plan (sim2_robust)"}
 MIN_SHARE = 0.9

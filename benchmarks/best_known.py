@@ -33,8 +33,8 @@ from pareto_rovers import DesignLayout, load_scenario  # noqa: E402
 from pareto_rovers.front import nondominated_mask  # noqa: E402
 from pareto_rovers.solvers import RoverSearchModel, evolve_front, hybrid_front  # noqa: E402
 from pareto_rovers.storage import atomic_write_text  # noqa: E402
+from pareto_rovers.storage.sweep_results import load_sweep  # noqa: E402
 from pareto_rovers.storage.tables import csv_text  # noqa: E402
-from pareto_rovers.sweep.results import load_sweep  # noqa: E402
 
 FOLDER = ROOT / "benchmarks" / "best_known"
 SCENARIOS = {"sim1": ROOT / "configs" / "sim1.toml", "sim2": ROOT / "configs" / "sim2.toml"}

@@ -17,7 +17,7 @@ from pareto_rovers.solvers.budget import CHECKPOINTS, Budget, Clock, progress_fr
 from pareto_rovers.solvers.hybrid import EVOLUTION_SHARES, SLSQP_SHARES, hybrid_front
 from pareto_rovers.solvers.options import EvolutionaryOptions, PayoffOptions, WeightedSumOptions
 from pareto_rovers.solvers.registry import METHODS
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 #: Small stage options, so that a budget of a few thousand evaluations runs past them.
 SMALL = {

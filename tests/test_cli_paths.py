@@ -14,7 +14,7 @@ from pareto_rovers import load_scenario
 from pareto_rovers.cli import main
 from pareto_rovers.solvers import payoff_table
 from pareto_rovers.solvers.scalarize import make_scalar
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 
 @pytest.fixture(scope="module")

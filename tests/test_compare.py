@@ -20,7 +20,7 @@ from pareto_rovers import DesignLayout, load_scenario
 from pareto_rovers.analysis.compare import compare_sweep
 from pareto_rovers.cli import main
 from pareto_rovers.front import MIN_SENSES, ROVER_SENSES, Front
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep
 from pareto_rovers.sweep.spec import load_spec
 from pareto_rovers.sweep.tasks import TaskOutcome

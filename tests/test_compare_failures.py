@@ -20,7 +20,7 @@ from pareto_rovers.cli import main
 from pareto_rovers.front import Front
 from pareto_rovers.plots.fronts import front_overlay_data
 from pareto_rovers.senses import MIN_SENSES
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep
 from pareto_rovers.sweep.spec import load_spec
 from pareto_rovers.sweep.tasks import TaskOutcome

@@ -14,7 +14,7 @@ from pareto_rovers.solvers import (
     hybrid_front,
     weighted_sum_front,
 )
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 SIM1 = (CONFIGS_DIR / "sim1.toml").as_posix()
 TINY = """

@@ -19,7 +19,7 @@ from conftest import REPO_ROOT, tiny_sweep
 from pareto_rovers import DesignLayout, simulate
 from pareto_rovers.cli import main
 from pareto_rovers.model.objectives import cell_indices
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 playwright = pytest.importorskip("playwright.sync_api")

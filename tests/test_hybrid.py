@@ -25,8 +25,8 @@ from pareto_rovers.solvers import (
 from pareto_rovers.solvers.budget import Clock
 from pareto_rovers.solvers.hybrid import hybrid_front
 from pareto_rovers.storage import load_front, read_parquet_with_meta
+from pareto_rovers.storage.sweep_results import load_sweep
 from pareto_rovers.sweep.executors import SerialExecutor
-from pareto_rovers.sweep.results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep
 from pareto_rovers.sweep.spec import load_spec
 

@@ -16,7 +16,7 @@ from pareto_rovers import simulate
 from pareto_rovers.analysis.selection import Rule, choose_point
 from pareto_rovers.cli import main
 from pareto_rovers.export.plan import build_plan, yaw_from_heading
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 
 @pytest.fixture(scope="module")

@@ -21,7 +21,7 @@ from pareto_rovers.plots.paths import path_data
 from pareto_rovers.plots.weights import weights_data
 from pareto_rovers.solvers.budget import CHECKPOINTS
 from pareto_rovers.solvers.scalarize import normalized
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 
 @pytest.fixture(scope="module")

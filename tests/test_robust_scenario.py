@@ -206,7 +206,7 @@ def test_a_robust_sweep_is_stored_stressed_and_drawn_as_robust(tmp_path):
     (tmp_path / "sweep.toml").write_text(TINY, encoding="utf-8")
     out = tmp_path / "out"
     assert main(["sweep", str(tmp_path / "sweep.toml"), "--out", str(out), "--quiet"]) == 0
-    from pareto_rovers.sweep.results import load_sweep
+    from pareto_rovers.storage.sweep_results import load_sweep
 
     data = load_sweep(out)
     tid = data.task_ids("sim1")[0]

@@ -16,7 +16,7 @@ from pareto_rovers.cli import main
 from pareto_rovers.model.perturbation import Perturbation, PerturbationError
 from pareto_rovers.model.problem import evaluate_designs
 from pareto_rovers.model.trial_settings import StressSettings
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 
 @pytest.fixture(scope="module")

@@ -30,7 +30,7 @@ from pareto_rovers import evaluate_designs, load_scenario
 from pareto_rovers.cli import main
 from pareto_rovers.front import KEY_COLUMNS, nondominated_mask
 from pareto_rovers.storage import read_parquet_with_meta
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 METHODS = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
 SEEDS = [0, 1]

@@ -20,7 +20,7 @@ import pandas as pd
 
 from ..front import nondominated_mask
 from ..solvers.budget import Budget, progress_front
-from ..sweep.results import SweepData
+from ..storage.sweep_results import SweepData
 from .indicators import REFERENCE, bounds_of, coverage, hypervolume, igd_plus, spacing
 
 __all__ = ["Comparison", "compare_sweep", "summary_markdown"]
@@ -51,8 +51,8 @@ class Comparison:
         One row per task, every task: ``scenario, method, seed, status, n_points, hv,
         hv_ratio`` (hypervolume over the reference front's), ``igd_plus, spacing``,
         ``seconds`` (the run's wall time, its stages included:
-        :meth:`~pareto_rovers.sweep.results.SweepData.seconds`), ``message``; indicators are
-        NaN for a failed task.
+        :meth:`~pareto_rovers.storage.sweep_results.SweepData.seconds`), ``message``;
+        indicators are NaN for a failed task.
     summary : pandas.DataFrame
         Per scenario and method: ``tasks``, ``seeds`` (tasks that ran), ``failed``,
         ``empty``, then mean, standard deviation, min and max over the seeds that ran.

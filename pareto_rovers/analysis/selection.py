@@ -31,7 +31,7 @@ import pandas as pd
 from ..front import KEY_COLUMNS, nondominated_mask
 from ..solvers.registry import METHODS
 from ..solvers.scalarize import normalized
-from ..sweep.results import SweepData
+from ..storage.sweep_results import SweepData
 from .indicators import bounds_of, normalize
 
 __all__ = [

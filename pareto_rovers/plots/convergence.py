@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..analysis.indicators import bounds_of, hypervolume
-from ..sweep.results import SweepData
+from ..storage.sweep_results import SweepData
 from .style import COLUMN_WIDTH, legend, method_style, new_figure, styled
 
 __all__ = ["ConvergenceSeries", "ConvergenceData", "convergence_data", "plot_convergence"]

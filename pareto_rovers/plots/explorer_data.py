@@ -21,7 +21,7 @@ from ..errors import InputError
 from ..front import KEY_COLUMNS, nondominated_mask
 from ..model.objectives import cell_indices, objectives
 from ..model.swarm import simulate
-from ..sweep.results import SweepData
+from ..storage.sweep_results import SweepData
 
 __all__ = ["RoverViews", "RobustView", "ScenarioView", "explorer_data", "HIST_BINS"]
 
@@ -121,7 +121,8 @@ class ScenarioView:
         point's trials that keep every constraint; NaN for points off the pooled front),
         ``f1_robust`` and ``f2_robust``.
     objective_names : (str, str)
-        What f1 and f2 are (:meth:`~pareto_rovers.sweep.results.SweepData.objective_names`).
+        What f1 and f2 are
+        (:meth:`~pareto_rovers.storage.sweep_results.SweepData.objective_names`).
     """
 
     label: str

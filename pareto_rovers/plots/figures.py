@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..analysis.selection import Chosen
 from ..storage import save_figure
-from ..sweep.results import SweepData
+from ..storage.sweep_results import SweepData
 from .convergence import convergence_data, plot_convergence
 from .fronts import front_overlay_data, plot_front_overlay
 from .headings import heading_data, plot_headings

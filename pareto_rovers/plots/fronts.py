@@ -10,7 +10,7 @@ import pandas as pd
 from ..analysis.indicators import bounds_of
 from ..analysis.selection import Chosen
 from ..front import nondominated_mask
-from ..sweep.results import SweepData
+from ..storage.sweep_results import SweepData
 from .style import COLUMN_WIDTH, legend, method_style, new_figure, styled
 
 __all__ = ["FrontSeries", "FrontOverlayData", "front_overlay_data", "plot_front_overlay"]

@@ -18,7 +18,7 @@ from ..analysis.compare import Comparison
 from ..analysis.selection import Chosen
 from ..model.design import DesignLayout
 from ..model.paper import PAPER_RUNS, PAPER_WEIGHTS
-from ..sweep.results import SweepData
+from ..storage.sweep_results import SweepData
 
 __all__ = ["build_report"]
 

@@ -4,6 +4,7 @@
 - :mod:`.tables`: parquet with JSON metadata, JSON, CSV, package versions;
 - :mod:`.fronts`: front files (schema, metadata, validated reading);
 - :mod:`.sweep_folder`: a sweep's output folder (its spec, task files, assembled tables);
+- :mod:`.sweep_results`: a finished sweep read back and validated (``load_sweep``);
 - :mod:`.solution`: the files of a single solve;
 - :mod:`.plan`: a chosen plan (plan.json and one waypoint CSV per rover);
 - :mod:`.stress`: a stressed plan (stress.parquet, stress.json, its figure) and a robust
