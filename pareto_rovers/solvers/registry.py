@@ -2,11 +2,12 @@
 
 A :class:`Method` holds all the solvers know of a method: the class of its options, the
 function that computes its front, which other methods' option tables fill its stage options,
-and whether a sweep hands it those methods' stored fronts. The sweep, the runner, compare,
-selection and the documentation read :data:`METHODS`; nothing else switches on a method's
-name. How figures draw a method (its label, colour and marker) is the plots' own table,
-keyed by the same names (:data:`~pareto_rovers.plots.style.METHOD_STYLES`). Adding a method
-is one module with its front function, one entry here and one style there.
+and whether a sweep hands it those methods' stored fronts. The sweep, the runner, the
+choice rules, the command line and the documentation read :data:`METHODS`; nothing else
+switches on a method's name. How figures draw a method (its label, colour and marker) is
+the plots' own table, keyed by the same names
+(:data:`~pareto_rovers.plots.style.METHOD_STYLES`). Adding a method is one module with its
+front function, one entry here and one style there.
 """
 
 from __future__ import annotations
