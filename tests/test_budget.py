@@ -16,7 +16,7 @@ from pareto_rovers.solvers.budget import CHECKPOINTS, Budget, Clock, progress_fr
 from pareto_rovers.solvers.hybrid import EVOLUTION_SHARES, SLSQP_SHARES, hybrid_front
 from pareto_rovers.solvers.options import EvolutionaryOptions, PayoffOptions, WeightedSumOptions
 from pareto_rovers.solvers.registry import METHODS
-from pareto_rovers.sweep.results import load_sweep
+from pareto_rovers.storage.sweep_results import load_sweep
 
 #: Small stage options, so that a budget of a few thousand evaluations runs past them.
 SMALL = {
@@ -221,13 +221,15 @@ def test_the_hybrid_splits_its_budget_by_its_shares(sim1):
         hybrid_front(sim1, stages=(h, h), budget=budget)
 
 
-#: ZDT1 in 3 variables: one SLSQP start per objective costs about 54 evaluations.
-SMALL_ZDT1 = {**SMALL["hybrid"], "pop_size": 8}
+#: Small hybrid options for ZDT2 in 3 variables (one SLSQP start per objective: 54 evaluations).
+SMALL_ZDT = {**SMALL["hybrid"], "pop_size": 8}
 
 
 @pytest.mark.parametrize(
     ("budget", "payoff_starts", "full"),
     [
+        # ZDT2 of 3 variables: the one-start probe takes 54 evaluations (scipy >= 1.17's SLSQP;
+        # ZDT1's, started at its sqrt singularity, runs to the iteration limit)
         (4000, 3, True),  # the probe took ~1.4%: 3 x 1.4% fits twice the table's 25%
         (400, 3, False),  # the probe ran out of its 5%: it is the table
         (1500, 40, False),  # the probe took ~3.6%, but 40 starts would not fit
@@ -236,8 +238,8 @@ SMALL_ZDT1 = {**SMALL["hybrid"], "pop_size": 8}
 def test_the_hybrid_decides_its_payoff_table_from_its_probe(budget, payoff_starts, full):
     from pymoo.problems import get_problem
 
-    zdt1 = get_problem("zdt1", n_var=3)
-    h = hybrid_front(zdt1, seed=0, payoff_starts=payoff_starts, budget=budget, **SMALL_ZDT1)
+    zdt2 = get_problem("zdt2", n_var=3)
+    h = hybrid_front(zdt2, seed=0, payoff_starts=payoff_starts, budget=budget, **SMALL_ZDT)
     st = h.meta["stages"]
     assert st["payoff_full_table"] is full
     assert h.meta["payoff"]["starts"] == (payoff_starts if full else 1)
@@ -250,7 +252,7 @@ def test_the_hybrid_decides_its_payoff_table_from_its_probe(budget, payoff_start
     else:
         assert probe < SLSQP_SHARES["probe"] < payoff_starts * probe / 2
     assert 0.95 * budget <= h.meta["evaluations"] <= 1.05 * budget
-    again = hybrid_front(zdt1, seed=0, payoff_starts=payoff_starts, budget=budget, **SMALL_ZDT1)
+    again = hybrid_front(zdt2, seed=0, payoff_starts=payoff_starts, budget=budget, **SMALL_ZDT)
     np.testing.assert_array_equal(again.F, h.F)  # an evaluation budget: the same bits
 
 

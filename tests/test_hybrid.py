@@ -23,8 +23,8 @@ from pareto_rovers.solvers import (
 from pareto_rovers.solvers.budget import Clock
 from pareto_rovers.solvers.hybrid import hybrid_front
 from pareto_rovers.storage import load_front, read_parquet_with_meta
+from pareto_rovers.storage.sweep_results import load_sweep
 from pareto_rovers.sweep.executors import SerialExecutor
-from pareto_rovers.sweep.results import load_sweep
 from pareto_rovers.sweep.runner import run_sweep
 from pareto_rovers.sweep.spec import load_spec
 
@@ -289,7 +289,7 @@ def test_the_focused_stage_searches_the_largest_areas(by_itself):
 
 def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
     from pareto_rovers.solvers.hybrid import _focus
-    from pareto_rovers.solvers.search import search_model
+    from pareto_rovers.solvers.search_models import search_model
     from pareto_rovers.solvers.streams import Stream
 
     model = search_model(sim1)

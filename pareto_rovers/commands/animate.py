@@ -24,7 +24,7 @@ def run(args: argparse.Namespace) -> int:
     from ..plots.animation import animation_data, render_animation
     from ..plots.paths import path_data
     from ..storage import atomic_write_bytes, check_writable_dir, prepare_output_dir
-    from ..sweep.results import load_sweep
+    from ..storage.sweep_results import load_sweep
     from .common import chosen_points, one_scenario
 
     data = load_sweep(args.dir)

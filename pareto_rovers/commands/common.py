@@ -6,7 +6,7 @@ import argparse
 
 from ..analysis.selection import Chosen, NoSuchPoint, Rule, choose_points
 from ..errors import InputError
-from ..sweep.results import SweepData
+from ..storage.sweep_results import SweepData
 
 __all__ = ["resolve_scenarios", "one_scenario", "chosen_points", "choice_rule", "one_rule"]
 

@@ -34,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
     from ..analysis.compare import compare_sweep, summary_markdown
     from ..plots.figures import render_figures
     from ..storage import atomic_write_text, csv_text, prepare_output_dir
-    from ..sweep.results import load_sweep
+    from ..storage.sweep_results import load_sweep
     from .common import chosen_points
 
     data = load_sweep(args.dir)

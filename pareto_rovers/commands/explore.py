@@ -36,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
     from ..plots.explorer import explorer_page
     from ..plots.explorer_data import explorer_data
     from ..storage import atomic_write_text, check_writable_dir, prepare_output_dir
-    from ..sweep.results import load_sweep
+    from ..storage.sweep_results import load_sweep
     from .common import choice_rule, resolve_scenarios
 
     data = load_sweep(args.dir)

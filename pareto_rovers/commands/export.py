@@ -22,7 +22,7 @@ def run(args: argparse.Namespace) -> int:
     """Choose, simulate, write the plan atomically."""
     from ..export.plan import build_plan
     from ..storage import check_writable_dir, prepare_output_dir, save_plan
-    from ..sweep.results import load_sweep
+    from ..storage.sweep_results import load_sweep
     from .common import chosen_points, one_rule, one_scenario
 
     data = load_sweep(args.dir)

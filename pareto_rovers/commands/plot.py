@@ -35,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
     """Validate, render, list the files."""
     from ..plots.figures import render_figures
     from ..storage import prepare_output_dir
-    from ..sweep.results import load_sweep
+    from ..storage.sweep_results import load_sweep
     from .common import chosen_points, resolve_scenarios
 
     data = load_sweep(args.dir)

@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
     from ..plots.figures import render_figures
     from ..plots.report import build_report
     from ..storage import atomic_write_text, check_writable_dir, prepare_output_dir, versions
-    from ..sweep.results import load_sweep
+    from ..storage.sweep_results import load_sweep
     from .common import chosen_points
 
     data = load_sweep(args.dir)

@@ -100,9 +100,9 @@ def settings_of(args: argparse.Namespace, table: dict, source: str):
     InputError
         A bad value, naming the flag (or the stored table's key) and why.
     """
-    from ..analysis.stress import StressSettings
     from ..errors import InputError
     from ..model.perturbation import PerturbationError
+    from ..model.trial_settings import StressSettings
 
     given = {key: getattr(args, flag[2:].replace("-", "_")) for flag, key in FLAGS.items()}
     given = {k: v for k, v in given.items() if v is not None}
@@ -166,7 +166,7 @@ def _run_all(args: argparse.Namespace) -> int:
     from ..analysis.selection import pooled_front
     from ..errors import InputError
     from ..storage import check_writable_dir, prepare_output_dir, save_robust
-    from ..sweep.results import load_sweep
+    from ..storage.sweep_results import load_sweep
     from .common import one_scenario
 
     data = load_sweep(args.dir)
@@ -212,7 +212,7 @@ def _run_one(args: argparse.Namespace) -> int:
     from ..plots.paths import path_data
     from ..plots.stress import plot_stress
     from ..storage import check_writable_dir, prepare_output_dir, save_stress
-    from ..sweep.results import load_sweep
+    from ..storage.sweep_results import load_sweep
     from .common import chosen_points, one_rule, one_scenario
 
     data = load_sweep(args.dir)

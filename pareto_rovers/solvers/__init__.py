@@ -60,7 +60,8 @@ __getattr__, __dir__ = lazy_exports(
         ".payoff": ["PayoffTable", "payoff_table"],
         ".registry": ["METHODS", "Method"],
         ".rover_search": ["RoverSearchModel"],
-        ".search": ["PymooSearchModel", "SearchModel", "search_model"],
+        ".search": ["PymooSearchModel", "SearchModel"],
+        ".search_models": ["search_model"],
         ".weighted_sum": ["solve_weighted_sum", "weighted_sum_front"],
     },
 )

@@ -28,8 +28,8 @@ from pymoo.core.termination import Termination
 from pymoo.optimize import minimize
 from pymoo.util.ref_dirs import get_reference_directions
 
-from ..analysis.indicators import bounds_of, hypervolume
 from ..front import Front, nondominated_mask
+from ..hypervolume import bounds_of, hypervolume
 from ..model.problem import RoverProblem
 from ..model.repair import RoverRepair
 from ..model.scenario import Scenario
@@ -37,7 +37,8 @@ from .budget import Clock
 from .operators import PathBlend
 from .options import EvolutionaryOptions
 from .rover_search import RoverSearchModel
-from .search import SearchModel, search_model
+from .search import SearchModel
+from .search_models import search_model
 from .streams import Stream, child_rng
 
 __all__ = ["ALGORITHMS", "evolve_front"]
