@@ -19,6 +19,7 @@ nav:
   - The model: model.md
   - Benchmarks: benchmarks.md
   - Experiments: experiments.md
+  - Development: development.md
   - API reference: api.md
 hooks:
   - docs/hooks.py

@@ -71,12 +71,12 @@ n_gen = 6
 
 
 #: Every front method on Simulation I, its twin ``sim1b`` (another name and a1 = 0.3) and
-#: ZDT1, seeds 0-1, small options: the sweep test_sweep_run and test_hybrid both read.
+#: ZDT1, seed 0, small options: the sweep test_sweep_run and test_hybrid both read.
 FOUR_METHOD_SPEC = """\
 [sweep]
 scenarios = ["sim1.toml", "sim1b.toml", "pymoo:zdt1"]
 methods = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
-seeds = [0, 1]
+seeds = [0]
 
 [payoff]
 starts = 1

@@ -86,6 +86,7 @@ def budgeted(sim1):
     return {name: run(sim1, name, EVALS) for name in SMALL}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(SMALL))
 def test_an_evaluation_budget_stops_within_five_percent_and_is_used(sim1, budgeted, name):
     front = budgeted[name]
@@ -97,6 +98,7 @@ def test_an_evaluation_budget_stops_within_five_percent_and_is_used(sim1, budget
     pd.testing.assert_frame_equal(front.data, again.data, check_exact=True)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(SMALL))
 def test_a_time_budget_stops_the_run(sim1, name):
     t0 = time.perf_counter()
@@ -108,6 +110,7 @@ def test_a_time_budget_stops_the_run(sim1, name):
     assert len(front) > 0
 
 
+@pytest.mark.slow
 def test_slsqp_stops_inside_a_start_when_the_budget_is_spent(sim1):
     # one weighted sum with many iterations' worth of budget left out: the start is cut short
     from pareto_rovers.solvers import solve_weighted_sum
@@ -117,11 +120,16 @@ def test_slsqp_stops_inside_a_start_when_the_budget_is_spent(sim1):
     assert cut.nfev <= 1.05 * (full.nfev // 2) < full.nfev
 
 
-def test_a_larger_budget_refines_the_slsqp_fronts(sim1):
+def test_a_larger_budget_refines_the_slsqp_fronts():
+    # the rounds are the same code on any problem; BNH (constrained) solves in a blink, where
+    # Simulation I takes seconds a front (every method's budget on it: the tests above)
+    from pymoo.problems import get_problem
+
+    bnh = get_problem("bnh")
     for name, key in (("weighted-sum", "a1"), ("epsilon-constraint", "eps")):
         opts = METHODS[name].options.from_mapping(SMALL[name])
-        plain = METHODS[name].run(sim1, opts, seed=0, payoff=PayoffOptions(starts=1))
-        more = run(sim1, name, 2 * plain.meta["evaluations"])
+        plain = METHODS[name].run(bnh, opts, seed=0, payoff=PayoffOptions(starts=1))
+        more = run(bnh, name, 2 * plain.meta["evaluations"])
         assert len(more.meta[key]) > len(plain.meta[key])  # rounds of halfway solves
         ideal, nadir = bounds_of(plain.F, more.F)
         assert hypervolume(more.F, ideal, nadir) >= hypervolume(plain.F, ideal, nadir)
@@ -137,6 +145,7 @@ def test_coarse_to_fine_spans_the_range_first():
         assert sorted(coarse_to_fine(n)) == list(range(n))
 
 
+@pytest.mark.slow
 def test_a_budgeted_epsilon_front_solves_its_bounds_coarse_to_fine(sim1, budgeted):
     def bounds(front):
         p = front.meta["payoff"]
@@ -151,6 +160,7 @@ def test_a_budgeted_epsilon_front_solves_its_bounds_coarse_to_fine(sim1, budgete
 # -- progress ------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(SMALL))
 def test_progress_never_loses_a_point_and_ends_at_the_front(budgeted, name):
     front = budgeted[name]
@@ -200,6 +210,7 @@ def test_a_clock_stage_caps_what_runs_inside_it():
 # -- the hybrid's shares -------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_the_hybrid_splits_its_budget_by_its_shares(sim1):
     budget = 20000
     h = run(sim1, "hybrid", budget)
@@ -225,6 +236,7 @@ def test_the_hybrid_splits_its_budget_by_its_shares(sim1):
 SMALL_ZDT = {**SMALL["hybrid"], "pop_size": 8}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("budget", "payoff_starts", "full"),
     [
@@ -270,6 +282,7 @@ def budget_sweep(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_sweep_budget_reaches_every_task_and_its_progress_is_stored(budget_sweep):
     data = load_sweep(budget_sweep)
     for t, meta in data.tasks.items():
@@ -281,6 +294,7 @@ def test_sweep_budget_reaches_every_task_and_its_progress_is_stored(budget_sweep
     assert not (budget_sweep / "trace_points.parquet").exists()
 
 
+@pytest.mark.slow
 def test_compare_scores_every_run_at_the_same_budget(budget_sweep, capsys):
     out = budget_sweep / "cmp"
     assert main(["compare", str(budget_sweep), "--at", "1000", "--out", str(out)]) == 0

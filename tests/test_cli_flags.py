@@ -122,6 +122,7 @@ def test_out_says_what_it_holds():
     assert "report.html" in helps["report"] and "(default DIR" in helps["report"]
 
 
+@pytest.mark.slow
 def test_explore_animate_and_report_write_into_their_out_folder(one, tmp_path, capsys):
     out = tmp_path / "new" / "folder"
     assert main(["explore", str(one), "--out", str(out)]) == 0
@@ -159,6 +160,7 @@ def test_a_command_that_needs_one_scenario_takes_the_only_one(one, tmp_path, cap
     assert (stressed / "stress.json").is_file()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", ["pick", "export", "animate", "stress"])
 def test_a_command_that_needs_one_scenario_refuses_several(two, command, capsys):
     before = _files(two)

@@ -34,6 +34,7 @@ def _record(folder):
     return json.loads((folder / "solution.json").read_text())
 
 
+@pytest.mark.slow
 def test_solve_a1_overrides_the_file_and_is_stored(in_tmp, capsys):
     # default folder: results/solve/<scenario>
     assert main(["solve", "sim1.toml", "--starts", "1"]) == 0
@@ -49,6 +50,7 @@ def test_solve_a1_overrides_the_file_and_is_stored(in_tmp, capsys):
     assert (rec["f1"], rec["f2"]) != (default["f1"], default["f2"])  # another trade-off
 
 
+@pytest.mark.slow
 def test_solve_with_the_papers_scalarization(in_tmp, capsys):
     assert main(["solve", "sim1.toml", "--starts", "1", "--scalarization", "paper"]) == 0
     rec = _record(in_tmp / "results" / "solve" / "sim1")
@@ -61,6 +63,7 @@ def test_solve_with_the_papers_scalarization(in_tmp, capsys):
     assert rec["fun"] == pytest.approx(float(scalar(F)[0]), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_sweep_methods_and_seeds_flags_end_to_end(in_tmp, capsys):
     # a scenario file is a one-scenario sweep; default folder results/<scenario name>
     assert main(["sweep", "sim1.toml", "--methods", "nsga2", "--seeds", "3,5", "--quiet"]) == 0
@@ -71,6 +74,7 @@ def test_sweep_methods_and_seeds_flags_end_to_end(in_tmp, capsys):
     assert not np.array_equal(a.X, b.X)  # two seeds, two fronts
 
 
+@pytest.mark.slow
 def test_explore_flags(sweep_dir, tmp_path, capsys):
     page = tmp_path / "one" / "explore.html"  # --out is the folder of the page
     argv = ["explore", str(sweep_dir), "--out", str(page.parent), "--scenario", "sim1"]
@@ -91,6 +95,7 @@ def test_explore_flags(sweep_dir, tmp_path, capsys):
     assert capsys.readouterr().err.startswith("error: --point: ") and not bad.exists()
 
 
+@pytest.mark.slow
 def test_point_flag_of_plot_animate_and_export(sweep_dir, tmp_path, capsys):
     data = load_sweep(sweep_dir)
     from pareto_rovers.analysis.selection import pooled_front

@@ -98,6 +98,7 @@ def load_scenario_text(text):
     return parse_scenario(tomllib.loads(text))
 
 
+@pytest.mark.slow
 def test_parquet_is_plain_pandas_readable(tmp_path):
     out = tmp_path / "sol"
     assert main(["solve", SIM1, "--starts", "1", "--out", str(out)]) == 0

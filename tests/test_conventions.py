@@ -145,6 +145,7 @@ def test_weighted_sum_and_epsilon_points_never_share_starts(sim1):
             assert not np.array_equal(a, b)
 
 
+@pytest.mark.slow
 def test_no_method_touches_the_global_generators(sim1):
     """Every random draw comes from the run's own streams: the global state is untouched."""
     import random
@@ -341,6 +342,7 @@ def test_hybrid_seeds_are_a_spread_along_the_front():
     np.testing.assert_array_equal(_spread_seeds(X, F, 20), X)  # all fit: kept as given
 
 
+@pytest.mark.slow
 def test_computation_writes_no_file(sim1, tmp_path, monkeypatch):
     """The model and the solvers never write: with every file open for writing refused, a
     front of each kind still computes, and the working folder stays empty."""

@@ -26,6 +26,7 @@ def _hooks():
     return module
 
 
+@pytest.mark.slow
 def test_the_readme_tour_runs_and_prints_what_it_says(monkeypatch):
     block = re.search(r"```python\n(.*?)```", README, re.S).group(1)
     monkeypatch.chdir(REPO_ROOT)

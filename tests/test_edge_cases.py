@@ -1,6 +1,7 @@
 """Edge cases a user meets: each test names the case and what the toolkit does in it."""
 
 import numpy as np
+import pytest
 from conftest import CONFIGS_DIR
 
 from pareto_rovers import evaluate_designs, load_scenario
@@ -9,11 +10,10 @@ from pareto_rovers.analysis.selection import choose_point
 from pareto_rovers.cli import main
 from pareto_rovers.model.repair import close_leader_path
 from pareto_rovers.solvers import (
-    epsilon_constraint_front,
     evolve_front,
     hybrid_front,
-    weighted_sum_front,
 )
+from pareto_rovers.storage import load_front
 from pareto_rovers.storage.sweep_results import load_sweep
 
 SIM1 = (CONFIGS_DIR / "sim1.toml").as_posix()
@@ -52,6 +52,7 @@ def test_mixed_layouts_replay_to_their_stored_objectives(tmp_path):
         assert ev.feasible[0] and ev.f1[0] == chosen.f1
 
 
+@pytest.mark.slow
 def test_figures_and_report_survive_a_scenario_without_feasible_points(tmp_path, capsys):
     # max spacing 0.5 per axis: the diamond's follower 1 starts 2 behind the leader
     bad = tmp_path / "tight.toml"
@@ -73,13 +74,16 @@ def test_figures_and_report_survive_a_scenario_without_feasible_points(tmp_path,
     assert len(err) == 2 and "no feasible point" in err[0]
 
 
-def test_hybrid_keeps_every_seed_even_with_a_small_population():
-    s = load_scenario(CONFIGS_DIR / "sim1.toml")
-    ws = weighted_sum_front(s, n_weights=5, starts=1, payoff_starts=1)
-    eps = epsilon_constraint_front(s, n_points=5, starts=1, payoff_starts=1)
-    hy = hybrid_front(s, pop_size=4, n_gen=1, stages=(ws, eps), payoff_starts=1,
-                      weighted_sum={"n_weights": 5, "starts": 1},
-                      epsilon={"n_points": 5, "starts": 1})  # fmt: skip
+@pytest.mark.slow
+def test_hybrid_keeps_every_seed_even_with_a_small_population(sim1, four_methods_built):
+    # the stored SLSQP fronts of the shared sweep: 3 + 3 seeds for a population of 4
+    tasks = four_methods_built / "uninterrupted" / "tasks"
+    ws = load_front(tasks / "sim1__weighted-sum__seed0.parquet")
+    eps = load_front(tasks / "sim1__epsilon-constraint__seed0.parquet")
+    assert len(ws) + len(eps) > 4
+    hy = hybrid_front(sim1, pop_size=4, n_gen=1, stages=(ws, eps), payoff_starts=1,
+                      weighted_sum={"n_weights": 3, "starts": 1},
+                      epsilon={"n_points": 3, "starts": 1})  # fmt: skip
     ideal, nadir = bounds_of(ws.F, eps.F, hy.F)
     assert hypervolume(hy.F, ideal, nadir) >= hypervolume(ws.F, ideal, nadir)
     assert hypervolume(hy.F, ideal, nadir) >= hypervolume(eps.F, ideal, nadir)
@@ -161,6 +165,7 @@ def test_a_pymoo_problem_named_otherwise_keeps_its_label(tmp_path):
     assert len(front) == int(data.runs["n_points"].iloc[0]) > 0
 
 
+@pytest.mark.slow
 def test_resume_accepts_an_option_spelled_out_at_its_default(tmp_path, capsys):
     """--resume compares resolved options: a default spelled out is the same sweep."""
     body = f'[sweep]\nscenarios = ["{SIM1}"]\nmethods = ["weighted-sum"]\n'

@@ -26,6 +26,8 @@ import pytest
 import timed_problem
 from conftest import CONFIGS_DIR, REPO_ROOT, TESTS_DIR, session_processes, task_files
 
+from pareto_rovers.cli import main
+
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(120)]
 
 SPEC = """\
@@ -66,6 +68,14 @@ def cli(*args: str, cwd: Path, preexec=None, timeout: float = 120) -> subprocess
         timeout=timeout,
         preexec_fn=preexec,
     )
+
+
+def in_process(argv: list[str], cwd: Path, monkeypatch, capsys) -> subprocess.CompletedProcess:
+    """``main(argv)`` in the test process, run from ``cwd``, as a finished process's record."""
+    monkeypatch.chdir(cwd)
+    code = main(argv)
+    captured = capsys.readouterr()
+    return subprocess.CompletedProcess(argv, code, captured.out, captured.err)
 
 
 def one_error_line(proc: subprocess.CompletedProcess) -> str:
@@ -135,12 +145,12 @@ COMMANDS = {
 
 
 @pytest.mark.parametrize("command", list(COMMANDS))
-def test_out_under_a_file_is_refused_in_one_line(work, command, tmp_path):
+def test_out_under_a_file_is_refused_in_one_line(work, command, tmp_path, monkeypatch, capsys):
     blocker = tmp_path / "a-file"
     blocker.write_text("not a folder\n", encoding="utf-8")
     out = blocker / "out"
     before = snapshot(work), snapshot(tmp_path)
-    proc = cli(*COMMANDS[command](str(out)), cwd=work)
+    proc = in_process(COMMANDS[command](str(out)), work, monkeypatch, capsys)
     assert proc.returncode == 2, proc.stderr
     line = one_error_line(proc)
     assert str(out) in line and f"{blocker} is a file" in line, line
@@ -375,14 +385,14 @@ def test_two_sweeps_on_one_folder_end_with_the_right_fronts(work):
 
 
 @pytest.mark.parametrize("command", ["compare", "plot", "report", "animate"])
-def test_damaged_fronts_table_is_refused_in_one_line(work, tmp_path, command):
+def test_damaged_fronts_table_is_refused_in_one_line(work, tmp_path, command, monkeypatch, capsys):
     copy = tmp_path / "done"
     shutil.copytree(work / "done", copy)
     fronts = copy / "fronts.parquet"
     fronts.write_bytes(fronts.read_bytes()[:100])
     before = snapshot(copy)
     args = [command, str(copy)] + (["--scenario", "sim1"] if command == "animate" else [])
-    proc = cli(*args, cwd=work)
+    proc = in_process(args, work, monkeypatch, capsys)
     assert proc.returncode == 2, proc.stderr
     line = one_error_line(proc)
     assert "fronts.parquet" in line and "not a readable parquet file" in line, line

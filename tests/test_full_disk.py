@@ -66,6 +66,8 @@ COMMANDS = {
         str(CONFIGS_DIR / "sim1.toml"),
         "--starts",
         "1",
+        "--budget",
+        "3000",  # a quick solve: what is tested is how it writes
         "--out",
         str(out),
     ],  # fmt: skip
@@ -120,6 +122,7 @@ CASES = [(c, at, errno.ENOSPC) for c in COMMANDS for at in ("first byte", "half 
 CASES += [("compare", "half way", errno.EROFS)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("command", "at", "code"), CASES)
 def test_a_failed_write_ends_in_one_line_and_leaves_nothing_partial(
     sweep_dir, complete, tmp_path, monkeypatch, capsys, command, at, code
@@ -172,6 +175,7 @@ def _size(folder: Path) -> int:
     return sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
 
 
+@pytest.mark.slow
 def test_a_sweep_on_a_full_disk_keeps_finished_tasks_and_resumes(
     sweep_dir, tmp_path, monkeypatch, capsys
 ):

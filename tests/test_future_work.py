@@ -219,6 +219,7 @@ def test_tangents_match_central_differences(changes):
 # ---------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["sim1", "sim2"])
 def test_scaled_form_is_feasible_on_the_full_set_and_as_good(name):
     """Forced on the paper's small cases: every answer passes the full constraint set (and

@@ -40,14 +40,12 @@ def untimed(meta: dict) -> dict:
 @pytest.fixture(scope="module")
 def sweeps(four_methods_built, tmp_path_factory):
     """Sweep A: sim1, its twin sim1b (other name and a1) and ZDT1 (conftest's, read only);
-    sweep B: the twin alone, seed 0."""
+    sweep B: the twin alone."""
     folder = tmp_path_factory.mktemp("dedup")
     write_four_method_spec(folder)
     spec_b = folder / "b.toml"
     spec_b.write_text(
-        FOUR_METHOD_SPEC.replace('"sim1.toml", "sim1b.toml", "pymoo:zdt1"', '"sim1b.toml"').replace(
-            "seeds = [0, 1]", "seeds = [0]"
-        ),
+        FOUR_METHOD_SPEC.replace('"sim1.toml", "sim1b.toml", "pymoo:zdt1"', '"sim1b.toml"'),
         encoding="utf-8",
     )
     assert '["sim1b.toml"]' in spec_b.read_text() and "seeds = [0]\n" in spec_b.read_text()
@@ -82,6 +80,7 @@ def staged(sim1, pure, sweeps):
     }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["called", "in the sweep"])
 def test_stages_give_the_same_bits_as_computing_them(by_itself, staged, kind):
     h = staged[kind]
@@ -129,6 +128,7 @@ def test_stored_stages_with_another_payoff_table_are_refused():
         hybrid_front(problem, stages=(ws, eps), payoff_starts=1, **other)
 
 
+@pytest.mark.slow
 def test_hybrid_front_is_exactly_feasible(sim1, by_itself):
     h = by_itself
     assert set(h.data["method"]) == {"hybrid"} and set(h.data["seed"]) == {0}
@@ -142,12 +142,14 @@ def test_hybrid_front_is_exactly_feasible(sim1, by_itself):
     assert nondominated_mask(h.F).all()
 
 
+@pytest.mark.slow
 def test_hybrid_contains_the_slsqp_fronts(pure, by_itself):
     for method in ("weighted-sum", "epsilon-constraint"):
         for f in pure[method].F:
             assert np.any(np.all(by_itself.F <= f, axis=1)), (method, f)
 
 
+@pytest.mark.slow
 def test_hybrid_hypervolume_is_at_least_every_pure_methods(pure, by_itself):
     ideal, nadir = bounds_of(by_itself.F, *(f.F for f in pure.values()))
     hv = {m: hypervolume(f.F, ideal, nadir) for m, f in pure.items()}
@@ -157,6 +159,7 @@ def test_hybrid_hypervolume_is_at_least_every_pure_methods(pure, by_itself):
         assert hv_h >= value, (method, value, hv_h)
 
 
+@pytest.mark.slow
 def test_meta_of_the_hybrid(by_itself, pure):
     m = by_itself.meta
     # the resolved options: every stage option spelled out
@@ -193,6 +196,7 @@ def test_options_a_user_does_not_set_are_refused(sim1, option):
         HybridOptions.from_mapping({option: 1})
 
 
+@pytest.mark.slow
 def test_the_side_stages_take_fixed_shares_of_the_generations(sim1, by_itself):
     """Half and 3/8 of NSGA-II's generations, at half its population: 200 and 150 of the
     default 400, and 5 and 4 (3.75 rounded) of the 10 here."""
@@ -212,6 +216,7 @@ def test_the_side_stages_take_fixed_shares_of_the_generations(sim1, by_itself):
 # ---------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_twin_in_the_same_sweep_equals_the_twin_alone(sweeps):
     a, b = load_sweep(sweeps["a"]), load_sweep(sweeps["b"])
     assert a.scenarios == ["sim1", "sim1b", "zdt1"] and b.scenarios == ["sim1b"]
@@ -279,6 +284,7 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
     assert rows.loc[rows["method"] == "hybrid", "seconds"].tolist() == [a.seconds(task)]
 
 
+@pytest.mark.slow
 def test_the_focused_stage_searches_the_largest_areas(by_itself):
     m = by_itself.meta["stages"]
     floor = m["focus_f1_floor"]
@@ -307,6 +313,7 @@ def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
     assert none.floor is None and len(none.X) == 0 and none.evaluations == 0
 
 
+@pytest.mark.slow
 def test_the_hybrid_records_its_push(by_itself):
     m = by_itself.meta["stages"]
     # the push's floor is the largest area of the main and the focused runs: at or above

@@ -154,6 +154,7 @@ def comparison(request):
     return key, mapping, scenario, np.array(X), refs, ev
 
 
+@pytest.mark.slow
 def test_layout_matches_reference(comparison):
     _, mapping, scenario, X, _, _ = comparison
     layout = DesignLayout(scenario)

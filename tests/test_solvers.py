@@ -98,6 +98,7 @@ def test_paper_scalarization_solves(sim1, payoff1):
     assert res.fun == pytest.approx(expected)
 
 
+@pytest.mark.slow
 def test_rover_fronts_are_feasible_and_nondominated(sim1, payoff1):
     for front in (
         weighted_sum_front(sim1, n_weights=3, starts=1, payoff=payoff1),

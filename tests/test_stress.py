@@ -110,6 +110,7 @@ def test_the_stress_command_writes_its_files_and_prints_quantiles(sweep_dir, cap
     pd.testing.assert_frame_equal(pd.read_parquet(out / "stress.parquet"), table)
 
 
+@pytest.mark.slow
 def test_a_stress_table_in_the_sweep_file_sets_the_defaults(tmp_path, capsys):
     spec = tmp_path / "tiny.toml"
     rovers_only = TINY_SPEC.replace(', "pymoo:zdt1"', "")

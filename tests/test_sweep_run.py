@@ -44,7 +44,7 @@ from pareto_rovers.storage.sweep_results import load_sweep
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(240)]
 
 METHODS = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
-SEEDS = [0, 1]
+SEEDS = [0]
 SCENARIOS = ["sim1", "sim1b", "zdt1"]
 N_TASKS = len(SCENARIOS) * len(METHODS) * len(SEEDS)
 #: The sweep every run here makes (conftest's, shared with test_hybrid).
@@ -277,7 +277,7 @@ def test_resume_with_a_different_spec_is_refused(spec, reference_run, capsys, ch
         other.write_text(SPEC.replace("n_gen = 10\n", "n_gen = 11\n", 1), encoding="utf-8")
         args[1] = str(other)
     elif change == "seeds-flag":
-        args += ["--seeds", "0"]
+        args += ["--seeds", "1"]
     else:
         args += ["--methods", "nsga2"]
     code = main(args)

@@ -58,6 +58,7 @@ def test_a_later_design_that_beats_an_answer_on_its_own_scalar_is_chosen_again()
     assert _better_design(walk, lost, scalar(0.5)).tolist() == [0.5]
 
 
+@pytest.mark.slow
 def test_weighted_sum_front_solves_beaten_weights_again_and_keeps_both_answers():
     s = load_scenario(CONFIGS_DIR / "sim1.toml")
     front = weighted_sum_front(s, seed=0, n_weights=5, starts=2, payoff_starts=2)
@@ -80,6 +81,7 @@ def test_every_starts_answer_is_a_front_candidate():
     assert walk.nfev == 2
 
 
+@pytest.mark.slow
 def test_payoff_starts_sets_the_payoff_tables_starts():
     from pareto_rovers.solvers import epsilon_constraint_front, payoff_table
 
@@ -116,6 +118,7 @@ def test_reach_starts_are_the_front_s_designs_in_the_better_half_of_its_f1_range
     assert reach_starts(front, 0) == [] and reach_starts([c(0.0, 0.0, False)], 3) == []
 
 
+@pytest.mark.slow
 def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest(monkeypatch):
     """The f1-alone solves come after the bounds: the bounds are the same, every point of the
     front without them is kept bit for bit or beaten by a new one, and meta records the best

@@ -2,9 +2,9 @@
 
 ``timed_problem:Timed`` in a sweep's ``scenarios`` (with ``tests/`` on ``PYTHONPATH``) is
 ZDT1 on four variables whose every batch evaluation also waits :data:`DELAY` seconds. An
-NSGA-II task of :data:`N_GEN` generations therefore takes about ``(N_GEN + 1) * DELAY``
-seconds whatever the machine, long enough for a signal to land mid-sweep, short enough
-that a whole sweep of :data:`SEEDS` seeds takes a few seconds; its fronts are deterministic,
+NSGA-II task of :data:`N_GEN` generations makes about twenty such batches, so it takes about
+half a second whatever the machine: long enough for a signal to land mid-sweep, short enough
+that a whole sweep of :data:`SEEDS` seeds takes a few seconds. Its fronts are deterministic,
 so a resumed sweep can still be compared byte for byte with an undisturbed one.
 """
 
@@ -16,7 +16,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 #: Seconds every batch evaluation waits.
-DELAY = 0.06
+DELAY = 0.025
 #: NSGA-II generations of a task, and the seeds of the sweep.
 N_GEN = 8
 SEEDS = list(range(8))
