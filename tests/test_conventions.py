@@ -151,7 +151,7 @@ def test_no_method_touches_the_global_generators(sim1):
     import random
 
     state, py_state = np.random.get_state(), random.getstate()  # noqa: NPY002 (read only)
-    weighted_sum_front(sim1, seed=0, n_weights=2, starts=2, payoff_starts=1)
+    # the hybrid runs every other method: its payoff table, both SLSQP fronts, NSGA-II
     stages = {"weighted_sum": {"n_weights": 2}, "epsilon": {"n_points": 2}}
     hybrid_front(sim1, seed=0, pop_size=8, n_gen=2, payoff_starts=1, **stages)
     after = np.random.get_state()  # noqa: NPY002

@@ -332,7 +332,7 @@ def test_dask_local_cluster_gives_identical_files(spec, work, reference_run, clu
 def _local_cluster():
     distributed = pytest.importorskip("distributed")
     return distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     )
 
 

@@ -81,11 +81,12 @@ def test_every_starts_answer_is_a_front_candidate():
     assert walk.nfev == 2
 
 
-@pytest.mark.slow
 def test_payoff_starts_sets_the_payoff_tables_starts():
+    from pymoo.problems import get_problem
+
     from pareto_rovers.solvers import epsilon_constraint_front, payoff_table
 
-    s = load_scenario(CONFIGS_DIR / "sim1.toml")
+    s = get_problem("bnh")  # the same code on any problem; Simulation I takes seconds a table
     table = payoff_table(s, starts=2, seed=0).to_dict()
     table.pop("seconds")
     assert table["starts"] == 2
@@ -119,15 +120,21 @@ def test_reach_starts_are_the_front_s_designs_in_the_better_half_of_its_f1_range
 
 
 @pytest.mark.slow
-def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest(monkeypatch):
+def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest(
+    sim1, four_methods_built, monkeypatch
+):
     """The f1-alone solves come after the bounds: the bounds are the same, every point of the
     front without them is kept bit for bit or beaten by a new one, and meta records the best
     f1 before and after."""
     from pareto_rovers.solvers import epsilon, epsilon_constraint_front
+    from pareto_rovers.storage import load_front
 
-    s = load_scenario(CONFIGS_DIR / "sim1.toml")
+    s = sim1
     opts = {"n_points": 3, "starts": 1, "payoff_starts": 1}
-    reach = epsilon_constraint_front(s, seed=0, **opts)
+    # with its reach solves: the shared sweep's task of these very options
+    task = four_methods_built / "uninterrupted" / "tasks" / "sim1__epsilon-constraint__seed0"
+    reach = load_front(task.with_suffix(".parquet"))
+    assert reach.meta["options"] == {"n_points": 3, "starts": 1, "budget": None}
     monkeypatch.setattr(epsilon, "REACH_STARTS", 0)
     without = epsilon_constraint_front(s, seed=0, **opts)
     assert "reach" not in without.meta
