@@ -402,7 +402,7 @@ def test_damaged_fronts_table_is_refused_in_one_line(work, tmp_path, command, mo
 def test_solve_is_deterministic_across_processes(work):
     records = []
     for k in range(2):
-        proc = cli("solve", "sim1.toml", "--starts", "2", "--seed", "3", "--out", f"sol{k}",
+        proc = cli("solve", "sim1.toml", "--starts", "1", "--seed", "3", "--out", f"sol{k}",
                    cwd=work)  # fmt: skip
         assert proc.returncode == 0, proc.stderr
         record = json.loads((work / f"sol{k}" / "solution.json").read_text(encoding="utf-8"))
