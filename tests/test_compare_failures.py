@@ -124,6 +124,7 @@ def test_front_figure_legend_counts_failed_seeds(folder):
     assert (series["weighted-sum"].seeds, series["weighted-sum"].failed) == (3, 0)
 
 
+@pytest.mark.slow
 def test_compare_and_report_commands_show_the_failures(folder, capsys):
     assert main(["compare", str(folder)]) == 0
     out = capsys.readouterr().out

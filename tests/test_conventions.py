@@ -264,6 +264,7 @@ def test_hybrid_refuses_stages_made_with_other_options():
 # ---------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_solve_weighted_sum_success_is_what_slsqp_said(sim1):
     res = solve_weighted_sum(sim1, starts=2, seed=0)
     best = res.runs[res.best_start]

@@ -110,6 +110,7 @@ def test_resume_accepts_the_same_spec_spelled_differently(tmp_path, monkeypatch,
     assert "(0 run now, 1 already finished, 0 failed)" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_paper_scalarization_with_zero_f2_star_is_a_flag_error(tmp_path, capsys, monkeypatch):
     # f2* = 0 happens when the target allows only the straight path; make it certain here
     import dataclasses

@@ -159,6 +159,7 @@ def test_metropolis_weights_match_the_formula_on_a_ring():
     np.testing.assert_allclose(star, [[0.75, 0, 0, 0.25], [0, 0.75, 0, 0.25], [0, 0, 0.75, 0.25]])
 
 
+@pytest.mark.slow
 def test_fixed_weights_front_carries_the_fixed_matrix():
     s = load_scenario(CONFIGS_DIR / "sim2.toml")
     front = fixed_weights_front(

@@ -124,6 +124,7 @@ def test_front_and_convergence_data(data):
         assert 0 < s.hv[-1] <= 1.1**2
 
 
+@pytest.mark.slow
 def test_plot_command_writes_every_figure(sweep_dir, capsys):
     out = sweep_dir / "figs"
     assert main(["plot", str(sweep_dir), "--out", str(out)]) == 0
@@ -162,6 +163,7 @@ def test_plot_bad_flags(sweep_dir, capsys, argv, word):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_animate_writes_a_gif_with_t_plus_one_frames(sweep_dir, data):
     gif = sweep_dir / "anim" / "swarm_sim1.gif"
     assert main(["animate", str(sweep_dir), "--scenario", "sim1", "--out", str(gif.parent)]) == 0
@@ -184,6 +186,7 @@ def test_animate_refuses_generic_and_bad_names(sweep_dir, capsys):
     assert "not a rover scenario" in err[0] and "--out: is a folder" in err[1]
 
 
+@pytest.mark.slow
 def test_report_references_only_files_that_exist(sweep_dir):
     assert main(["report", str(sweep_dir)]) == 0
     page = (sweep_dir / "report.html").read_text()

@@ -197,6 +197,7 @@ n_gen = 4
 """
 
 
+@pytest.mark.slow
 def test_a_robust_sweep_is_stored_stressed_and_drawn_as_robust(tmp_path):
     robust_files(tmp_path, "[]")
     (tmp_path / "sweep.toml").write_text(TINY, encoding="utf-8")

@@ -47,6 +47,7 @@ def test_initial_guess_is_the_dithered_paper_guess(sim1):
     assert np.all(h != 0.0) and np.max(np.abs(h)) < 0.1  # dithered, not exactly 0
 
 
+@pytest.mark.slow
 def test_payoff_table(sim1, payoff1):
     p = payoff1
     assert p.feasible == (True, True)

@@ -88,6 +88,7 @@ def test_noise_spreads_the_measures_and_a_looser_target_keeps_more_trials(sim1, 
     assert (Q["q05"] <= Q["q50"]).all() and (Q["q50"] <= Q["q95"]).all()
 
 
+@pytest.mark.slow
 def test_the_stress_command_writes_its_files_and_prints_quantiles(sweep_dir, capsys):
     out = sweep_dir / "st"
     argv = ["stress", str(sweep_dir), "--scenario", "sim1", "--by", "knee", "--trials", "300",
