@@ -119,6 +119,17 @@ def session_processes(sid: int) -> list[int]:
     return found
 
 
+def cli_env(cwd: Path | None = None) -> dict[str, str]:
+    """The environment of the CLI in a subprocess: this checkout and ``tests/`` (for
+    ``timed_problem``) first on ``PYTHONPATH``; with ``cwd``, matplotlib's cache in it."""
+    env = dict(os.environ)
+    parts = (str(REPO_ROOT), str(TESTS_DIR), env.get("PYTHONPATH", ""))
+    env["PYTHONPATH"] = os.pathsep.join(p for p in parts if p)
+    if cwd is not None:
+        env["MPLCONFIGDIR"] = str(cwd / ".mpl")
+    return env
+
+
 def built_once(tmp_path_factory, name: str, build: Callable[[Path], None]) -> Path:
     """``root / name``, built by ``build(root / name)`` once per test run, however many workers.
 
@@ -179,11 +190,10 @@ def _build_four_methods(folder: Path) -> None:
     """The four-method sweep, uninterrupted and serial, by the CLI in a subprocess."""
     folder.mkdir()
     spec = write_four_method_spec(folder)
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO_ROOT), str(TESTS_DIR)]))
     proc = subprocess.run(
         [sys.executable, "-m", "pareto_rovers.cli", "sweep", str(spec), "--out",
          str(folder / "uninterrupted"), "--quiet"],
-        capture_output=True, text=True, env=env, cwd=folder, timeout=600,
+        capture_output=True, text=True, env=cli_env(), cwd=folder, timeout=600,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == ""

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import pytest
 import timed_problem
-from conftest import CONFIGS_DIR, REPO_ROOT, TESTS_DIR, session_processes, task_files
+from conftest import CONFIGS_DIR, REPO_ROOT, cli_env, session_processes, task_files
 
 from pareto_rovers.cli import main
 
@@ -49,12 +49,6 @@ n_gen = 4
 """
 #: Tasks of the timed sweep (``timed_problem.SPEC``), the one stopped and resumed.
 N_TIMED = len(timed_problem.SEEDS)
-
-
-def cli_env(cwd: Path) -> dict[str, str]:
-    """The environment of the CLI in a subprocess: this checkout, and ``timed_problem``."""
-    path = os.pathsep.join([str(REPO_ROOT), str(TESTS_DIR)])
-    return dict(os.environ, PYTHONPATH=path, MPLCONFIGDIR=str(cwd / ".mpl"))
 
 
 def cli(*args: str, cwd: Path, preexec=None, timeout: float = 120) -> subprocess.CompletedProcess:

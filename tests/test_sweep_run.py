@@ -28,8 +28,7 @@ import timed_problem
 from conftest import (
     CONFIGS_DIR,
     FOUR_METHOD_SPEC,
-    REPO_ROOT,
-    TESTS_DIR,
+    cli_env,
     task_files,
     write_four_method_spec,
 )
@@ -51,13 +50,6 @@ N_TASKS = len(SCENARIOS) * len(METHODS) * len(SEEDS)
 SPEC = FOUR_METHOD_SPEC
 #: Files every run must leave byte for byte the same (plus every csv/*.csv).
 IDENTICAL = ["fronts.parquet", "traces.parquet", "sweep.json"]
-
-
-def cli_env() -> dict[str, str]:
-    env = dict(os.environ)
-    parts = (str(REPO_ROOT), str(TESTS_DIR), env.get("PYTHONPATH", ""))
-    env["PYTHONPATH"] = os.pathsep.join(p for p in parts if p)
-    return env
 
 
 def sweep_cmd(spec: Path, out: Path, *extra: str) -> list[str]:
