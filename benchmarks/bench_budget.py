@@ -40,6 +40,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from best_known import load_best_known  # noqa: E402
+from figures_json import add_json_flag, write_figures  # noqa: E402
 
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.solvers.budget import Budget, progress_front  # noqa: E402
@@ -100,6 +101,7 @@ def main() -> None:
     p.add_argument("--read-at", action="store_true", help="see the module docstring")
     p.add_argument("--keep", type=Path, help="keep the sweep folders here")
     p.add_argument("--figure", type=Path, help="write the HV-against-budget figure here")
+    add_json_flag(p)
     args = p.parse_args()
     budgets = sorted(int(b) for b in args.budgets.split(","))
     methods = args.methods.split(",")
@@ -128,6 +130,7 @@ def main() -> None:
                         add(results[b], m, scores(data, m, Budget(seconds=float(b))))
     print_tables(results, budgets, methods)
     print_goals(results, budgets)
+    write_figures(args.json, {"hv": {str(b): results[b] for b in budgets}})
     if args.figure:
         draw(results, budgets, methods, args.figure)
         print(f"wrote {args.figure}")

@@ -27,6 +27,7 @@ for _p in (REPO / "tests", REPO):
         sys.path.insert(0, str(_p))
 
 import reference_model as ref  # noqa: E402
+from figures_json import add_json_flag, write_figures  # noqa: E402
 
 from pareto_rovers import RoverProblem, load_scenario, repair_weights  # noqa: E402
 
@@ -46,6 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--reference-designs", type=int, default=500)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0)
+    add_json_flag(parser)
     args = parser.parse_args(argv)
 
     scenario = load_scenario(args.scenario)
@@ -100,6 +102,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"per-repeat speed-ups: {', '.join(f'{r:.1f}x' for r in per_repeat)}")
     verdict = "met" if ratio >= GOAL else "NOT met"
     print(f"speed-up: {ratio:,.1f}x (goal >= {GOAL:g}x: {verdict})")
+    write_figures(
+        args.json,
+        {"scenario": scenario.name, "designs": len(X), "seconds": t_vec, "speedup": ratio,
+         "agree": bool(agree)},
+    )  # fmt: skip
     return 0
 
 

@@ -19,6 +19,8 @@ import sys
 import time
 from pathlib import Path
 
+from figures_json import add_json_flag, write_figures
+
 ROOT = Path(__file__).resolve().parents[1]
 FLAGS = [
     "--no-sandbox",
@@ -41,6 +43,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sweep", default=str(ROOT / "results" / "paper"))
     ap.add_argument("--runs", type=int, default=5)
+    add_json_flag(ap)
     args = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
@@ -71,6 +74,11 @@ def main() -> None:
     print(f"interactive after {statistics.median(times):.2f} s median of {len(times)} "
           f"(min {min(times):.2f}, max {max(times):.2f}; budget 3 s)")  # fmt: skip
     print(f"screenshot: {ROOT / 'docs' / 'explore.png'}")
+    write_figures(
+        args.json,
+        {"megabytes": size, "written_seconds": written,
+         "interactive_seconds": statistics.median(times)},
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -35,6 +35,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from best_known import load_best_known  # noqa: E402
+from figures_json import add_json_flag, write_figures  # noqa: E402
 
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
 from pareto_rovers.front import nondominated_mask  # noqa: E402
@@ -107,6 +108,7 @@ def main() -> None:
     ap.add_argument("--sweep", help="a finished sweep folder to score (else run --config)")
     ap.add_argument("--config", default=str(ROOT / "configs" / "seeds.toml"))
     ap.add_argument("--workers", default="2")
+    add_json_flag(ap)
     args = ap.parse_args()
     if args.sweep:
         folder, wall = Path(args.sweep), None
@@ -159,6 +161,11 @@ def main() -> None:
                 reach = [v for v in r["reach"] if np.isfinite(v)]  # an empty front has none
                 cells += [f"{np.mean(reach):,.0f}" if reach else "n/a", spread(r["ceiling"])]
         print(f"| {m} | {' | '.join(cells)} |")
+    write_figures(
+        args.json,
+        {"wall_seconds": wall, "hv": {lb: {m: r["hv"] for m, r in scores[lb]["rows"].items()}
+                                      for lb in labels}},
+    )  # fmt: skip
     for label in labels:
         ws = scores[label]["rows"].get("weighted-sum")
         if ws:

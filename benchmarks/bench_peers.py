@@ -34,6 +34,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from best_known import load_best_known  # noqa: E402
+from figures_json import add_json_flag, write_figures  # noqa: E402
 
 from pareto_rovers import RoverProblem, evaluate_designs, load_scenario  # noqa: E402
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume  # noqa: E402
@@ -140,6 +141,7 @@ def main() -> None:
     p.add_argument("--seeds", default="0,1")
     p.add_argument("--scenarios", default="sim1,sim2")
     p.add_argument("--workers", type=int, default=2)
+    add_json_flag(p)
     args = p.parse_args()
     jobs = [(r, s, int(k), args.seconds) for s in args.scenarios.split(",")
             for k in args.seeds.split(",") for r in RUNNERS]  # fmt: skip
@@ -153,6 +155,11 @@ def main() -> None:
         feas = "-" if out["feasible"] is None else f"{out['feasible']:,}"
         print(f"| {name} | {seed} | {runner} | {secs:.0f} | {out['evaluations']:,} | {feas} | "
               f"{out['points']} | {out['score']:.3f} |")  # fmt: skip
+    write_figures(
+        args.json,
+        {"seconds": args.seconds,
+         "runs": [{"run": r, "scenario": n, "seed": k, "wall": w, **o} for r, n, k, w, o in rows]},
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -33,6 +33,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from figures_json import add_json_flag, write_figures  # noqa: E402
+
 from pareto_rovers import RoverProblem, load_scenario, parse_scenario  # noqa: E402
 from pareto_rovers.solvers import evolve_front  # noqa: E402
 from pareto_rovers.solvers._slsqp import slsqp_run  # noqa: E402
@@ -168,12 +170,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--plain-limit", type=float, default=300.0, help="seconds (default 300)")
     ap.add_argument("--no-figure", action="store_true")
+    ap.add_argument(
+        "--scenarios", default="sim2,swarm8,swarm16,swarm32", help="which of the four to start"
+    )
+    add_json_flag(ap)
     args = ap.parse_args()
+    wanted = args.scenarios.split(",")
     rows = []
     print("1. one weighted-sum SLSQP start (payoff given), default form vs plain form")
     print(f"   {'scenario':<10} {'m x T':>8} {'form':>7} {'seconds':>8} {'nit':>5} "
           f"{'fun':>8} feasible | plain: seconds nit fun feasible")  # fmt: skip
     for k, s in enumerate(scenarios()):
+        if s.name not in wanted:
+            continue
         d = one_start(s, None)
         p = plain_in_subprocess(k, args.plain_limit)
         rows.append({"name": s.name, "m": s.n_agents, "T": s.steps, "default": d, "plain": p,
@@ -187,9 +196,10 @@ def main() -> None:
         )
         print(line, flush=True)
     by_name = {r["name"]: r for r in rows}
-    t16 = by_name["swarm16"]["default"]["seconds"]
-    t32 = by_name["swarm32"]["default"]["seconds"]
-    print(f"   goals: 16 x 120 {t16:.1f} s (<= 10 s), 32 x 240 {t32:.1f} s (<= 60 s)")
+    for name, shape, goal in (("swarm16", "16 x 120", 10), ("swarm32", "32 x 240", 60)):
+        if name in by_name:
+            t = by_name[name]["default"]["seconds"]
+            print(f"   goal: {shape} {t:.1f} s (<= {goal} s): {'met' if t <= goal else 'NOT met'}")
     for r in rows:
         if r["plain"]:
             ratio = r["plain"]["seconds"] / r["default"]["seconds"]
@@ -205,6 +215,11 @@ def main() -> None:
     small, large = throughput([load_scenario(CONFIGS / "sim2.toml"), swarm32()])
     print(f"4. throughput: 4 x 30 {small:.3g} agent-steps/s, 32 x 240 {large:.3g} "
           f"agent-steps/s: ratio {large / small:.2f} (goal >= 0.5)")  # fmt: skip
+    write_figures(
+        args.json,
+        {"starts": rows, "solve_swarm16_seconds": t_solve, "nsga2_swarm16_seconds": t_nsga,
+         "nsga2_swarm16_points": len(front), "throughput_ratio": large / small},
+    )  # fmt: skip
     if not args.no_figure:
         figure(rows, ROOT / "docs" / "scale.png")
         print("figure: docs/scale.png")

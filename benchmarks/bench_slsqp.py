@@ -23,6 +23,8 @@ from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run without installing
 
+from figures_json import add_json_flag, write_figures
+
 from pareto_rovers import evaluate_designs, load_scenario
 from pareto_rovers.solvers import payoff_table
 from pareto_rovers.solvers._slsqp import slsqp_run
@@ -92,6 +94,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--starts", type=int, default=6)
     ap.add_argument("--seed", type=int, default=0)
+    add_json_flag(ap)
     args = ap.parse_args()
     scenario = load_scenario(ROOT / "configs" / "sim2.toml")
     model = RoverSearchModel(scenario)
@@ -152,6 +155,12 @@ def main() -> None:
         f"  objective no worse: {'yes' if med_fun(ours) <= med_fun(base) else 'NO'} "
         f"(median {med_fun(ours):.4f} vs {med_fun(base):.4f})"
     )
+    write_figures(
+        args.json,
+        {"starts": len(starts), "median_seconds": t_ours, "per_iteration_ratio": it_base / it_ours,
+         "feasible": sum(r["feasible"] for r in ours),
+         "baseline_feasible": sum(r["feasible"] for r in base)},
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

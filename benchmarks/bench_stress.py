@@ -38,6 +38,8 @@ import numpy as np
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
+from figures_json import add_json_flag, write_figures  # noqa: E402
+
 from pareto_rovers import RoverProblem, load_scenario  # noqa: E402
 from pareto_rovers.analysis.stress import stress_design  # noqa: E402
 from pareto_rovers.model.perturbation import Perturbation  # noqa: E402
@@ -87,7 +89,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--sweep", type=Path, help="also time `stress --all` of this sweep folder")
     p.add_argument("--robust-generations", type=int, default=50)
+    add_json_flag(p)
     args = p.parse_args(argv)
+    figures: dict = {"trials": args.trials, "seconds": {}}
     print(f"{args.trials} trials, {PERTURBATION}")
     print(f"{'scenario':10s} {'stress s':>9s} {'baseline s':>11s} {'ratio':>6s} {'goal':>6s}")
     ok = True
@@ -104,10 +108,12 @@ def main(argv: list[str] | None = None) -> int:
             lambda p=problem, c=copies: p.evaluate(c, return_as_dictionary=True), args.repeats
         )
         ok &= t <= goal
+        figures["seconds"][name] = t
         print(f"{name:10s} {t:9.3f} {base:11.3f} {t / base:6.1f} {goal:6.1f}"
               f"  {'met' if t <= goal else 'NOT met'}")  # fmt: skip
     gb = peak_memory_gb(args.memory_trials)
     ok &= gb < MEMORY_GOAL_GB
+    figures |= {"memory_trials": args.memory_trials, "memory_gb": gb}
     print(f"swarm16, {args.memory_trials} trials: peak memory {gb:.2f} GB (goal < "
           f"{MEMORY_GOAL_GB:g} GB)  {'met' if gb < MEMORY_GOAL_GB else 'NOT met'}")  # fmt: skip
     if args.sweep is not None:
@@ -121,15 +127,19 @@ def main(argv: list[str] | None = None) -> int:
             subprocess.run(cmd, check=True, cwd=REPO, stdout=subprocess.DEVNULL)
             wall = time.perf_counter() - t0
         ok &= wall <= ALL_GOAL_S
+        figures["stress_all_seconds"] = wall
         print(f"stress --all of {args.sweep}: {wall:.1f} s (goal <= {ALL_GOAL_S:g} s)  "
               f"{'met' if wall <= ALL_GOAL_S else 'NOT met'}")  # fmt: skip
     ratio = robust_ratio(args.robust_generations)
     ok &= ratio <= ROBUST_GOAL
+    figures["robust_ratio"] = ratio
     verdict = "met" if ratio <= ROBUST_GOAL else "NOT met"
     print(f"robust NSGA-II / nominal, Simulation II, {args.robust_generations} generations: "
           f"{ratio:.2f} (goal <= {ROBUST_GOAL:g})  {verdict}")  # fmt: skip
     ratio = toolkit_ratio(args.robust_generations)
     ok &= ratio <= ROBUST_GOAL
+    figures["toolkit_robust_ratio"] = ratio
+    write_figures(args.json, figures)
     verdict = "met" if ratio <= ROBUST_GOAL else "NOT met"
     print(f"the same through evolve_front, sim2_robust.toml / sim2.toml: {ratio:.2f} "
           f"(goal <= {ROBUST_GOAL:g})  {verdict}")  # fmt: skip

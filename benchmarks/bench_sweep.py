@@ -9,12 +9,15 @@ Run from the repository root: ``python benchmarks/bench_sweep.py``.
 
 from __future__ import annotations
 
+import argparse
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run without installing
+
+from figures_json import add_json_flag, write_figures  # noqa: E402
 
 from pareto_rovers.sweep.executors import ProcessExecutor, SerialExecutor
 from pareto_rovers.sweep.runner import run_sweep
@@ -39,6 +42,9 @@ starts = 2
 
 def main() -> None:
     """Time the three executors and print the ratios."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_json_flag(ap)
+    args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "bench.toml"
         path.write_text(SPEC)
@@ -61,6 +67,11 @@ def main() -> None:
     print(f"speed-up 1 -> 2 workers: {s1:.2f}x against serial, {s2:.2f}x against one process "
           f"(goal >= 1.7x: {'met' if s1 >= 1.7 else 'NOT met'})")  # fmt: skip
     print(f"identical fronts.parquet from all three: {'yes' if same else 'NO'}")
+    write_figures(
+        args.json,
+        {"tasks": len(spec.tasks), "seconds": times, "speedup_vs_serial": s1,
+         "speedup_vs_one_process": s2, "identical": same},
+    )  # fmt: skip
 
 
 if __name__ == "__main__":
