@@ -13,7 +13,8 @@ Runs, in turn (nothing else should run on the machine meanwhile):
 and writes the table with the version, the machine and the calibration to ``--out`` (default
 ``benchmarks/headline.md``), each row as soon as it is measured. With ``--keep DIR`` the work
 stays in DIR and a row whose figures are already there is not measured again (a killed run
-resumes); ``--only`` re-makes some rows. About 80 minutes on the 2-core machine.
+resumes; with every row's figures there the run only rewrites the table); ``--only`` makes
+some rows. About 70 minutes on the 2-core machine.
 
     python benchmarks/headline.py [--out benchmarks/headline.md] [--keep DIR] [--only ROWS]
 """
@@ -279,59 +280,65 @@ ROWS = (
         "evaluation, 10,000 designs of a paper scenario",
         "`python benchmarks/bench_evaluate.py`",
         evaluate,
-    ),  # noqa: E501
+    ),
     Row(
         "slsqp",
         "one weighted-sum SLSQP start, Simulation II",
         "`python benchmarks/bench_slsqp.py`",
         slsqp,
-    ),  # noqa: E501
-    Row("main_job", "the main job (README's first command)", "", main_job),
+    ),
+    Row(
+        "main_job",
+        "the main job (`configs/paper.toml`, 12 tasks, then compare)",
+        "the README's first command",
+        main_job,
+    ),
     Row(
         "sweep", "sweep on 2 workers against 1", "`python benchmarks/bench_sweep.py`", sweep_workers
-    ),  # noqa: E501
+    ),
     Row(
         "fronts",
         "fronts over seeds 0-4 against the best-known fronts (HV ratio, mean, Sim I / Sim II)",
         "`python benchmarks/bench_fronts.py`",
         fronts,
-    ),  # noqa: E501
+    ),
     Row(
         "budget",
         "fronts at a 30 s and a 120 s budget per run, seeds 0-4 (HV ratio, mean, Sim I / Sim II)",
         "`python benchmarks/bench_budget.py --budgets 30,120 --read-at`",
         budgets,
-    ),  # noqa: E501
+    ),
     Row(
         "stress",
         "one plan in 1,000 perturbed trials (noise, link loss and a lost rover at once)",
         "`python benchmarks/bench_stress.py --sweep results/paper`",
         stress,
-    ),  # noqa: E501
+    ),
     Row(
         "peers",
-        "pymoo's NSGA-II (defaults) and optuna's NSGAIISampler, 120 s on the same problem (Sim I / Sim II)",
+        "pymoo's NSGA-II (defaults) and optuna's NSGAIISampler, 120 s on the same problem "
+        "(Sim I / Sim II)",
         "`python benchmarks/bench_peers.py --seeds 0`",
         peers,
-    ),  # noqa: E501
+    ),
     Row(
         "scale",
         "16 rovers x 120 steps: one SLSQP start / NSGA-II 100 x 200",
         "`python benchmarks/bench_scale.py`",
         scale,
-    ),  # noqa: E501
+    ),
     Row(
         "swarm16",
         "NSGA-II at 16 rovers with its defaults (100 x 200, starting leader-ward), seeds 0-4",
         "`pareto-rovers sweep configs/swarm16.toml --methods nsga2 --seeds 0,1,2,3,4 --workers 2`",
         swarm16,
-    ),  # noqa: E501
+    ),
     Row(
         "explore",
         "the explorer page of the main job",
         "`python benchmarks/bench_explore.py`",
         explore,
-    ),  # noqa: E501
+    ),
 )
 #: The order rows are measured in: the long runs last, so a short check sees the quick ones.
 MEASURE_ORDER = ("main_job", "evaluate", "slsqp", "sweep", "scale", "swarm16", "stress",
@@ -388,13 +395,16 @@ def main(argv: list[str] | None = None) -> int:
     work.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     started = once(work, "calibration_start", calibrate)
+    stored = set(work.glob("*.json"))
     by_key = {r.key: r for r in ROWS}
     figures: dict[str, str] = {}
     for key in (k for k in MEASURE_ORDER if k in keys):
         figures[key] = by_key[key].measure(work)
         write_text(args.out, table(work, figures, started, None))
         print(f"{key}: {figures[key]}", flush=True)
-    ended = calibrate()  # measured anew by every run, also one that resumed
+    if set(work.glob("*.json")) - stored:  # a row measured now: the end is now
+        (work / "calibration_end.json").unlink(missing_ok=True)
+    ended = once(work, "calibration_end", calibrate)
     text = table(work, figures, started, ended)
     write_text(args.out, text)
     minutes = (time.perf_counter() - t0) / 60
