@@ -66,7 +66,8 @@ def test_solve_with_the_papers_scalarization(in_tmp, capsys):
 @pytest.mark.slow
 def test_sweep_methods_and_seeds_flags_end_to_end(in_tmp, capsys):
     # a scenario file is a one-scenario sweep; default folder results/<scenario name>
-    assert main(["sweep", "sim1.toml", "--methods", "nsga2", "--seeds", "3,5", "--quiet"]) == 0
+    flags = ["--methods", "nsga2", "--seeds", "3,5", "--budget", "2000"]  # 2,000 evaluations
+    assert main(["sweep", "sim1.toml", *flags, "--quiet"]) == 0
     data = load_sweep(in_tmp / "results" / "sim1")
     assert list(data.tasks) == ["sim1__nsga2__seed3", "sim1__nsga2__seed5"]
     assert sorted(data.fronts["seed"].unique()) == [3, 5]

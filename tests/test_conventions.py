@@ -152,7 +152,11 @@ def test_no_method_touches_the_global_generators(sim1):
 
     state, py_state = np.random.get_state(), random.getstate()  # noqa: NPY002 (read only)
     # the hybrid runs every other method: its payoff table, both SLSQP fronts, NSGA-II
-    stages = {"weighted_sum": {"n_weights": 2}, "epsilon": {"n_points": 2}}
+    # two starts a solve: the dithered guess and one seeded random start
+    stages = {
+        "weighted_sum": {"n_weights": 2, "starts": 2},
+        "epsilon": {"n_points": 2, "starts": 2},
+    }
     hybrid_front(sim1, seed=0, pop_size=8, n_gen=2, payoff_starts=1, **stages)
     after = np.random.get_state()  # noqa: NPY002
     assert after[0] == state[0] and np.array_equal(after[1], state[1]) and after[2:] == state[2:]

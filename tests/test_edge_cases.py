@@ -169,7 +169,7 @@ def test_a_pymoo_problem_named_otherwise_keeps_its_label(tmp_path):
 @pytest.mark.slow
 def test_resume_accepts_an_option_spelled_out_at_its_default(tmp_path, capsys):
     """--resume compares resolved options: a default spelled out is the same sweep."""
-    body = f'[sweep]\nscenarios = ["{SIM1}"]\nmethods = ["weighted-sum"]\n'
+    body = '[sweep]\nscenarios = ["pymoo:zdt1"]\nmethods = ["weighted-sum"]\n'
     body += "[payoff]\nstarts = 1\n[methods.weighted-sum]\nn_weights = 2\n"
     spec, out = run_sweep_cli(tmp_path, body)
     spec.write_text(body + "starts = 4\n")  # the default, now written

@@ -117,7 +117,7 @@ def test_a_stress_table_in_the_sweep_file_sets_the_defaults(tmp_path, capsys):
     rovers_only = TINY_SPEC.replace(', "pymoo:zdt1"', "")
     spec.write_text(rovers_only + "\n[stress]\nheading_noise = 0.03\ntrials = 40\n")
     out = tmp_path / "tiny"
-    cheap = ["--methods", "weighted-sum", "--seeds", "0"]  # a front to choose from is enough
+    cheap = ["--methods", "nsga2", "--seeds", "0"]  # a front to choose from is enough
     assert main(["sweep", str(spec), "--out", str(out), "--quiet", *cheap]) == 0
     assert main(["stress", str(out), "--scenario", "sim1", "--seed", "2"]) == 0
     summary = json.loads((out / "stress" / "sim1" / "stress.json").read_text())

@@ -237,7 +237,8 @@ def test_resume_recomputes_a_task_written_by_another_version(spec, reference_run
 
     out = tmp_path / "old"
     shutil.copytree(reference_run, out)
-    path = task_files(out)[0]
+    # ZDT1's NSGA-II task (a cheap one), stored by an older pareto_rovers
+    path = next(p for p in task_files(out) if p.name == "zdt1__nsga2__seed0.parquet")
     df, meta = read_parquet_with_meta(path)
     # the same task, stored by an older pareto_rovers: its numbers may be another code's
     old = {**meta, "versions": {**meta["versions"], "pareto_rovers": "0.1.0"}}
