@@ -62,10 +62,9 @@ def test_a_later_design_that_beats_an_answer_on_its_own_scalar_is_chosen_again()
 def test_weighted_sum_front_solves_beaten_weights_again_and_keeps_both_answers():
     s = load_scenario(CONFIGS_DIR / "sim1.toml")
     front = weighted_sum_front(s, seed=0, n_weights=5, starts=2, payoff_starts=2)
-    # pinned: on this run the second pass solves a1 = 1, 0.75 and 0 again
+    # pinned: on this run the second pass solves a1 = 1, 0.75 and 0 again (that a front is
+    # the same bits run again is test_hybrid's: the sweep's stages against the hybrid's own)
     assert front.meta["revisited"] == REVISITED
-    again = weighted_sum_front(s, seed=0, n_weights=5, starts=2, payoff_starts=2)
-    np.testing.assert_array_equal(front.X, again.X)
 
 
 def test_every_starts_answer_is_a_front_candidate():
