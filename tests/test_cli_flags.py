@@ -135,6 +135,7 @@ def test_explore_animate_and_report_write_into_their_out_folder(one, tmp_path, c
     assert len(srcs) >= 5 and all((out / s).is_file() for s in srcs), srcs
 
 
+@pytest.mark.slow  # animate draws and writes a whole GIF
 def test_report_shows_the_gif_animate_wrote_by_default(one, tmp_path, capsys):
     assert main(["animate", str(one)]) == 0
     assert (one / "figures" / "swarm_sim1.gif").is_file()
