@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import tempfile
 from pathlib import Path
 
 
@@ -22,9 +20,6 @@ def write_figures(path: Path | None, figures: dict) -> None:
     """Write ``figures`` to ``path`` (nothing when ``path`` is None), temp file then rename."""
     if path is None:
         return
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(figures, fh, indent=1, sort_keys=True)
-    os.replace(tmp, path)
+    from pareto_rovers.storage.files import atomic_write_text
+
+    atomic_write_text(path, json.dumps(figures, indent=1, sort_keys=True))

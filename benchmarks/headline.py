@@ -42,6 +42,8 @@ ROOT = Path(__file__).resolve().parents[1]
 BENCH = ROOT / "benchmarks"
 sys.path.insert(0, str(ROOT))
 
+from pareto_rovers.storage.files import atomic_write_text  # noqa: E402
+
 #: The calibration's seconds on the machine the issues' absolute goals were set on.
 REFERENCE_CALIBRATION = 14.4
 CALIBRATION = (
@@ -94,17 +96,8 @@ def once(work: Path, name: str, measure: Callable[[], dict]) -> dict:
     """``measure()`` stored as ``work/<name>.json``, or what an earlier run stored there."""
     out = work / f"{name}.json"
     if not out.exists():
-        write_text(out, json.dumps(measure(), indent=1))
+        atomic_write_text(out, json.dumps(measure(), indent=1))
     return json.loads(out.read_text())
-
-
-def write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path``: temp file, then rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
 
 
 def calibrate() -> dict:
@@ -358,7 +351,7 @@ def machine() -> str:
     return f"{model}, {os.cpu_count()} cores"
 
 
-def table(work: Path, figures: dict[str, str], started: dict, ended: dict | None) -> str:
+def table(figures: dict[str, str], started: dict, ended: dict | None) -> str:
     """The headline table as Markdown, with the version, the machine and the calibration."""
     versions = ", ".join(
         f"{p} {metadata.version(p)}" for p in ("numpy", "scipy", "pymoo", "pandas")
@@ -400,13 +393,13 @@ def main(argv: list[str] | None = None) -> int:
     figures: dict[str, str] = {}
     for key in (k for k in MEASURE_ORDER if k in keys):
         figures[key] = by_key[key].measure(work)
-        write_text(args.out, table(work, figures, started, None))
+        atomic_write_text(args.out, table(figures, started, None))
         print(f"{key}: {figures[key]}", flush=True)
     if set(work.glob("*.json")) - stored:  # a row measured now: the end is now
         (work / "calibration_end.json").unlink(missing_ok=True)
     ended = once(work, "calibration_end", calibrate)
-    text = table(work, figures, started, ended)
-    write_text(args.out, text)
+    text = table(figures, started, ended)
+    atomic_write_text(args.out, text)
     minutes = (time.perf_counter() - t0) / 60
     print(f"\n{text}\nwrote {args.out} in {minutes:.0f} min; work in {work}")
     return 0

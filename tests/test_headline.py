@@ -80,7 +80,7 @@ def test_every_row_is_made_from_the_stored_figures(headline, tmp_path):
     assert figures["swarm16"].startswith("105-163 points on the front")
     assert figures["explore"] == "6.8 MB, interactive in 1.52 s in headless Chromium"
     started = {"mean": 16.64}
-    text = headline.table(tmp_path, figures, started, {"mean": 16.4})
+    text = headline.table(figures, started, {"mean": 16.4})
     assert "16.6 s at the start, 16.4 s at the end" in text
     assert text.count("\n| ") == 2 + len(headline.ROWS)  # the header, its rule, every row
 
