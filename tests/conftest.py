@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import tomllib
 from collections.abc import Callable
 from pathlib import Path
 
@@ -70,11 +71,12 @@ n_gen = 6
 """
 
 
-#: Every front method on Simulation I, its twin ``sim1b`` (another name and a1 = 0.3) and
-#: ZDT1, seed 0, small options: the sweep test_sweep_run and test_hybrid both read.
+#: Every front method on :func:`half_text`'s Simulation I on half the horizon, its twin
+#: ``halfb`` (another name and a1 = 0.3) and ZDT1, seed 0, small options: the sweep
+#: test_sweep_run and test_hybrid both read.
 FOUR_METHOD_SPEC = """\
 [sweep]
-scenarios = ["sim1.toml", "sim1b.toml", "pymoo:zdt1"]
+scenarios = ["half.toml", "halfb.toml", "pymoo:zdt1"]
 methods = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
 seeds = [0]
 
@@ -174,13 +176,31 @@ def copy_sweep(built: Path, root: Path) -> Path:
     return root / "tiny"
 
 
+def half_text() -> str:
+    """Simulation I on half its horizon, named ``half``: 10 steps, the target half as far.
+
+    The same swarm, start, spacing and weights as ``configs/sim1.toml``; the leader's
+    displacement to the target, (-3, 10), is halved to (-1.5, 5). Its SLSQP solves take a
+    ninth of Simulation I's (a 3-weight sum and a 3-bound epsilon front: 1.4 s against
+    12 s), so the tests that run every method through sweeps, executors and faults run it.
+    """
+    text = (CONFIGS_DIR / "sim1.toml").read_text(encoding="utf-8")
+    half = (
+        text.replace('name = "sim1"', 'name = "half"')
+        .replace("steps = 20", "steps = 10")
+        .replace("target = [-3.0, 11.0]", "target = [-1.5, 6.0]")
+    )
+    assert half.count('"half"') == 1 and "steps = 10" in half and "[-1.5, 6.0]" in half
+    return half
+
+
 def write_four_method_spec(folder: Path) -> Path:
     """``spec.toml`` (:data:`FOUR_METHOD_SPEC`) and its two scenario files in ``folder``."""
-    shutil.copy(CONFIGS_DIR / "sim1.toml", folder / "sim1.toml")
-    text = (CONFIGS_DIR / "sim1.toml").read_text(encoding="utf-8")
-    twin = text.replace('name = "sim1"', 'name = "sim1b"').replace("a1 = 0.5", "a1 = 0.3")
-    assert twin != text and twin.count("sim1b") == 1 and "a1 = 0.3" in twin
-    (folder / "sim1b.toml").write_text(twin, encoding="utf-8")
+    text = half_text()
+    (folder / "half.toml").write_text(text, encoding="utf-8")
+    twin = text.replace('name = "half"', 'name = "halfb"').replace("a1 = 0.5", "a1 = 0.3")
+    assert twin != text and twin.count("halfb") == 1 and "a1 = 0.3" in twin
+    (folder / "halfb.toml").write_text(twin, encoding="utf-8")
     spec = folder / "spec.toml"
     spec.write_text(FOUR_METHOD_SPEC, encoding="utf-8")
     return spec
@@ -215,6 +235,14 @@ def sim1():
     from pareto_rovers import load_scenario
 
     return load_scenario(CONFIGS_DIR / "sim1.toml")
+
+
+@pytest.fixture(scope="session")
+def half():
+    """Simulation I on half its horizon (:func:`half_text`), the four-method sweep's."""
+    from pareto_rovers import parse_scenario
+
+    return parse_scenario(tomllib.loads(half_text()))
 
 
 @pytest.fixture(scope="session")

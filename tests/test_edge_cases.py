@@ -75,13 +75,13 @@ def test_figures_and_report_survive_a_scenario_without_feasible_points(tmp_path,
 
 
 @pytest.mark.slow
-def test_hybrid_keeps_every_seed_even_with_a_small_population(sim1, four_methods_built):
-    # the stored SLSQP fronts of the shared sweep: 3 + 3 seeds for a population of 4
+def test_hybrid_keeps_every_seed_even_with_a_small_population(half, four_methods_built):
+    # the stored SLSQP fronts of the shared sweep: more seeds than a population of 4
     tasks = four_methods_built / "uninterrupted" / "tasks"
-    ws = load_front(tasks / "sim1__weighted-sum__seed0.parquet")
-    eps = load_front(tasks / "sim1__epsilon-constraint__seed0.parquet")
+    ws = load_front(tasks / "half__weighted-sum__seed0.parquet")
+    eps = load_front(tasks / "half__epsilon-constraint__seed0.parquet")
     assert len(ws) + len(eps) > 4
-    hy = hybrid_front(sim1, pop_size=4, n_gen=1, stages=(ws, eps), payoff_starts=1,
+    hy = hybrid_front(half, pop_size=4, n_gen=1, stages=(ws, eps), payoff_starts=1,
                       weighted_sum={"n_weights": 3, "starts": 1},
                       epsilon={"n_points": 3, "starts": 1})  # fmt: skip
     ideal, nadir = bounds_of(ws.F, eps.F, hy.F)

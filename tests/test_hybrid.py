@@ -39,16 +39,16 @@ def untimed(meta: dict) -> dict:
 
 @pytest.fixture(scope="module")
 def sweeps(four_methods_built, tmp_path_factory):
-    """Sweep A: sim1, its twin sim1b (other name and a1) and ZDT1 (conftest's, read only);
-    sweep B: the twin alone."""
+    """Sweep A: half (Simulation I on half the horizon), its twin halfb (other name and a1)
+    and ZDT1 (conftest's, read only); sweep B: the twin alone."""
     folder = tmp_path_factory.mktemp("dedup")
     write_four_method_spec(folder)
     spec_b = folder / "b.toml"
     spec_b.write_text(
-        FOUR_METHOD_SPEC.replace('"sim1.toml", "sim1b.toml", "pymoo:zdt1"', '"sim1b.toml"'),
+        FOUR_METHOD_SPEC.replace('"half.toml", "halfb.toml", "pymoo:zdt1"', '"halfb.toml"'),
         encoding="utf-8",
     )
-    assert '["sim1b.toml"]' in spec_b.read_text() and "seeds = [0]\n" in spec_b.read_text()
+    assert '["halfb.toml"]' in spec_b.read_text() and "seeds = [0]\n" in spec_b.read_text()
     result = run_sweep(load_spec(spec_b), folder / "out_b", SerialExecutor())
     assert result.failed == 0
     return {"a": four_methods_built / "uninterrupted", "b": folder / "out_b"}
@@ -56,27 +56,27 @@ def sweeps(four_methods_built, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def pure(sweeps):
-    """The pure methods' stored fronts of Simulation I, seed 0 (task files of sweep A)."""
+    """The pure methods' stored fronts of ``half``, seed 0 (task files of sweep A)."""
     return {
-        m: load_front(sweeps["a"] / "tasks" / f"sim1__{m}__seed0.parquet")
+        m: load_front(sweeps["a"] / "tasks" / f"half__{m}__seed0.parquet")
         for m in ("weighted-sum", "epsilon-constraint", "nsga2")
     }
 
 
 @pytest.fixture(scope="module")
-def by_itself(sim1):
+def by_itself(half):
     """The hybrid computing its own stages."""
-    return hybrid_front(sim1, seed=0, payoff_starts=1, weighted_sum=WS, epsilon=EPS, **EVO)
+    return hybrid_front(half, seed=0, payoff_starts=1, weighted_sum=WS, epsilon=EPS, **EVO)
 
 
 @pytest.fixture(scope="module")
-def staged(sim1, pure, sweeps):
+def staged(half, pure, sweeps):
     """The hybrid started from the stored pure fronts: called here, and run by the sweep."""
     stages = (pure["weighted-sum"], pure["epsilon-constraint"])
     opts = {"seed": 0, "payoff_starts": 1, "weighted_sum": WS, "epsilon": EPS, **EVO}
     return {
-        "called": hybrid_front(sim1, stages=stages, **opts),
-        "in the sweep": load_front(sweeps["a"] / "tasks" / "sim1__hybrid__seed0.parquet"),
+        "called": hybrid_front(half, stages=stages, **opts),
+        "in the sweep": load_front(sweeps["a"] / "tasks" / "half__hybrid__seed0.parquet"),
     }
 
 
@@ -129,15 +129,15 @@ def test_stored_stages_with_another_payoff_table_are_refused():
 
 
 @pytest.mark.slow
-def test_hybrid_front_is_exactly_feasible(sim1, by_itself):
+def test_hybrid_front_is_exactly_feasible(half, by_itself):
     h = by_itself
     assert set(h.data["method"]) == {"hybrid"} and set(h.data["seed"]) == {0}
-    ev = evaluate_designs(sim1, h.X)
+    ev = evaluate_designs(half, h.X)
     np.testing.assert_array_equal(ev.f1, h.f1)
     np.testing.assert_array_equal(ev.f2, h.f2)
     assert ev.feasible.all()
     for x in h.X:
-        r = reference_evaluate(sim1, list(x))
+        r = reference_evaluate(half, list(x))
         assert r["feasible"], [c for c in r["checks"] if not c[1]][:3]
     assert nondominated_mask(h.F).all()
 
@@ -197,7 +197,7 @@ def test_options_a_user_does_not_set_are_refused(sim1, option):
 
 
 @pytest.mark.slow
-def test_the_side_stages_take_fixed_shares_of_the_generations(sim1, by_itself):
+def test_the_side_stages_take_fixed_shares_of_the_generations(by_itself):
     """Half and 3/8 of NSGA-II's generations, at half its population: 200 and 150 of the
     default 400, and 5 and 4 (3.75 rounded) of the 10 here."""
     from pareto_rovers.solvers.hybrid import _side
@@ -219,38 +219,38 @@ def test_the_side_stages_take_fixed_shares_of_the_generations(sim1, by_itself):
 @pytest.mark.slow
 def test_twin_in_the_same_sweep_equals_the_twin_alone(sweeps):
     a, b = load_sweep(sweeps["a"]), load_sweep(sweeps["b"])
-    assert a.scenarios == ["sim1", "sim1b", "zdt1"] and b.scenarios == ["sim1b"]
+    assert a.scenarios == ["half", "halfb", "zdt1"] and b.scenarios == ["halfb"]
 
     def seed0(df, scenario):
         return df[(df["scenario"] == scenario) & (df["seed"] == 0)].reset_index(drop=True)
 
-    fa = seed0(a.fronts, "sim1b").dropna(axis=1, how="all")
+    fa = seed0(a.fronts, "halfb").dropna(axis=1, how="all")
     fb = b.fronts.reset_index(drop=True).dropna(axis=1, how="all")
     assert len(fb) > 0
     pd.testing.assert_frame_equal(fa, fb, check_exact=True)
-    # the same as sim1's, relabelled
-    fs = seed0(a.fronts, "sim1").dropna(axis=1, how="all")
+    # the same as half's, relabelled
+    fs = seed0(a.fronts, "half").dropna(axis=1, how="all")
     pd.testing.assert_frame_equal(
         fa.drop(columns="scenario"), fs.drop(columns="scenario"), check_exact=True
     )
     for table in ("traces", "progress"):
-        ta, tb = seed0(getattr(a, table), "sim1b"), getattr(b, table)
+        ta, tb = seed0(getattr(a, table), "halfb"), getattr(b, table)
         keep = [c for c in tb.columns if c != "seconds"]  # progress seconds are wall time
         pd.testing.assert_frame_equal(ta[keep], tb[keep], check_exact=True)
     cols = ["task_id", "scenario", "method", "seed", "status", "evaluations", "n_points",
             "message"]  # fmt: skip
-    ra = seed0(a.runs, "sim1b")[cols]
+    ra = seed0(a.runs, "halfb")[cols]
     pd.testing.assert_frame_equal(ra, b.runs[cols], check_exact=True)
     csv_b = sorted((sweeps["b"] / "csv").glob("*.csv"))
     assert len(csv_b) == 4
     for p in csv_b:
         assert (sweeps["a"] / "csv" / p.name).read_bytes() == p.read_bytes(), p.name
     # the twin's tasks were copies, not recomputations; its stored scenario keeps its a1
-    assert a.tasks["sim1b__hybrid__seed0"]["reused_from"] == "sim1__hybrid__seed0"
-    assert "reused_from" not in b.tasks["sim1b__hybrid__seed0"]
-    assert a.scenario("sim1b").a1 == 0.3 and a.scenario("sim1b").name == "sim1b"
-    _, meta = read_parquet_with_meta(sweeps["a"] / "tasks" / "sim1b__nsga2__seed0.parquet")
-    assert meta["task"]["scenario"] == "sim1b"
+    assert a.tasks["halfb__hybrid__seed0"]["reused_from"] == "half__hybrid__seed0"
+    assert "reused_from" not in b.tasks["halfb__hybrid__seed0"]
+    assert a.scenario("halfb").a1 == 0.3 and a.scenario("halfb").name == "halfb"
+    _, meta = read_parquet_with_meta(sweeps["a"] / "tasks" / "halfb__nsga2__seed0.parquet")
+    assert meta["task"]["scenario"] == "halfb"
 
 
 def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path):

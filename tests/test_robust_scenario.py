@@ -117,7 +117,8 @@ def test_its_front_differs_from_the_nominal_one(sim1, robust1, evolved):
 
 
 @pytest.mark.slow
-def test_the_hybrid_solves_nominal_stages_and_keeps_robust_values(robust1):
+def test_the_hybrid_solves_nominal_stages_and_keeps_robust_values(half):
+    robust1 = half.replace(robust=ROBUST)  # Simulation I on half the horizon: cheaper SLSQP
     front = hybrid_front(robust1, seed=0, payoff_starts=1, weighted_sum={"n_weights": 3,
                          "starts": 1}, epsilon={"n_points": 3, "starts": 1}, pop_size=16,
                          n_gen=6)  # fmt: skip

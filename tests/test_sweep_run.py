@@ -26,7 +26,6 @@ import pandas as pd
 import pytest
 import timed_problem
 from conftest import (
-    CONFIGS_DIR,
     FOUR_METHOD_SPEC,
     cli_env,
     task_files,
@@ -44,7 +43,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.timeout(240)]
 
 METHODS = ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"]
 SEEDS = [0]
-SCENARIOS = ["sim1", "sim1b", "zdt1"]
+SCENARIOS = ["half", "halfb", "zdt1"]
 N_TASKS = len(SCENARIOS) * len(METHODS) * len(SEEDS)
 #: The sweep every run here makes (conftest's, shared with test_hybrid).
 SPEC = FOUR_METHOD_SPEC
@@ -178,10 +177,10 @@ def test_uninterrupted_run_writes_every_table(reference_run):
 
 
 def test_twin_scenario_is_a_relabelled_copy(reference_run):
-    """sim1b differs from sim1 only in name and a1: its fronts are sim1's, relabelled."""
+    """halfb differs from half only in name and a1: its fronts are half's, relabelled."""
     data = load_sweep(reference_run)
-    a = data.fronts[data.fronts["scenario"] == "sim1"].dropna(axis=1, how="all")
-    b = data.fronts[data.fronts["scenario"] == "sim1b"].dropna(axis=1, how="all")
+    a = data.fronts[data.fronts["scenario"] == "half"].dropna(axis=1, how="all")
+    b = data.fronts[data.fronts["scenario"] == "halfb"].dropna(axis=1, how="all")
     assert len(a) > 0
     pd.testing.assert_frame_equal(
         a.drop(columns="scenario").reset_index(drop=True),
@@ -189,8 +188,8 @@ def test_twin_scenario_is_a_relabelled_copy(reference_run):
         check_exact=True,
     )
     for method in METHODS:
-        meta = data.tasks[f"sim1b__{method}__seed0"]
-        assert meta["reused_from"] == f"sim1__{method}__seed0"
+        meta = data.tasks[f"halfb__{method}__seed0"]
+        assert meta["reused_from"] == f"half__{method}__seed0"
 
 
 # ---------------------------------------------------------------------------------------
@@ -458,15 +457,16 @@ def test_unreachable_scheduler_is_refused_before_anything_is_written(
 # ---------------------------------------------------------------------------------------
 
 
-def test_every_stored_rover_point_is_rechecked_by_the_reference(reference_run):
+def test_every_stored_rover_point_is_rechecked_by_the_reference(reference_run, half):
     data = load_sweep(reference_run)
-    scenario = load_scenario(CONFIGS_DIR / "sim1.toml")
-    assert data.scenario("sim1").to_toml() == scenario.to_toml()
-    rows = data.fronts[data.fronts["scenario"].isin(["sim1", "sim1b"])]
+    scenario = load_scenario(reference_run.parent / "half.toml")
+    assert scenario == half
+    assert data.scenario("half").to_toml() == scenario.to_toml()
+    rows = data.fronts[data.fronts["scenario"].isin(["half", "halfb"])]
     rows = rows.dropna(axis=1, how="all")
     assert set(rows["method"]) == set(METHODS)
     X = rows[[c for c in rows.columns if c not in KEY_COLUMNS]].to_numpy(float)
-    assert X.shape == (len(rows), 32)
+    assert X.shape == (len(rows), 3 * 4 + 10)  # weights, headings
     ev = evaluate_designs(scenario, X)
     # the toolkit re-derives every stored objective bit for bit, and calls every point feasible
     np.testing.assert_array_equal(ev.f1, rows["f1"].to_numpy())

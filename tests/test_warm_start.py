@@ -120,7 +120,7 @@ def test_reach_starts_are_the_front_s_designs_in_the_better_half_of_its_f1_range
 
 @pytest.mark.slow
 def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest(
-    sim1, four_methods_built, monkeypatch
+    half, four_methods_built, monkeypatch
 ):
     """The f1-alone solves come after the bounds: the bounds are the same, every point of the
     front without them is kept bit for bit or beaten by a new one, and meta records the best
@@ -128,10 +128,10 @@ def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest(
     from pareto_rovers.solvers import epsilon, epsilon_constraint_front
     from pareto_rovers.storage import load_front
 
-    s = sim1
+    s = half
     opts = {"n_points": 3, "starts": 1, "payoff_starts": 1}
     # with its reach solves: the shared sweep's task of these very options
-    task = four_methods_built / "uninterrupted" / "tasks" / "sim1__epsilon-constraint__seed0"
+    task = four_methods_built / "uninterrupted" / "tasks" / "half__epsilon-constraint__seed0"
     reach = load_front(task.with_suffix(".parquet"))
     assert reach.meta["options"] == {"n_points": 3, "starts": 1, "budget": None}
     monkeypatch.setattr(epsilon, "REACH_STARTS", 0)
@@ -140,7 +140,7 @@ def test_epsilon_reach_solves_add_to_the_front_and_keep_the_rest(
     assert reach.meta["eps"] == without.meta["eps"]
     r = reach.meta["reach"]
     assert r["before"] == pytest.approx(without.f1.max())
-    assert r["after"] > r["before"]  # 11,674 against 10,799
+    assert r["after"] > r["before"]  # 2,066 against 1,966
     assert reach.f1.max() == pytest.approx(r["after"])
     assert reach.meta["evaluations"] > without.meta["evaluations"]
     kept = {x.tobytes() for x in reach.X}
