@@ -194,10 +194,16 @@ def half_text() -> str:
     return half
 
 
+def write_half(folder: Path) -> Path:
+    """``folder / "half.toml"``: :func:`half_text` as a user's scenario file."""
+    path = folder / "half.toml"
+    path.write_text(half_text(), encoding="utf-8")
+    return path
+
+
 def write_four_method_spec(folder: Path) -> Path:
     """``spec.toml`` (:data:`FOUR_METHOD_SPEC`) and its two scenario files in ``folder``."""
-    text = half_text()
-    (folder / "half.toml").write_text(text, encoding="utf-8")
+    text = write_half(folder).read_text(encoding="utf-8")
     twin = text.replace('name = "half"', 'name = "halfb"').replace("a1 = 0.5", "a1 = 0.3")
     assert twin != text and twin.count("halfb") == 1 and "a1 = 0.3" in twin
     (folder / "halfb.toml").write_text(twin, encoding="utf-8")

@@ -8,7 +8,7 @@ import shutil
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR, copy_sweep
+from conftest import CONFIGS_DIR, copy_sweep, write_half
 
 from pareto_rovers import load_scenario
 from pareto_rovers.cli import main
@@ -24,8 +24,10 @@ def sweep_dir(tiny_built, tmp_path_factory):
 
 @pytest.fixture
 def in_tmp(tmp_path, monkeypatch):
-    """A fresh working folder holding Simulation I's file, as a user's project would."""
+    """A fresh working folder holding Simulation I's file (and conftest's ``half.toml``,
+    Simulation I on half its horizon, for the solves), as a user's project would."""
     shutil.copy(CONFIGS_DIR / "sim1.toml", tmp_path / "sim1.toml")
+    write_half(tmp_path)
     monkeypatch.chdir(tmp_path)
     return tmp_path
 
@@ -37,10 +39,10 @@ def _record(folder):
 @pytest.mark.slow
 def test_solve_a1_overrides_the_file_and_is_stored(in_tmp, capsys):
     # default folder: results/solve/<scenario>
-    assert main(["solve", "sim1.toml", "--starts", "1"]) == 0
-    default = _record(in_tmp / "results" / "solve" / "sim1")
-    assert default["a1"] == 0.5 == load_scenario(in_tmp / "sim1.toml").a1
-    assert main(["solve", "sim1.toml", "--starts", "1", "--a1", "0.25", "--out", "a25"]) == 0
+    assert main(["solve", "half.toml", "--starts", "1"]) == 0
+    default = _record(in_tmp / "results" / "solve" / "half")
+    assert default["a1"] == 0.5 == load_scenario(in_tmp / "half.toml").a1
+    assert main(["solve", "half.toml", "--starts", "1", "--a1", "0.25", "--out", "a25"]) == 0
     rec = _record(in_tmp / "a25")
     assert rec["a1"] == 0.25 and rec["options"]["a1"] == 0.25
     row = pd.read_parquet(in_tmp / "a25" / "solution.parquet")
@@ -52,11 +54,11 @@ def test_solve_a1_overrides_the_file_and_is_stored(in_tmp, capsys):
 
 @pytest.mark.slow
 def test_solve_with_the_papers_scalarization(in_tmp, capsys):
-    assert main(["solve", "sim1.toml", "--starts", "1", "--scalarization", "paper"]) == 0
-    rec = _record(in_tmp / "results" / "solve" / "sim1")
+    assert main(["solve", "half.toml", "--starts", "1", "--scalarization", "paper"]) == 0
+    rec = _record(in_tmp / "results" / "solve" / "half")
     assert rec["options"]["scalarization"] == "paper" and rec["feasible"]
     # its value is the paper's scalarization of its own objectives
-    s = load_scenario(in_tmp / "sim1.toml")
+    s = load_scenario(in_tmp / "half.toml")
     payoff = payoff_table(s, starts=1, seed=0)
     scalar = make_scalar("paper", 0.5, payoff.ideal, payoff.nadir, payoff.senses)
     F = payoff.senses.minimized_columns([rec["f1"]], [rec["f2"]])

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CONFIGS_DIR, REPO_ROOT
+from conftest import CONFIGS_DIR, REPO_ROOT, write_half
 
 from pareto_rovers import DesignLayout, evaluate_designs, load_scenario
 from pareto_rovers.cli import main
@@ -100,6 +100,6 @@ def load_scenario_text(text):
 
 @pytest.mark.slow
 def test_parquet_is_plain_pandas_readable(tmp_path):
-    out = tmp_path / "sol"
-    assert main(["solve", SIM1, "--starts", "1", "--out", str(out)]) == 0
+    out = tmp_path / "sol"  # on Simulation I on half its horizon: the same file, sooner
+    assert main(["solve", str(write_half(tmp_path)), "--starts", "1", "--out", str(out)]) == 0
     assert len(pd.read_parquet(out / "solution.parquet")) == 1

@@ -146,7 +146,7 @@ def test_weighted_sum_and_epsilon_points_never_share_starts(sim1):
 
 
 @pytest.mark.slow
-def test_no_method_touches_the_global_generators(sim1):
+def test_no_method_touches_the_global_generators(half):
     """Every random draw comes from the run's own streams: the global state is untouched."""
     import random
 
@@ -157,7 +157,7 @@ def test_no_method_touches_the_global_generators(sim1):
         "weighted_sum": {"n_weights": 2, "starts": 2},
         "epsilon": {"n_points": 2, "starts": 2},
     }
-    hybrid_front(sim1, seed=0, pop_size=8, n_gen=2, payoff_starts=1, **stages)
+    hybrid_front(half, seed=0, pop_size=8, n_gen=2, payoff_starts=1, **stages)
     after = np.random.get_state()  # noqa: NPY002
     assert after[0] == state[0] and np.array_equal(after[1], state[1]) and after[2:] == state[2:]
     assert random.getstate() == py_state
@@ -348,7 +348,7 @@ def test_hybrid_seeds_are_a_spread_along_the_front():
 
 
 @pytest.mark.slow
-def test_computation_writes_no_file(sim1, tmp_path, monkeypatch):
+def test_computation_writes_no_file(half, tmp_path, monkeypatch):
     """The model and the solvers never write: with every file open for writing refused, a
     front of each kind still computes, and the working folder stays empty."""
     real_open = builtins.open
@@ -360,10 +360,10 @@ def test_computation_writes_no_file(sim1, tmp_path, monkeypatch):
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(builtins, "open", refuse)
-    weighted_sum_front(sim1, seed=0, n_weights=2, starts=1, payoff_starts=1)
-    epsilon_constraint_front(sim1, seed=0, n_points=2, starts=1, payoff_starts=1)
-    evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
-    evaluate_designs(sim1, RoverSearchModel(sim1).random_starts(4, np.random.default_rng(0)))
+    weighted_sum_front(half, seed=0, n_weights=2, starts=1, payoff_starts=1)
+    epsilon_constraint_front(half, seed=0, n_points=2, starts=1, payoff_starts=1)
+    evolve_front(half, pop_size=8, n_gen=2, seed=0)
+    evaluate_designs(half, RoverSearchModel(half).random_starts(4, np.random.default_rng(0)))
     assert list(tmp_path.iterdir()) == []
 
 

@@ -24,7 +24,13 @@ from pathlib import Path
 
 import pytest
 import timed_problem
-from conftest import CONFIGS_DIR, REPO_ROOT, cli_env, session_processes, task_files
+from conftest import (
+    REPO_ROOT,
+    cli_env,
+    session_processes,
+    task_files,
+    write_half,
+)
 
 from pareto_rovers.cli import main
 
@@ -32,7 +38,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.timeout(120)]
 
 SPEC = """\
 [sweep]
-scenarios = ["sim1.toml"]
+scenarios = ["half.toml"]
 methods = ["weighted-sum", "nsga2"]
 seeds = [0]
 
@@ -115,7 +121,7 @@ def unprivileged():
 def work(tmp_path_factory) -> Path:
     """A folder with the scenario, the spec and a finished sweep (``done``)."""
     folder = tmp_path_factory.mktemp("faults")
-    shutil.copy(CONFIGS_DIR / "sim1.toml", folder / "sim1.toml")
+    write_half(folder)  # Simulation I on half its horizon (conftest's): its sweep, its solves
     (folder / "spec.toml").write_text(SPEC, encoding="utf-8")
     (folder / "slow.toml").write_text(timed_problem.SPEC, encoding="utf-8")
     proc = cli("sweep", "spec.toml", "--out", "done", "--quiet", cwd=folder)
@@ -129,9 +135,9 @@ def work(tmp_path_factory) -> Path:
 
 COMMANDS = {
     "sweep": lambda out: ["sweep", "spec.toml", "--out", out, "--quiet"],
-    "solve": lambda out: ["solve", "sim1.toml", "--starts", "1", "--out", out],
+    "solve": lambda out: ["solve", "half.toml", "--starts", "1", "--out", out],
     "plot": lambda out: ["plot", "done", "--out", out],
-    "animate": lambda out: ["animate", "done", "--scenario", "sim1", "--out", out],
+    "animate": lambda out: ["animate", "done", "--scenario", "half", "--out", out],
     "explore": lambda out: ["explore", "done", "--out", out],
     "report": lambda out: ["report", "done", "--out", out],
     "compare": lambda out: ["compare", "done", "--out", out],
@@ -345,7 +351,7 @@ def test_a_folder_made_read_only_mid_sweep_ends_in_one_line(work, slow_reference
 def test_truncated_task_file_is_recomputed_on_resume(work, tmp_path):
     copy = tmp_path / "done"
     shutil.copytree(work / "done", copy)
-    task = copy / "tasks" / "sim1__nsga2__seed0.parquet"
+    task = copy / "tasks" / "half__nsga2__seed0.parquet"
     original = task.read_bytes()
     task.write_bytes(original[: len(original) // 2])
     proc = cli("sweep", "spec.toml", "--out", str(copy), "--quiet", "--resume", cwd=work)
@@ -385,7 +391,7 @@ def test_damaged_fronts_table_is_refused_in_one_line(work, tmp_path, command, mo
     fronts = copy / "fronts.parquet"
     fronts.write_bytes(fronts.read_bytes()[:100])
     before = snapshot(copy)
-    args = [command, str(copy)] + (["--scenario", "sim1"] if command == "animate" else [])
+    args = [command, str(copy)] + (["--scenario", "half"] if command == "animate" else [])
     proc = in_process(args, work, monkeypatch, capsys)
     assert proc.returncode == 2, proc.stderr
     line = one_error_line(proc)
@@ -396,7 +402,7 @@ def test_damaged_fronts_table_is_refused_in_one_line(work, tmp_path, command, mo
 def test_solve_is_deterministic_across_processes(work):
     records = []
     for k in range(2):
-        proc = cli("solve", "sim1.toml", "--starts", "1", "--seed", "3", "--out", f"sol{k}",
+        proc = cli("solve", "half.toml", "--starts", "1", "--seed", "3", "--out", f"sol{k}",
                    cwd=work)  # fmt: skip
         assert proc.returncode == 0, proc.stderr
         record = json.loads((work / f"sol{k}" / "solution.json").read_text(encoding="utf-8"))

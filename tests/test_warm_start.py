@@ -4,11 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import CONFIGS_DIR
 from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
 
-from pareto_rovers import load_scenario
 from pareto_rovers.senses import MIN_SENSES
 from pareto_rovers.solvers import weighted_sum_front
 from pareto_rovers.solvers.payoff import PayoffTable
@@ -16,8 +14,9 @@ from pareto_rovers.solvers.search import PymooSearchModel
 from pareto_rovers.solvers.warm_start import Candidate, Walk, reach_starts
 from pareto_rovers.solvers.weighted_sum import _better_design
 
-#: The weights the second pass solves again on Simulation I, seed 0 (5 weights, 2 starts).
-REVISITED = [1.0, 0.75, 0.0]
+#: The weights the second pass solves again on Simulation I on half its horizon (conftest's
+#: ``half``), seed 0, 5 weights, 2 starts.
+REVISITED = [1.0, 0.25, 0.0]
 
 
 class Curve(Problem):
@@ -59,9 +58,8 @@ def test_a_later_design_that_beats_an_answer_on_its_own_scalar_is_chosen_again()
 
 
 @pytest.mark.slow
-def test_weighted_sum_front_solves_beaten_weights_again_and_keeps_both_answers():
-    s = load_scenario(CONFIGS_DIR / "sim1.toml")
-    front = weighted_sum_front(s, seed=0, n_weights=5, starts=2, payoff_starts=2)
+def test_weighted_sum_front_solves_beaten_weights_again_and_keeps_both_answers(half):
+    front = weighted_sum_front(half, seed=0, n_weights=5, starts=2, payoff_starts=2)
     # pinned: on this run the second pass solves a1 = 1, 0.75 and 0 again (that a front is
     # the same bits run again is test_hybrid's: the sweep's stages against the hybrid's own)
     assert front.meta["revisited"] == REVISITED
