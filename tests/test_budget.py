@@ -146,15 +146,55 @@ def test_coarse_to_fine_spans_the_range_first():
 
 
 @pytest.mark.slow
-def test_a_budgeted_epsilon_front_solves_its_bounds_coarse_to_fine(sim1, budgeted):
-    def bounds(front):
-        p = front.meta["payoff"]
-        return np.linspace(p["ideal"][0], p["nadir"][0], SMALL["epsilon-constraint"]["n_points"])
+@pytest.mark.parametrize("name", ["weighted-sum", "epsilon-constraint"])
+def test_the_slsqp_fronts_solve_coarse_to_fine_with_or_without_a_budget(half, name):
+    key, n = ("a1", "n_weights") if name == "weighted-sum" else ("eps", "n_points")
+    plain = METHODS[name].run(half, METHODS[name].options.from_mapping(SMALL[name]), seed=0,
+                              payoff=PayoffOptions(starts=1))  # fmt: skip
+    p = plain.meta["payoff"]
+    ends = (0.0, 1.0) if name == "weighted-sum" else (p["ideal"][0], p["nadir"][0])
+    grid = np.linspace(*ends, SMALL[name][n])
+    assert plain.meta[key] == list(grid[[1, 0, 2]])  # the middle one first, the ends last
+    more = run(half, name, 3 * plain.meta["evaluations"])  # the same, then halfway rounds
+    assert more.meta[key][:3] == plain.meta[key] and len(more.meta[key]) > 3
 
-    few = budgeted["epsilon-constraint"]
-    assert few.meta["eps"][0] == bounds(few)[1]  # the middle one first, the ends last
-    more = run(sim1, "epsilon-constraint", 4 * EVALS)
-    assert more.meta["eps"][:3] == list(bounds(more)[[1, 0, 2]])
+
+#: A budget that ends inside the run without one (:func:`test_a_budget_only_stops_the_run`).
+SHORT = 3000
+
+
+def _front_at(front, checkpoint: int) -> pd.DataFrame:
+    """A run's front at one checkpoint of its progress, ``f1``, ``f2`` sorted."""
+    p = front.progress
+    at = p[p["checkpoint"] == checkpoint][["f1", "f2"]].dropna()
+    return at.sort_values(["f1", "f2"]).reset_index(drop=True)
+
+
+def _sorted(front) -> pd.DataFrame:
+    return front.data[["f1", "f2"]].sort_values(["f1", "f2"]).reset_index(drop=True)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["weighted-sum", "epsilon-constraint", "nsga2"])
+def test_a_budget_only_stops_the_run(half, name):
+    """The run given B is the run given 2B stopped at B, bit for bit: the 2B run's front
+    when it had spent B (its progress at checkpoint 32 of 64) is the B run's front; the same
+    of the run without a budget, stopped at B and inside the run given twice its cost."""
+    plain = METHODS[name].run(half, METHODS[name].options.from_mapping(SMALL[name]), seed=0,
+                              payoff=PayoffOptions(starts=1))  # fmt: skip
+    n = plain.meta["evaluations"]
+    assert SHORT < n  # the short budget stops inside the run without one
+    for b, unstopped in ((SHORT, None), (n, plain)):
+        small = unstopped or run(half, name, b)
+        large = run(half, name, 2 * b)
+        assert len(small) > 0
+        pd.testing.assert_frame_equal(_sorted(small), _front_at(large, CHECKPOINTS // 2),
+                                      check_exact=True)  # fmt: skip
+        assert large.progress.groupby("checkpoint")["evaluations"].first()[32] == b
+        key = {"weighted-sum": "a1", "epsilon-constraint": "eps"}.get(name)
+        if key:  # the same solves, in the same order
+            done = small.meta[key]
+            assert large.meta[key][: len(done)] == done
 
 
 # -- progress ------------------------------------------------------------------------------

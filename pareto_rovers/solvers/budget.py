@@ -137,6 +137,15 @@ class Clock:
         """Whether the current stage's share of the budget (all of it by default) is spent."""
         return self.budget is not None and self.fraction() >= self._end
 
+    def late(self) -> bool:
+        """Whether the whole budget (not a stage's share) is already spent: what the run
+        meets from now on came after it and is not offered (see :meth:`offer`)."""
+        if self.budget is None:
+            return False
+        if self.budget.seconds is not None:
+            return self.seconds > self.budget.seconds
+        return self.evaluations > self.budget.amount
+
     def in_flight(self, evaluations: int) -> None:
         """Evaluations a solver has made but not yet reported (checked against the budget)."""
         self._in_flight = int(evaluations)
@@ -145,12 +154,25 @@ class Clock:
         """``with clock.stage(0.5):`` caps what runs inside at half the budget spent in all."""
         return _Stage(self, end)
 
-    def offer(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray) -> None:
-        """Offer designs met (minimized objectives ``F``) to the run's archive."""
+    def offer(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray) -> bool:
+        """Offer designs met (minimized objectives ``F``) to the run's archive.
+
+        Designs met once the whole budget is spent (:meth:`late`: the work that was under
+        way when it ran out) are refused, so a run's archive holds what it met within its
+        budget, and a run given a larger budget held the same when it had spent this one.
+
+        Returns
+        -------
+        bool
+            Whether the designs were taken (``False``: late).
+        """
+        if self.late():
+            return False
         if self.valuer is not None and len(X):
             f1, f2, feasible = self.valuer.exact(X)
             F = self.valuer.senses.minimized_columns(f1, f2)
         self.archive.add(X, F, feasible, self.seconds, self.evaluations)
+        return True
 
     def progress(self, senses) -> pd.DataFrame:
         """The run's front at each checkpoint (see :data:`PROGRESS_COLUMNS`), natural units.

@@ -18,7 +18,7 @@ from ..model.scenario import Scenario
 from ._slsqp import multistart
 from .budget import Clock
 from .options import EpsilonOptions, PayoffOptions
-from .payoff import PAYOFF_SHARE, PayoffTable, payoff_table
+from .payoff import PayoffTable, payoff_table
 from .search import SearchModel
 from .search_models import search_model
 from .starts import make_starts
@@ -115,23 +115,23 @@ def epsilon_constraint_front(
 ) -> Front:
     """A front from epsilon-constraint solves with ``eps`` over the payoff table's f1 range.
 
-    ``eps`` walks down from the f1 ideal (the area optimum) to the f1 nadir (f1 at the f2
-    optimum) in ``n_points`` even steps. Each solve is warm-started from the best design met
-    so far that already meets its bound (the feasible one with the best f2 among every
-    start's answer and the payoff optima), so SLSQP starts inside its feasible set and only
-    has to trade f1 surplus for f2; then ``starts - 1`` seeded random starts. Every start's
-    answer and the payoff optima are candidates. Last, f1 alone is optimized again from up
-    to :data:`REACH_STARTS` of the front's designs in the better half of its f1 range (one
+    ``n_points`` bounds spread evenly from the f1 ideal (the area optimum) to the f1 nadir
+    (f1 at the f2 optimum), solved coarse to fine (the middle one, the middles of the gaps
+    left, the two ends last; :func:`~pareto_rovers.arrays.coarse_to_fine`), so a run stopped
+    early still spans its front. Each solve is warm-started from the best design met so far
+    that already meets its bound (the feasible one with the best f2 among every start's
+    answer and the payoff optima), so SLSQP starts inside its feasible set and only has to
+    trade f1 surplus for f2; then ``starts - 1`` seeded random starts. Every start's answer
+    and the payoff optima are candidates. Last, f1 alone is optimized again from up to
+    :data:`REACH_STARTS` of the front's designs in the better half of its f1 range (one
     start each, :func:`~pareto_rovers.solvers.warm_start.reach_again`; not in the scaled
     form of large swarms): the payoff table's random starts often stop at a smaller area
     than a start the walk found.
 
-    With a ``budget`` the bounds are solved coarse to fine instead (the middle one, the
-    middles of the gaps left, the two ends last; :func:`~pareto_rovers.arrays.coarse_to_fine`),
-    so a run its budget stops early still spans the front, each warm-started as above; the
-    run stops when the budget is spent, and while it lasts it goes on in rounds: each round
-    solves the bounds halfway between those solved so far, warm-started as above, with
-    ``starts - 1`` random starts more.
+    A ``budget`` only stops the run: a run given a larger one makes the same solves in the
+    same order, and goes on after the f1 solves in rounds while the budget lasts (where a
+    run without a budget ends): each round solves the bounds halfway between those solved so
+    far, warm-started as above, with ``starts - 1`` random starts more.
 
     Parameters
     ----------
@@ -166,8 +166,7 @@ def epsilon_constraint_front(
     model = search_model(target)
     clock = Clock(opts.spend, model.n_var) if clock is None else clock
     if payoff is None:
-        with clock.stage(PAYOFF_SHARE):
-            payoff = payoff_table(model, starts=payoff_starts, seed=seed, clock=clock)
+        payoff = payoff_table(model, starts=payoff_starts, seed=seed, clock=clock)
     bounds = [float(v) for v in np.linspace(payoff.ideal[0], payoff.nadir[0], opts.n_points)]
     walk = Walk(model, payoff, clock)
     solved: list[float] = []
@@ -181,9 +180,7 @@ def epsilon_constraint_front(
         return res
 
     prev = payoff.x_f1
-    if clock.budget is not None:  # a run stopped early still spans its front
-        bounds = [bounds[k] for k in coarse_to_fine(len(bounds))]
-    for eps in bounds:
+    for eps in [bounds[k] for k in coarse_to_fine(len(bounds))]:
         if clock.exhausted():
             break
         res = solve(eps, prev)

@@ -280,7 +280,8 @@ class _Archive(Callback):
     """Every generation: fold the evaluated designs into a feasible non-dominated archive.
 
     The designs are evaluated exactly (the model's feasibility rule) and offered to the run's
-    clock too, with the generation's evaluations spent on it.
+    clock too, with the generation's evaluations spent on it; a generation that ends once
+    the run's whole budget is spent is not kept (:meth:`Clock.offer`).
     """
 
     def __init__(self, model: SearchModel, clock: Clock) -> None:
@@ -293,12 +294,14 @@ class _Archive(Callback):
         self._paid = 0
 
     def notify(self, algorithm) -> None:  # noqa: D102 - pymoo hook
+        self.spend(algorithm)
+        if self.clock.late():  # a generation past the whole budget: not kept (Clock.offer)
+            return
         off = algorithm.off
         parts = [algorithm.pop] + ([off] if isinstance(off, Population) else [])
         X = np.vstack([p.get("X") for p in parts if len(p)])
         f1, f2, ok = self.model.exact(X)
         F_all = self.model.senses.minimized_columns(f1, f2)
-        self.spend(algorithm)
         self.clock.offer(X, F_all, ok)
         X = np.vstack([self.X, X[ok]])
         F = np.vstack([self.F, F_all[ok]])

@@ -19,11 +19,7 @@ from .search_models import search_model
 from .starts import make_starts
 from .streams import Stream
 
-__all__ = ["PAYOFF_SHARE", "PayoffTable", "payoff_table"]
-
-#: With a budget, a front method's payoff table ends its starts when this share of the
-#: budget is spent (each objective keeps at least one start).
-PAYOFF_SHARE = 0.25
+__all__ = ["PayoffTable", "payoff_table"]
 
 
 @dataclasses.dataclass(frozen=True)

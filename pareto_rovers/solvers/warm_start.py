@@ -37,7 +37,7 @@ class Walk:
 
     Starts with the payoff table's two optima (at their exact objectives as the table
     knows them: ``x_f1`` at (ideal f1, nadir f2), ``x_f2`` at (nadir f1, ideal f2)) and its
-    evaluations.
+    evaluations. What is met once the run's whole budget is spent is counted but not kept.
 
     Parameters
     ----------
@@ -66,9 +66,11 @@ class Walk:
         (i1, i2), (n1, n2) = payoff.ideal, payoff.nadir
         F = model.senses.minimized_columns([i1, n1], [n2, i2])
         xs = [payoff.x_f1, payoff.x_f2]
-        self.X: list[np.ndarray] = list(xs)
-        self.candidates = [Candidate(x, F[k], payoff.feasible[k]) for k, x in enumerate(xs)]
-        self.clock.offer(np.array(xs), F, np.array(payoff.feasible))
+        self.X: list[np.ndarray] = []
+        self.candidates: list[Candidate] = []
+        if self.clock.offer(np.array(xs), F, np.array(payoff.feasible)):
+            self.X = list(xs)
+            self.candidates = [Candidate(x, F[k], payoff.feasible[k]) for k, x in enumerate(xs)]
 
     def answer(self, res: OptimizeResult) -> Candidate:
         """A solve's best answer as a candidate (its exact objectives, its feasibility)."""
@@ -76,15 +78,20 @@ class Walk:
         return Candidate(res.x, F, bool(res.feasible))
 
     def meet(self, res: OptimizeResult) -> None:
-        """Every start's answer of one solve becomes a candidate; its evaluations count."""
+        """Every start's answer of one solve becomes a candidate; its evaluations count.
+
+        A solve that ended after the run's whole budget was spent (:meth:`Clock.late`)
+        brings no candidate: it was cut short where a larger budget goes on.
+        """
         self.nfev += res.nfev
         met = [self.answer(r) for r in res.get("runs", [res])]
-        self.X += [c.x for c in met]
-        self.candidates += met
-        self.clock.offer(
+        taken = self.clock.offer(
             np.array([c.x for c in met]), np.array([c.F for c in met]),
             np.array([c.feasible for c in met]),
         )  # fmt: skip
+        if taken:
+            self.X += [c.x for c in met]
+            self.candidates += met
 
     def feasible(self) -> list[Candidate]:
         """The feasible candidates, in the order met."""
