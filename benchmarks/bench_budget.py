@@ -11,10 +11,10 @@ both on the best-known front's normalization (``benchmarks/best_known.py``; refe
 and the goals of docs/budgets.md, and draws mean HV with its min-max band against the budget
 (``--figure``).
 
-``--read-at`` runs only the largest budget for the methods that do not plan by their budget
-(NSGA-II: a run read at 30 s is what a 30 s run returns) and reads their smaller budgets off
-their stored progress; the others are run at every budget (the SLSQP fronts stop their payoff
-table's starts at a share of the budget, and the hybrid splits it over its stages).
+``--read-at`` runs only the largest budget for the methods a budget only stops (the SLSQP
+fronts, NSGA-II: a run read at 30 s is what a 30 s run returns) and reads their smaller
+budgets off their stored progress; the hybrid, which splits its budget over its stages, is
+run at every budget.
 
 ``--keep DIR`` keeps the sweep folders (``DIR/budget<B>``) and reuses finished ones: a
 budget's runs may also sit in more folders named ``DIR/budget<B>-<anything>`` (seeds or
@@ -47,7 +47,7 @@ from pareto_rovers.solvers.budget import Budget, progress_front  # noqa: E402
 from pareto_rovers.storage.sweep_results import SweepData, load_sweep  # noqa: E402
 
 METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
-PLANNED = ("weighted-sum", "epsilon-constraint", "hybrid")  # methods that plan by their budget
+PLANNED = ("hybrid",)  # methods that plan by their budget
 
 
 def sweep(config: Path, out: Path, budget: int, methods, seeds: str) -> float:

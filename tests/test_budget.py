@@ -18,7 +18,9 @@ from pareto_rovers.solvers.options import EvolutionaryOptions, PayoffOptions, We
 from pareto_rovers.solvers.registry import METHODS
 from pareto_rovers.storage.sweep_results import load_sweep
 
-#: Small stage options, so that a budget of a few thousand evaluations runs past them.
+#: Small stage options, so that a budget of a few thousand evaluations runs past them (on
+#: conftest's ``half``, Simulation I on half its horizon, whose payoff table of one start an
+#: objective costs 3,170 evaluations: Simulation I's costs 20,700).
 SMALL = {
     "weighted-sum": {"n_weights": 3, "starts": 1},
     "epsilon-constraint": {"n_points": 3, "starts": 1},
@@ -35,10 +37,10 @@ SMALL = {
 EVALS = 6000
 
 
-def run(sim1, name, budget, seed=0, **extra):
+def run(scenario, name, budget, seed=0, **extra):
     m = METHODS[name]
     opts = m.options.from_mapping({**SMALL[name], **extra, "budget": budget})
-    return m.run(sim1, opts, seed=seed, payoff=PayoffOptions(starts=1))
+    return m.run(scenario, opts, seed=seed, payoff=PayoffOptions(starts=1))
 
 
 # -- parsing -------------------------------------------------------------------------------
@@ -81,28 +83,28 @@ def test_every_method_takes_a_budget():
 
 
 @pytest.fixture(scope="module")
-def budgeted(sim1):
+def budgeted(half):
     """Every method's front at an evaluation budget of :data:`EVALS`."""
-    return {name: run(sim1, name, EVALS) for name in SMALL}
+    return {name: run(half, name, EVALS) for name in SMALL}
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", list(SMALL))
-def test_an_evaluation_budget_stops_within_five_percent_and_is_used(sim1, budgeted, name):
+def test_an_evaluation_budget_stops_within_five_percent_and_is_used(half, budgeted, name):
     front = budgeted[name]
     spent = front.meta["evaluations"]
     assert 0.95 * EVALS <= spent <= 1.05 * EVALS, spent
     assert len(front) > 0
     # the same budget, the same front, bit for bit
-    again = run(sim1, name, EVALS)
+    again = run(half, name, EVALS)
     pd.testing.assert_frame_equal(front.data, again.data, check_exact=True)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", list(SMALL))
-def test_a_time_budget_stops_the_run(sim1, name):
+def test_a_time_budget_stops_the_run(half, name):
     t0 = time.perf_counter()
-    front = run(sim1, name, "2s")
+    front = run(half, name, "2s")
     wall = time.perf_counter() - t0
     last = front.progress["seconds"].max()
     assert 1.9 <= last <= 2.0 * 1.05, last  # the run's own clock: within 5%
@@ -147,20 +149,20 @@ def test_coarse_to_fine_spans_the_range_first():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["weighted-sum", "epsilon-constraint"])
-def test_the_slsqp_fronts_solve_coarse_to_fine_with_or_without_a_budget(half, name):
+def test_the_slsqp_fronts_solve_in_one_order_with_or_without_a_budget(half, name):
+    """The weighted sum walks its weights; the epsilon bounds go coarse to fine; a budget
+    past the run without one adds halfway rounds after the same solves."""
     key, n = ("a1", "n_weights") if name == "weighted-sum" else ("eps", "n_points")
     plain = METHODS[name].run(half, METHODS[name].options.from_mapping(SMALL[name]), seed=0,
                               payoff=PayoffOptions(starts=1))  # fmt: skip
     p = plain.meta["payoff"]
-    ends = (0.0, 1.0) if name == "weighted-sum" else (p["ideal"][0], p["nadir"][0])
-    grid = np.linspace(*ends, SMALL[name][n])
-    assert plain.meta[key] == list(grid[[1, 0, 2]])  # the middle one first, the ends last
-    more = run(half, name, 3 * plain.meta["evaluations"])  # the same, then halfway rounds
+    if name == "weighted-sum":
+        assert plain.meta[key] == [0.0, 0.5, 1.0]
+    else:  # the middle one first, the ends last
+        grid = np.linspace(p["ideal"][0], p["nadir"][0], SMALL[name][n])
+        assert plain.meta[key] == list(grid[[1, 0, 2]])
+    more = run(half, name, 3 * plain.meta["evaluations"])
     assert more.meta[key][:3] == plain.meta[key] and len(more.meta[key]) > 3
-
-
-#: A budget that ends inside the run without one (:func:`test_a_budget_only_stops_the_run`).
-SHORT = 3000
 
 
 def _front_at(front, checkpoint: int) -> pd.DataFrame:
@@ -183,8 +185,8 @@ def test_a_budget_only_stops_the_run(half, name):
     plain = METHODS[name].run(half, METHODS[name].options.from_mapping(SMALL[name]), seed=0,
                               payoff=PayoffOptions(starts=1))  # fmt: skip
     n = plain.meta["evaluations"]
-    assert SHORT < n  # the short budget stops inside the run without one
-    for b, unstopped in ((SHORT, None), (n, plain)):
+    short = round(0.6 * n)  # stops inside the run without one (after the payoff table)
+    for b, unstopped in ((short, None), (n, plain)):
         small = unstopped or run(half, name, b)
         large = run(half, name, 2 * b)
         assert len(small) > 0

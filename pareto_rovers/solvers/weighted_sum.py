@@ -10,7 +10,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 from scipy.optimize import OptimizeResult
 
-from ..arrays import coarse_to_fine, halfway
+from ..arrays import halfway
 from ..front import Front
 from ..model.scenario import Scenario
 from ._slsqp import multistart
@@ -134,21 +134,20 @@ def weighted_sum_front(
 ) -> Front:
     """A front from weighted sums with ``a1`` over ``linspace(0, 1, n_weights)``.
 
-    The weights are solved coarse to fine (the middle one, the middles of the gaps left, the
-    two ends last; :func:`~pareto_rovers.arrays.coarse_to_fine`), so a run stopped early
-    still spans its front. Each is solved with ``starts`` starts: the best design met so far
-    on its weighted sum (a payoff optimum or an answer at another weight; warm start), then
-    seeded random ones. Then a second pass, in the reverse order: a weight whose answer is
-    beaten on its own weighted sum by a design met afterwards is solved again from that
-    design with one start; both answers stay. Every start's answer and the payoff optima are
+    Each weight is solved with ``starts`` starts: the previous weight's answer (warm start;
+    the dithered initial guess for the first), then seeded random ones. Then a second pass
+    from the last weight to the first: a weight whose answer is beaten on its own weighted
+    sum by a design met afterwards (a start's answer at another weight, a payoff optimum) is
+    solved again from that design with one start; both answers stay (when the chain of warm
+    starts stays at one end of the front and then jumps to the other, the weights before the
+    jump get a start from beyond it). Every start's answer and the payoff optima are
     candidates. Weighted sums reach only the convex hull of a front; see
     :func:`~pareto_rovers.solvers.epsilon.epsilon_constraint_front`.
 
     A ``budget`` only stops the run: a run given a larger one makes the same solves in the
-    same order, and goes on after the second pass in rounds while the budget lasts (``n_weights``
-    is where a run without a budget ends): each round solves the weights halfway between
-    those solved so far, from the best design met on that weighted sum, then ``starts - 1``
-    random starts.
+    same order, and goes on after the second pass in rounds while the budget lasts (where a
+    run without a budget ends): each round solves the weights halfway between those solved
+    so far, from the best design met on that weighted sum, then ``starts - 1`` random starts.
 
     Parameters
     ----------
@@ -184,45 +183,42 @@ def weighted_sum_front(
     clock = Clock(opts.spend, model.n_var) if clock is None else clock
     if payoff is None:
         payoff = payoff_table(model, starts=payoff_starts, seed=seed, clock=clock)
-    weights = [float(v) for v in np.linspace(0.0, 1.0, opts.n_weights)]
+    weights = list(np.linspace(0.0, 1.0, opts.n_weights))
     walk = Walk(model, payoff, clock)
-    solved: list[int] = []  # indices into ``weights``, in the order solved
 
     def solve(k: int, x0: np.ndarray | None, starts: int) -> OptimizeResult:
+        a1 = float(weights[k])
         stream = (Stream.WEIGHTED_SUM, k)
-        return _solve(model, weights[k], payoff.ideal, payoff.nadir, x0, starts, seed,
+        return _solve(model, a1, payoff.ideal, payoff.nadir, x0, starts, seed,
                       FRONT_SCALARIZATION, stream, clock)  # fmt: skip
 
-    def first_solve(k: int) -> Candidate:
-        x0 = _better_design(walk, None, _scalar(model, payoff, weights[k]))
-        res = solve(k, x0, opts.starts)
-        solved.append(k)
+    answers, prev = [], None
+    for k in range(len(weights)):
+        if clock.exhausted():
+            break
+        res = solve(k, prev, opts.starts)
+        answers.append(walk.answer(res))
         walk.meet(res)
-        return walk.answer(res)
-
-    answers = []
-    for k in coarse_to_fine(len(weights)):
-        if clock.exhausted():
-            break
-        answers.append((k, first_solve(k)))
+        prev = res.x if res.feasible else prev  # an infeasible answer is no warm start
     revisited = []
-    for k, own in reversed(answers):  # the second pass: one start, the better design
+    for k in reversed(range(len(answers))):  # the second pass: one start, the better design
         if clock.exhausted():
             break
-        better = _better_design(walk, own, _scalar(model, payoff, weights[k]))
+        better = _better_design(walk, answers[k], _scalar(model, payoff, float(weights[k])))
         if better is not None:
             walk.meet(solve(k, better, 1))
-            revisited.append(weights[k])
+            revisited.append(float(weights[k]))
     while clock.budget is not None and not clock.exhausted():  # rounds of halfway weights
         for a1 in halfway(weights):
             if clock.exhausted():
                 break
             weights.append(a1)
-            first_solve(len(weights) - 1)
+            x0 = _better_design(walk, None, _scalar(model, payoff, a1))
+            walk.meet(solve(len(weights) - 1, x0, opts.starts))
     meta = {
         "options": opts.to_dict(),
         "payoff": payoff.to_dict(),
-        "a1": [weights[k] for k in solved],
+        "a1": [float(v) for v in weights[: len(answers)] + weights[opts.n_weights :]],
         "evaluations": int(walk.nfev),
         "seconds": time.perf_counter() - t0,
         "revisited": revisited,
