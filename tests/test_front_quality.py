@@ -106,15 +106,16 @@ def test_epsilon_warm_start_meets_its_bound():
     assert _meeting_the_bound(cands, -200.0, prev) is prev
 
 
-def test_epsilon_walks_down_from_the_area_optimum():
+def test_epsilon_bounds_go_coarse_to_fine_over_the_payoff_range():
     s = parse_scenario(
         {"name": "small", "steps": 8, "target": [2.0, 6.0], "min_spacing": 0.1, "max_spacing": 3.0}
     )
-    front = epsilon_constraint_front(s, seed=0, n_points=4, starts=1, payoff_starts=1)
+    front = epsilon_constraint_front(s, seed=0, n_points=5, starts=1, payoff_starts=1)
     eps = front.meta["eps"]
     p = front.meta["payoff"]
-    assert eps[0] == pytest.approx(p["ideal"][0]) and eps[-1] == pytest.approx(p["nadir"][0])
-    assert all(np.diff(eps) < 0)
+    grid = np.linspace(p["ideal"][0], p["nadir"][0], 5)  # from the area optimum down
+    # by hand: the middle, the middles of the two halves, then the two ends
+    assert eps == [grid[2], grid[1], grid[3], grid[0], grid[4]]
     assert len(front) >= 2
 
 

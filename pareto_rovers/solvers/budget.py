@@ -138,8 +138,11 @@ class Clock:
         return self.budget is not None and self.fraction() >= self._end
 
     def late(self) -> bool:
-        """Whether the whole budget (not a stage's share) is already spent: what the run
-        meets from now on came after it and is not offered (see :meth:`offer`)."""
+        """Whether the whole budget (not a stage's share) is already spent.
+
+        What the run meets from then on came after its budget and is not kept
+        (:meth:`offer`).
+        """
         if self.budget is None:
             return False
         if self.budget.seconds is not None:
