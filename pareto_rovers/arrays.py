@@ -38,8 +38,8 @@ def halfway(values, *, descending: bool = False) -> list[float]:
 def coarse_to_fine(n: int) -> list[int]:
     """The indices ``0 .. n-1`` coarse to fine: the middle, the gaps' middles, the ends last.
 
-    Every prefix of the order spreads over the range as evenly as its length allows, so a
-    budgeted epsilon front that stops early still spans its front. For ``n = 11``: 5, 2, 7,
+    Every prefix of the order spreads over the range as evenly as its length allows, so an
+    epsilon-constraint front its budget stops early still spans its front. For ``n = 11``: 5, 2, 7,
     1, 3, 6, 8, 4, 9, then 0 and 10.
     """
     if n <= 2:

@@ -122,6 +122,20 @@ def test_slsqp_stops_inside_a_start_when_the_budget_is_spent(sim1):
     assert cut.nfev <= 1.05 * (full.nfev // 2) < full.nfev
 
 
+def test_a_budget_spent_before_anything_ended_keeps_nothing_and_says_so():
+    # BNH (constrained): the payoff table's first solve takes more than 10 evaluations, and
+    # a first generation of 20 more than 10
+    from pymoo.problems import get_problem
+
+    bnh = get_problem("bnh")
+    for name, words in (("weighted-sum", "the payoff table was done"),
+                        ("nsga2", "the first generation ended")):  # fmt: skip
+        front = run(bnh, name, 10)
+        assert len(front) == 0 and front.meta["evaluations"] > 10
+        assert front.meta["message"].startswith(f"the budget ran out before {words}")
+        assert front.progress["f1"].isna().all()
+
+
 def test_a_larger_budget_refines_the_slsqp_fronts():
     # the rounds are the same code on any problem; BNH (constrained) solves in a blink, where
     # Simulation I takes seconds a front (every method's budget on it: the tests above)
@@ -180,23 +194,37 @@ def _sorted(front) -> pd.DataFrame:
 @pytest.mark.parametrize("name", ["weighted-sum", "epsilon-constraint", "nsga2"])
 def test_a_budget_only_stops_the_run(half, name):
     """The run given B is the run given 2B stopped at B, bit for bit: the 2B run's front
-    when it had spent B (its progress at checkpoint 32 of 64) is the B run's front; the same
-    of the run without a budget, stopped at B and inside the run given twice its cost."""
+    when it had spent B (its progress at checkpoint 32 of 64) is the B run's front. B = 0.6
+    of the run without a budget, and one evaluation more than that run costs: then the B
+    run is the run without a budget (what it started after that is not kept)."""
     plain = METHODS[name].run(half, METHODS[name].options.from_mapping(SMALL[name]), seed=0,
                               payoff=PayoffOptions(starts=1))  # fmt: skip
     n = plain.meta["evaluations"]
-    short = round(0.6 * n)  # stops inside the run without one (after the payoff table)
-    for b, unstopped in ((short, None), (n, plain)):
-        small = unstopped or run(half, name, b)
+    key = {"weighted-sum": "a1", "epsilon-constraint": "eps"}.get(name)
+    for b in (round(0.6 * n), n + 1):  # stopped inside it (after the payoff table); past it
+        small = run(half, name, b)
         large = run(half, name, 2 * b)
-        assert len(small) > 0
+        assert len(small) > 0 and small.meta["evaluations"] >= b  # spent, then stopped
         pd.testing.assert_frame_equal(_sorted(small), _front_at(large, CHECKPOINTS // 2),
                                       check_exact=True)  # fmt: skip
-        assert large.progress.groupby("checkpoint")["evaluations"].first()[32] == b
-        key = {"weighted-sum": "a1", "epsilon-constraint": "eps"}.get(name)
         if key:  # the same solves, in the same order
             done = small.meta[key]
             assert large.meta[key][: len(done)] == done
+    pd.testing.assert_frame_equal(small.data, plain.data, check_exact=True)
+    assert small.meta["evaluations"] > n  # it went on, and kept nothing of what it started
+
+
+def test_a_clock_keeps_what_was_met_before_its_budget_was_spent():
+    clock = Clock(Budget(evaluations=100), n_var=1)
+    X, F, ok = np.zeros((1, 1)), np.array([[1.0, 2.0]]), np.array([True])
+    clock.spend(99)
+    assert not clock.late() and clock.offer(X, F, ok) and len(clock.archive) == 1
+    clock.spend(1)  # exactly spent: what ends now came as it ran out
+    assert clock.late() and clock.exhausted()
+    assert clock.offer(X + 1, F - 1, ok) is False and len(clock.archive) == 1
+    timed = Clock(Budget(seconds=10.0), n_var=1)
+    assert not timed.late() and timed.late(seconds=10.0) and not timed.late(seconds=9.9)
+    assert Clock(None, n_var=1).late() is False
 
 
 # -- progress ------------------------------------------------------------------------------

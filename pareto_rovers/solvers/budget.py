@@ -137,17 +137,18 @@ class Clock:
         """Whether the current stage's share of the budget (all of it by default) is spent."""
         return self.budget is not None and self.fraction() >= self._end
 
-    def late(self) -> bool:
-        """Whether the whole budget (not a stage's share) is already spent.
+    def late(self, seconds: float | None = None) -> bool:
+        """Whether the whole budget (not a stage's share) is spent (at ``seconds``: now).
 
-        What the run meets from then on came after its budget and is not kept
-        (:meth:`offer`).
+        What the run meets from then on came once its budget was spent and is not kept
+        (:meth:`offer`): a run keeps what it met before its budget was spent.
         """
         if self.budget is None:
             return False
         if self.budget.seconds is not None:
-            return self.seconds > self.budget.seconds
-        return self.evaluations > self.budget.amount
+            now = self.seconds if seconds is None else seconds
+            return now >= self.budget.seconds
+        return self.evaluations >= self.budget.amount
 
     def in_flight(self, evaluations: int) -> None:
         """Evaluations a solver has made but not yet reported (checked against the budget)."""
@@ -161,26 +162,29 @@ class Clock:
         """Offer designs met (minimized objectives ``F``) to the run's archive.
 
         Designs met once the whole budget is spent (:meth:`late`: the work that was under
-        way when it ran out) are refused, so a run's archive holds what it met within its
-        budget, and a run given a larger budget held the same when it had spent this one.
+        way when it ran out, or that ended just as it did) are refused, so a run's archive
+        holds what it met before its budget was spent, and a run given a larger budget held
+        the same when it had spent this one (:meth:`progress` reads arrivals strictly before
+        each checkpoint). Each offer is stamped with the moment it is made.
 
         Returns
         -------
         bool
             Whether the designs were taken (``False``: late).
         """
-        if self.late():
+        now = self.seconds
+        if self.late(now):
             return False
         if self.valuer is not None and len(X):
             f1, f2, feasible = self.valuer.exact(X)
             F = self.valuer.senses.minimized_columns(f1, f2)
-        self.archive.add(X, F, feasible, self.seconds, self.evaluations)
+        self.archive.add(X, F, feasible, now, self.evaluations)
         return True
 
     def progress(self, senses) -> pd.DataFrame:
         """The run's front at each checkpoint (see :data:`PROGRESS_COLUMNS`), natural units.
 
-        Checkpoint k holds every arrival up to k / :data:`CHECKPOINTS` of the budget (of the
+        Checkpoint k holds every arrival before k / :data:`CHECKPOINTS` of the budget (of the
         evaluations spent in all, without a budget); its ``seconds`` and ``evaluations`` are
         that moment's (the other unit read off the run's record of both, linearly between
         records). The last checkpoint holds everything, at what the run spent in all.
@@ -195,7 +199,7 @@ class Clock:
         for k in range(1, CHECKPOINTS + 1):
             end = math.inf if k == CHECKPOINTS else total * k / CHECKPOINTS
             first = i
-            while i < len(arrivals) and arrivals[i][0 if timed else 1] <= end:
+            while i < len(arrivals) and arrivals[i][0 if timed else 1] < end:
                 i += 1
             if i > first:
                 F = np.vstack([F, *(a[2] for a in arrivals[first:i])])

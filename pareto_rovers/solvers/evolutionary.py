@@ -157,7 +157,12 @@ def _evolve(
         meta["options"]["n_initial"] = int(len(np.atleast_2d(initial)))
     if f1_floor is not None:
         meta["options"]["f1_floor"] = float(f1_floor)
-    if not len(archive.X):
+    if not archive.rows and clock.late():
+        meta["message"] = (
+            f"the budget ran out before the first generation ended ({n_eval} evaluations "
+            "spent): nothing of it is kept; a larger budget keeps what it finds"
+        )
+    elif not len(archive.X):
         meta["message"] = f"no feasible point found in {n_eval} evaluations"
     return model.front(
         archive.X,
@@ -302,7 +307,8 @@ class _Archive(Callback):
         X = np.vstack([p.get("X") for p in parts if len(p)])
         f1, f2, ok = self.model.exact(X)
         F_all = self.model.senses.minimized_columns(f1, f2)
-        self.clock.offer(X, F_all, ok)
+        if not self.clock.offer(X, F_all, ok):  # a time budget ran out meanwhile
+            return
         X = np.vstack([self.X, X[ok]])
         F = np.vstack([self.F, F_all[ok]])
         keep = nondominated_mask(F)

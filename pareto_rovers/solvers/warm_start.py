@@ -1,10 +1,11 @@
 """What both SLSQP front methods share: the designs met on the way, and f1 solved again.
 
-The weighted sum walks ``a1`` over ``[0, 1]``, the epsilon-constraint method walks its bound
-over the payoff table's f1 range; each solve is warm-started from a design met before. A
-:class:`Walk` holds every design met (every start's answer of every solve, and the payoff
-optima) with its exact objectives; the front is the feasible non-dominated set of all of
-them. :func:`reach_again` solves f1 alone again from the front's own designs.
+The weighted sum walks ``a1`` over ``[0, 1]``, the epsilon-constraint method solves its bounds
+over the payoff table's f1 range coarse to fine; each solve is warm-started from a design met
+before. A :class:`Walk` holds every design met before the run's budget was spent (every
+start's answer of every solve, and the payoff optima) with its exact objectives; the front is
+the feasible non-dominated set of all of them. :func:`reach_again` solves f1 alone again from
+the front's own designs.
 """
 
 from __future__ import annotations
@@ -103,8 +104,19 @@ class Walk:
         return None if not F else float(self.model.senses.signs[0] * min(F))
 
     def front(self, method: str, seed: int, meta: dict) -> Front:
-        """The feasible non-dominated set of every design met, with the run's progress."""
+        """The feasible non-dominated set of every design met, with the run's progress.
+
+        When the run's budget ran out before its payoff table was done (nothing met yet),
+        ``meta["message"]`` says so: nothing of a cut solve is kept.
+        """
         progress = self.clock.progress(self.model.senses)
+        if not self.candidates and self.clock.late():
+            meta = {
+                **meta,
+                "message": f"the budget ran out before the payoff table was done ({self.nfev} "
+                "evaluations spent): nothing of a cut solve is kept; a larger budget keeps "
+                "what it finds",
+            }
         return self.model.front(
             np.array(self.X), method=method, seed=seed, meta=meta, progress=progress
         )
