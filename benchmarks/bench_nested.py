@@ -2,9 +2,10 @@
 
 Runs ``pareto-rovers sweep configs/seeds.toml --workers 2 --budget B`` and the same with
 ``--budget 2B`` (evaluation budgets: the same bits on every machine) and prints, per method
-and scenario, the share of the B run's front that the 2B run's front weakly dominates (1.00:
-nothing the smaller run found is lost), and whether the B run's front is, bit for bit, the
-2B run's progress at B (its checkpoint 32 of 64): a budget that only stops the run.
+and scenario, the share of the B run's front that the 2B run's front weakly dominates
+(Zitzler's coverage C(2B, B), ``analysis.indicators.coverage``; 1.00: nothing the smaller
+run found is lost), and whether the B run's front is, bit for bit, the 2B run's progress at
+B (its checkpoint 32 of 64): a budget that only stops the run.
 
     python benchmarks/bench_nested.py [--budget 40000] [--seeds 0] [--methods ...] [--keep DIR]
 """
@@ -25,6 +26,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from figures_json import add_json_flag, write_figures  # noqa: E402
 
+from pareto_rovers.analysis.indicators import coverage  # noqa: E402
 from pareto_rovers.solvers.budget import CHECKPOINTS  # noqa: E402
 from pareto_rovers.storage.sweep_results import load_sweep  # noqa: E402
 
@@ -39,14 +41,6 @@ def sweep(config: Path, out: Path, budget: int, methods: str, seeds: str) -> Non
            "--workers", "2", "--budget", str(budget), "--methods", methods, "--seeds", seeds,
            "--quiet"]  # fmt: skip
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, cwd=ROOT)
-
-
-def dominated_share(small: np.ndarray, large: np.ndarray) -> float:
-    """Share of the points of ``small`` some point of ``large`` weakly dominates (minimized)."""
-    if not len(small):
-        return 1.0
-    covered = [(large <= p).all(axis=1).any() for p in small]
-    return float(np.mean(covered))
 
 
 def rows_equal(a: np.ndarray, b: np.ndarray) -> bool:
@@ -76,7 +70,7 @@ def main() -> None:
     for task in small.tasks:
         scenario, method, seed = task.split("__")
         a, b = small.front(task), large.front(task)
-        share = dominated_share(a.F, b.F)
+        share = coverage(b.F, a.F) if len(a) else 1.0  # C(2B, B)
         prog = large.progress[large.progress["task_id"] == task]
         at = prog[prog["checkpoint"] == CHECKPOINTS // 2][["f1", "f2"]].dropna()
         same = rows_equal(at.to_numpy(), a.data[["f1", "f2"]].to_numpy())
