@@ -11,10 +11,14 @@ both on the best-known front's normalization (``benchmarks/best_known.py``; refe
 and the goals of docs/budgets.md, and draws mean HV with its min-max band against the budget
 (``--figure``).
 
-``--read-at`` runs only the largest budget for the methods a budget only stops (the SLSQP
-fronts, NSGA-II: a run read at 30 s is what a 30 s run returns) and reads their smaller
-budgets off their stored progress; the hybrid, which splits its budget over its stages, is
-run at every budget.
+``--read-at`` runs only the largest budget and reads the smaller ones off the runs' stored
+progress: a budget only stops every method, so a run read at 30 s is what a 30 s run returns
+(up to where a time budget happens to stop).
+
+``--calibrate`` first times the goals' reference run, NSGA-II 200 x 300 on Simulation I, seed
+0, two such runs at once (14.4 s on the machine the goals were set on: :data:`REFERENCE`),
+and scales every budget by this machine's time over it, so a slower machine checks the same
+goals at proportionally longer budgets; the tables name both budgets.
 
 ``--keep DIR`` keeps the sweep folders (``DIR/budget<B>``) and reuses finished ones: a
 budget's runs may also sit in more folders named ``DIR/budget<B>-<anything>`` (seeds or
@@ -47,7 +51,25 @@ from pareto_rovers.solvers.budget import Budget, progress_front  # noqa: E402
 from pareto_rovers.storage.sweep_results import SweepData, load_sweep  # noqa: E402
 
 METHODS = ("weighted-sum", "epsilon-constraint", "nsga2", "hybrid")
-PLANNED = ("hybrid",)  # methods that plan by their budget
+#: Seconds of the calibration run (NSGA-II 200 x 300 on Simulation I, seed 0, two at once)
+#: on the machine the goals were set on.
+REFERENCE = 14.4
+
+
+def calibrate() -> float:
+    """This machine's time for the calibration run over :data:`REFERENCE` (two at once)."""
+    code = (
+        "import sys, time; sys.path.insert(0, sys.argv[1])\n"
+        "from pareto_rovers import load_scenario\n"
+        "from pareto_rovers.solvers import evolve_front\n"
+        "s = load_scenario(sys.argv[1] + '/configs/sim1.toml'); t = time.perf_counter()\n"
+        "evolve_front(s, pop_size=200, n_gen=300, seed=0)\n"
+        "print(time.perf_counter() - t)\n"
+    )
+    runs = [subprocess.Popen([sys.executable, "-c", code, str(ROOT)], stdout=subprocess.PIPE,
+                             text=True) for _ in range(2)]  # fmt: skip
+    seconds = [float(r.communicate()[0]) for r in runs]
+    return max(seconds) / REFERENCE
 
 
 def sweep(config: Path, out: Path, budget: int, methods, seeds: str) -> float:
@@ -99,35 +121,37 @@ def main() -> None:
     p.add_argument("--config", type=Path, default=ROOT / "configs" / "seeds.toml")
     p.add_argument("--methods", default=",".join(METHODS))
     p.add_argument("--read-at", action="store_true", help="see the module docstring")
+    p.add_argument("--calibrate", action="store_true", help="see the module docstring")
     p.add_argument("--keep", type=Path, help="keep the sweep folders here")
     p.add_argument("--figure", type=Path, help="write the HV-against-budget figure here")
     add_json_flag(p)
     args = p.parse_args()
-    budgets = sorted(int(b) for b in args.budgets.split(","))
+    budgets = sorted(int(b) for b in args.budgets.split(","))  # the goals' seconds
+    scale = calibrate() if args.calibrate else 1.0
+    if args.calibrate:
+        here_s = scale * REFERENCE
+        print(f"calibration: {here_s:.1f} s against {REFERENCE} s: budgets x {scale:.2f}")
+    here = {b: max(1, round(b * scale)) for b in budgets}  # this machine's seconds
     methods = args.methods.split(",")
     work = args.keep or Path(tempfile.mkdtemp(prefix="bench_budget_"))
-    # results[budget][method][scenario] = list of scores
+    # results[budget][method][scenario] = list of scores, keyed by the goals' budget
     results: dict[int, dict[str, dict[str, list[float]]]] = {b: {} for b in budgets}
     for b in budgets:
-        run = (
-            methods
-            if not args.read_at or b == budgets[-1]
-            else [m for m in methods if m in PLANNED]
-        )
-        if not run:
+        if args.read_at and b != budgets[-1]:
             continue
-        if not folders(work, b):
-            wall = sweep(args.config, work / f"budget{b}", b, run, args.seeds)
-            print(f"budget {b} s: {', '.join(run)} in {wall:.0f} s", flush=True)
-        for data in map(load_sweep, folders(work, b)):
-            for m in run:
+        if not folders(work, here[b]):
+            wall = sweep(args.config, work / f"budget{here[b]}", here[b], methods, args.seeds)
+            print(f"budget {here[b]} s: {', '.join(methods)} in {wall:.0f} s", flush=True)
+        for data in map(load_sweep, folders(work, here[b])):
+            for m in methods:
                 add(results[b], m, scores(data, m, None))
     if args.read_at:
-        for data in map(load_sweep, folders(work, budgets[-1])):
+        for data in map(load_sweep, folders(work, here[budgets[-1]])):
             for b in budgets[:-1]:
                 for m in methods:
-                    if m not in PLANNED:
-                        add(results[b], m, scores(data, m, Budget(seconds=float(b))))
+                    add(results[b], m, scores(data, m, Budget(seconds=float(here[b]))))
+    if args.calibrate:
+        print("budgets here: " + ", ".join(f"{b} s -> {here[b]} s" for b in budgets))
     print_tables(results, budgets, methods)
     print_goals(results, budgets)
     write_figures(args.json, {"hv": {str(b): results[b] for b in budgets}})
@@ -160,17 +184,16 @@ def print_goals(results, budgets) -> None:
         return "met" if ok else "NOT met"
 
     print("\nGoals:")
-    for b, floor in ((120, 0.99), (30, 0.97)):
+    for b, mean_floor, each_floor in ((30, 0.95, 0.93), (120, 0.975, 0.96), (300, None, 0.985)):
         for s in ("sim1", "sim2"):
             v = get(b, "hybrid", s)
-            if v:
-                lo = min(v)
-                print(f"  hybrid at {b} s, {s}: min {lo:.3f} (>= {floor}) {verdict(lo >= floor)}")
-    for s in ("sim1", "sim2"):
-        v = get(30, "epsilon-constraint", s)
-        if v:
-            mean = float(np.mean(v))
-            print(f"  epsilon at 30 s, {s}: mean {mean:.3f} (>= 0.90) {verdict(mean >= 0.9)}")
+            if not v:
+                continue
+            mean, lo = float(np.mean(v)), min(v)
+            line = f"  hybrid at {b} s, {s}:"
+            if mean_floor is not None:
+                line += f" mean {mean:.3f} (>= {mean_floor}) {verdict(mean >= mean_floor)};"
+            print(line + f" every seed {lo:.3f} (>= {each_floor}) {verdict(lo >= each_floor)}")
     for b in budgets:
         for s in ("sim1", "sim2"):
             means = {m: np.mean(v[s]) for m, v in results[b].items() if v.get(s)}

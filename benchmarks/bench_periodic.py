@@ -27,7 +27,7 @@ from pareto_rovers.solvers import hybrid_front  # noqa: E402
 #: The same small hybrid on both path kinds, one start per payoff objective.
 HYBRID = {
     "pop_size": 40,
-    "n_gen": 60,
+    "evaluations": 3450,
     "payoff_starts": 1,
     "weighted_sum": {"n_weights": 5, "starts": 1},
     "epsilon": {"n_points": 5, "starts": 1},

@@ -43,7 +43,7 @@ SCENARIOS = {"sim1": ROOT / "configs" / "sim1.toml", "sim2": ROOT / "configs" / 
 #: points of long runs made with earlier versions' hybrid; docs/experiments.md).
 LONG_HYBRID = {
     "pop_size": 200,
-    "n_gen": 500,
+    "evaluations": 150_000,
     "payoff_starts": 4,
     "weighted_sum": {"n_weights": 31, "starts": 4},
     "epsilon": {"n_points": 31, "starts": 4},

@@ -7,8 +7,8 @@ A page writes a marker on a line of its own and the build puts the table there:
 - ``<!-- methods -->``: every method of the registry, what it does, its label and extra;
 - ``<!-- options: NAME -->``: the options a user sets for method ``NAME`` (or ``payoff``,
   ``solve``), from its options class;
-- ``<!-- budget-shares -->``: how the hybrid splits a budget across its stages
-  (``hybrid.SLSQP_SHARES``, ``hybrid.EVOLUTION_SHARES``).
+- ``<!-- loop-settings -->``: the hybrid's search loop settings, their defaults and meaning
+  (``hybrid_loop.LoopSettings`` and its docstring).
 
 It also turns the Sphinx roles of the numpydoc docstrings (``:class:`~a.b.C```), which
 mkdocstrings leaves as they are, into code, linked where the page documents the object.
@@ -24,7 +24,7 @@ import re
 from typing import Any
 
 MARKER = re.compile(
-    r"^<!-- (scenario-keys|methods|budget-shares|options: [\w-]+) -->$", re.MULTILINE
+    r"^<!-- (scenario-keys|methods|loop-settings|options: [\w-]+) -->$", re.MULTILINE
 )
 
 
@@ -105,28 +105,16 @@ def options_table(name: str) -> str:
     return "\n".join(rows)
 
 
-_STAGE_NAMES = {
-    "probe": "the payoff table's probe (one start per objective)",
-    "payoff": "the full payoff table, when the probe says it fits",
-    "weighted_sum": "the weighted-sum front",
-    "epsilon": "the epsilon-constraint front",
-    "nsga2": "NSGA-II seeded with both fronts",
-    "focus": "the focused run",
-    "push": "the push",
-}
+def loop_settings_table() -> str:
+    """The hybrid loop's settings: name, default and the docstring's description."""
+    from pareto_rovers.solvers.hybrid_loop import LoopSettings
 
-
-def budget_shares_table() -> str:
-    """The hybrid's stages under a budget: the SLSQP stages' shares, then the rest's split."""
-    from pareto_rovers.solvers.hybrid import EVOLUTION_SHARES, SLSQP_SHARES
-
-    rows = ["| stage | its share |", "| --- | --- |"]
-    for stage, share in SLSQP_SHARES.items():
-        rows.append(f"| {_STAGE_NAMES[stage]} | at most {share:.0%} of the budget |")
-    before = 0.0
-    for stage, end in EVOLUTION_SHARES.items():
-        rows.append(f"| {_STAGE_NAMES[stage]} | {end - before:.2%} of what the SLSQP stages left |")
-        before = end
+    doc = LoopSettings.__doc__ or ""
+    rows = ["| setting | default | meaning |", "| --- | --- | --- |"]
+    for f in dataclasses.fields(LoopSettings):
+        m = re.search(rf"^\s*{f.name} : \w+\n((?:\s{{8,}}.+\n)+)", doc, re.MULTILINE)
+        text = " ".join(m.group(1).split()) if m else ""
+        rows.append(f"| `{f.name}` | {f.default} | {text} |")
     return "\n".join(rows)
 
 
@@ -139,8 +127,8 @@ def render(markdown: str) -> str:
             return scenario_key_table()
         if what == "methods":
             return methods_table()
-        if what == "budget-shares":
-            return budget_shares_table()
+        if what == "loop-settings":
+            return loop_settings_table()
         return options_table(what.split(": ", 1)[1])
 
     return MARKER.sub(table, markdown)

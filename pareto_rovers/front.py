@@ -86,7 +86,7 @@ class Front:
         Provenance: options, payoff table, evaluations, seconds, message. JSON-ready values.
     trace : pandas.DataFrame, optional
         Evolutionary runs: one row per generation (``generation``, ``evaluations``, ``hv``,
-        ``n_points``).
+        ``n_points``, ``operator``: the algorithm); the hybrid: one per step of its loop.
     progress : pandas.DataFrame, optional
         The run's front as it stood at fixed fractions of its budget
         (:data:`PROGRESS_COLUMNS`; see :mod:`pareto_rovers.solvers.budget`), for figures and

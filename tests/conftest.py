@@ -97,7 +97,7 @@ n_gen = 10
 
 [methods.hybrid]
 pop_size = 16
-n_gen = 10
+evaluations = 200
 """
 
 

@@ -1,4 +1,4 @@
-"""Budgets: parsing, every method stops within one, progress, the hybrid's shares, the CLI."""
+"""Budgets: parsing, every method stops within one and is only stopped by it, progress, the CLI."""
 
 from __future__ import annotations
 
@@ -13,7 +13,6 @@ from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.cli import main
 from pareto_rovers.solvers import OptionError
 from pareto_rovers.solvers.budget import CHECKPOINTS, Budget, Clock, progress_front
-from pareto_rovers.solvers.hybrid import EVOLUTION_SHARES, SLSQP_SHARES, hybrid_front
 from pareto_rovers.solvers.options import EvolutionaryOptions, PayoffOptions, WeightedSumOptions
 from pareto_rovers.solvers.registry import METHODS
 from pareto_rovers.storage.sweep_results import load_sweep
@@ -129,6 +128,7 @@ def test_a_budget_spent_before_anything_ended_keeps_nothing_and_says_so():
 
     bnh = get_problem("bnh")
     for name, words in (("weighted-sum", "the payoff table was done"),
+                        ("hybrid", "the payoff table was done"),
                         ("nsga2", "the first generation ended")):  # fmt: skip
         front = run(bnh, name, 10)
         assert len(front) == 0 and front.meta["evaluations"] > 10
@@ -191,17 +191,20 @@ def _sorted(front) -> pd.DataFrame:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["weighted-sum", "epsilon-constraint", "nsga2"])
+@pytest.mark.parametrize("name", ["weighted-sum", "epsilon-constraint", "nsga2", "hybrid"])
 def test_a_budget_only_stops_the_run(half, name):
     """The run given B is the run given 2B stopped at B, bit for bit: the 2B run's front
     when it had spent B (its progress at checkpoint 32 of 64) is the B run's front. B = 0.6
     of the run without a budget, and one evaluation more than that run costs: then the B
-    run is the run without a budget (what it started after that is not kept)."""
+    run is the run without a budget (what it started after that is not kept). The hybrid
+    without a budget starts its loop from both SLSQP fronts, with one from nothing: its B
+    are two thirds and all of :data:`EVALS`, and its steps are a prefix of the 2B run's."""
     plain = METHODS[name].run(half, METHODS[name].options.from_mapping(SMALL[name]), seed=0,
                               payoff=PayoffOptions(starts=1))  # fmt: skip
     n = plain.meta["evaluations"]
     key = {"weighted-sum": "a1", "epsilon-constraint": "eps"}.get(name)
-    for b in (round(0.6 * n), n + 1):  # stopped inside it (after the payoff table); past it
+    budgets = (2 * EVALS // 3, EVALS) if name == "hybrid" else (round(0.6 * n), n + 1)
+    for b in budgets:  # stopped inside it (after the payoff table); past it
         small = run(half, name, b)
         large = run(half, name, 2 * b)
         assert len(small) > 0 and small.meta["evaluations"] >= b  # spent, then stopped
@@ -210,8 +213,15 @@ def test_a_budget_only_stops_the_run(half, name):
         if key:  # the same solves, in the same order
             done = small.meta[key]
             assert large.meta[key][: len(done)] == done
-    pd.testing.assert_frame_equal(small.data, plain.data, check_exact=True)
-    assert small.meta["evaluations"] > n  # it went on, and kept nothing of what it started
+        if name == "hybrid":  # the same operators, in the same order, at the same cost (but
+            # the last, which the budget cut)
+            steps = small.trace[["operator", "evaluations"]].iloc[:-1]
+            pd.testing.assert_frame_equal(large.trace[["operator", "evaluations"]].iloc[
+                : len(steps)], steps, check_exact=True)  # fmt: skip
+            assert len(large.trace) > len(steps)
+    if name != "hybrid":
+        pd.testing.assert_frame_equal(small.data, plain.data, check_exact=True)
+        assert small.meta["evaluations"] > n  # it went on, and kept nothing of what it started
 
 
 def test_a_clock_keeps_what_was_met_before_its_budget_was_spent():
@@ -275,67 +285,6 @@ def test_a_clock_stage_caps_what_runs_inside_it():
     assert not clock.exhausted()  # the rest of the budget is the next stage's
     clock.spend(70)
     assert clock.exhausted()
-
-
-# -- the hybrid's shares -------------------------------------------------------------------
-
-
-@pytest.mark.slow
-def test_the_hybrid_splits_its_budget_by_its_shares(sim1):
-    budget = 20000
-    h = run(sim1, "hybrid", budget)
-    st = h.meta["stages"]
-    spent = h.meta["evaluations"]
-    assert 0.95 * budget <= spent <= 1.05 * budget
-    pop = SMALL["hybrid"]["pop_size"]
-    # one payoff start per objective: the probe is the table, then the two fronts' shares
-    assert st["payoff_full_table"] is False and h.meta["payoff"]["starts"] == 1
-    probe = st["payoff_probe_share"]
-    assert 0 < probe <= SLSQP_SHARES["probe"] + 0.05  # a stage may end one iteration late
-    slsqp_end = probe + SLSQP_SHARES["weighted_sum"] + SLSQP_SHARES["epsilon"]
-    assert st["slsqp_evaluations"] <= slsqp_end * budget * 1.02 + 50
-    left = st["slsqp_evaluations"] / budget
-    nsga2_end = left + (1 - left) * EVOLUTION_SHARES["nsga2"]
-    assert st["slsqp_evaluations"] + st["nsga2_evaluations"] <= nsga2_end * budget + pop + 50
-    assert st["focus_evaluations"] > 0 and st["push_evaluations"] > 0
-    with pytest.raises(ValueError, match="computes its stages itself"):
-        hybrid_front(sim1, stages=(h, h), budget=budget)
-
-
-#: Small hybrid options for ZDT2 in 3 variables (one SLSQP start per objective: 54 evaluations).
-SMALL_ZDT = {**SMALL["hybrid"], "pop_size": 8}
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize(
-    ("budget", "payoff_starts", "full"),
-    [
-        # ZDT2 of 3 variables: the one-start probe takes 54 evaluations (scipy >= 1.17's SLSQP;
-        # ZDT1's, started at its sqrt singularity, runs to the iteration limit)
-        (4000, 3, True),  # the probe took ~1.4%: 3 x 1.4% fits twice the table's 25%
-        (400, 3, False),  # the probe ran out of its 5%: it is the table
-        (1500, 40, False),  # the probe took ~3.6%, but 40 starts would not fit
-    ],
-)
-def test_the_hybrid_decides_its_payoff_table_from_its_probe(budget, payoff_starts, full):
-    from pymoo.problems import get_problem
-
-    zdt2 = get_problem("zdt2", n_var=3)
-    h = hybrid_front(zdt2, seed=0, payoff_starts=payoff_starts, budget=budget, **SMALL_ZDT)
-    st = h.meta["stages"]
-    assert st["payoff_full_table"] is full
-    assert h.meta["payoff"]["starts"] == (payoff_starts if full else 1)
-    probe = st["payoff_probe_share"]
-    if full:
-        assert probe <= SLSQP_SHARES["probe"]
-        assert payoff_starts * probe <= 2 * SLSQP_SHARES["payoff"]
-    elif payoff_starts == 3:
-        assert probe >= SLSQP_SHARES["probe"]
-    else:
-        assert probe < SLSQP_SHARES["probe"] < payoff_starts * probe / 2
-    assert 0.95 * budget <= h.meta["evaluations"] <= 1.05 * budget
-    again = hybrid_front(zdt2, seed=0, payoff_starts=payoff_starts, budget=budget, **SMALL_ZDT)
-    np.testing.assert_array_equal(again.F, h.F)  # an evaluation budget: the same bits
 
 
 # -- the commands --------------------------------------------------------------------------

@@ -29,7 +29,7 @@ from pareto_rovers.solvers import (
     solve_weighted_sum,
     weighted_sum_front,
 )
-from pareto_rovers.solvers.hybrid import _spread_seeds
+from pareto_rovers.solvers.hybrid_loop import spread
 from pareto_rovers.solvers.rover_search import RoverSearchModel
 from pareto_rovers.solvers.search import PymooSearchModel
 from pareto_rovers.solvers.starts import make_starts
@@ -124,8 +124,9 @@ def test_stream_numbering_is_pinned():
     assert stream_entropy(7, Stream.WEIGHTED_SUM, 3, 1) == (7, 14, 1)
     assert stream_entropy(7, Stream.EPSILON, 998, 0) == (7, 1999, 0)
     assert stream_entropy(7, Stream.POPULATION) == (7, 2000)
-    assert stream_entropy(7, Stream.FOCUS, 0, 1) == (7, 2001, 1)
-    assert stream_entropy(7, Stream.PUSH, 0, 1) == (7, 2002, 1)
+    assert stream_entropy(7, Stream.LOOP, 0, 0) == (7, 2003, 0)
+    assert stream_entropy(7, Stream.LOOP, 996, 0) == (7, 2999, 0)
+    assert stream_entropy(7, Stream.LOOP, 997, 0) == (7, OVERFLOW, 8, 997, 0)
     assert stream_entropy(7, Stream.WEIGHTED_SUM, 990, 1) == (7, OVERFLOW, 2, 990, 1)
     assert stream_entropy(7, Stream.EPSILON, 999, 0) == (7, OVERFLOW, 3, 999, 0)
     a = child_rng(7, Stream.WEIGHTED_SUM, 5, 1).random(4)
@@ -157,7 +158,7 @@ def test_no_method_touches_the_global_generators(half):
         "weighted_sum": {"n_weights": 2, "starts": 2},
         "epsilon": {"n_points": 2, "starts": 2},
     }
-    hybrid_front(half, seed=0, pop_size=8, n_gen=2, payoff_starts=1, **stages)
+    hybrid_front(half, seed=0, pop_size=8, evaluations=50, payoff_starts=1, **stages)
     after = np.random.get_state()  # noqa: NPY002
     assert after[0] == state[0] and np.array_equal(after[1], state[1]) and after[2:] == state[2:]
     assert random.getstate() == py_state
@@ -189,7 +190,7 @@ def test_hybrid_stage_defaults_are_the_pure_methods_defaults():
     h = HybridOptions()
     assert h.weighted_sum == WeightedSumOptions() and h.epsilon == EpsilonOptions()
     assert HybridOptions.from_mapping({"weighted_sum": {}}).weighted_sum == WeightedSumOptions()
-    assert HybridOptions.names(nested=False) == ("pop_size", "n_gen", "budget")
+    assert HybridOptions.names(nested=False) == ("pop_size", "evaluations", "budget")
 
 
 @pytest.mark.parametrize(
@@ -260,7 +261,7 @@ def test_hybrid_refuses_stages_made_with_other_options():
     ws = weighted_sum_front(problem, n_weights=3, starts=1)
     eps = epsilon_constraint_front(problem, n_points=3, starts=1)
     with pytest.raises(ValueError, match="stored weighted-sum stage was computed with"):
-        hybrid_front(problem, stages=(ws, eps), pop_size=8, n_gen=1, epsilon={"starts": 1})
+        hybrid_front(problem, stages=(ws, eps), pop_size=8, evaluations=20, epsilon={"starts": 1})
 
 
 # ---------------------------------------------------------------------------------------
@@ -332,19 +333,12 @@ def test_fronts_keep_exactly_what_constraints_call_feasible(sim1):
 # ---------------------------------------------------------------------------------------
 
 
-def test_hybrid_seeds_are_a_spread_along_the_front():
-    # 11 points on a front (u, 1 - u), u in [0, 1], plus 4 dominated ones (u, 2 - u)
-    front_F = np.column_stack([np.linspace(0, 1, 11), 1 - np.linspace(0, 1, 11)])
-    dominated_F = np.column_stack([np.linspace(0.1, 0.9, 4), 2 - np.linspace(0.1, 0.9, 4)])
-    F = np.vstack([dominated_F, front_F[::-1]])
-    X = np.column_stack([F[:, 0], F[:, 1] > 1])  # designs that say which group they are
-    picked = _spread_seeds(X, F, 5)
-    assert len(picked) == 5
-    np.testing.assert_array_equal(picked[:, 1], 0.0)  # non-dominated ones first
-    np.testing.assert_allclose(np.sort(picked[:, 0]), [0.0, 0.2, 0.5, 0.8, 1.0], atol=1e-12)
-    more = _spread_seeds(X, F, 13)
-    assert len(more) == 13 and (more[:11, 1] == 0).all() and (more[11:, 1] == 1).all()
-    np.testing.assert_array_equal(_spread_seeds(X, F, 20), X)  # all fit: kept as given
+def test_a_population_starts_from_a_spread_of_the_archive():
+    # 11 designs along the archive (sorted by F1): 5 fit, spread evenly, both ends included
+    X = np.arange(11.0)[:, None]
+    np.testing.assert_array_equal(spread(X, 5)[:, 0], [0, 2, 5, 8, 10])  # by hand
+    np.testing.assert_array_equal(spread(X, 20), X)  # all fit: kept as given
+    assert len(spread(X[:0], 3)) == 0
 
 
 @pytest.mark.slow

@@ -81,7 +81,7 @@ def test_hybrid_keeps_every_seed_even_with_a_small_population(half, four_methods
     ws = load_front(tasks / "half__weighted-sum__seed0.parquet")
     eps = load_front(tasks / "half__epsilon-constraint__seed0.parquet")
     assert len(ws) + len(eps) > 4
-    hy = hybrid_front(half, pop_size=4, n_gen=1, stages=(ws, eps), payoff_starts=1,
+    hy = hybrid_front(half, pop_size=4, evaluations=8, stages=(ws, eps), payoff_starts=1,
                       weighted_sum={"n_weights": 3, "starts": 1},
                       epsilon={"n_points": 3, "starts": 1})  # fmt: skip
     ideal, nadir = bounds_of(ws.F, eps.F, hy.F)

@@ -71,7 +71,8 @@ def test_rover_front_is_exactly_feasible_by_the_reference(sim1, fronts, algorith
 def test_trace_and_progress(fronts, algorithm):
     front = fronts[algorithm]
     tr, pts = front.trace, front.progress
-    assert list(tr.columns) == ["generation", "evaluations", "hv", "n_points"]
+    assert list(tr.columns) == ["generation", "evaluations", "hv", "n_points", "operator"]
+    assert set(tr["operator"]) == {algorithm}
     assert list(pts.columns) == ["checkpoint", "seconds", "evaluations", "f1", "f2"]
     assert tr["generation"].tolist() == list(range(1, GEN + 1))
     assert str(tr["generation"].dtype) == "int64" and str(tr["n_points"].dtype) == "int64"

@@ -164,7 +164,7 @@ def test_fixed_weights_front_carries_the_fixed_matrix():
     s = load_scenario(CONFIGS_DIR / "sim2.toml")
     front = fixed_weights_front(
         s, seed=0, weights="paper", payoff_starts=1,
-        hybrid={"pop_size": 12, "n_gen": 3, "weighted_sum": {"n_weights": 2, "starts": 1},
+        hybrid={"pop_size": 12, "evaluations": 60, "weighted_sum": {"n_weights": 2, "starts": 1},
                 "epsilon": {"n_points": 2, "starts": 1}},
     )  # fmt: skip
     assert len(front) > 0 and set(front.data["method"]) == {"fixed-weights"}

@@ -1,4 +1,4 @@
-"""The hybrid: stage reuse gives the same bits, its stages, its hypervolume, deduplication."""
+"""The hybrid: stage reuse gives the same bits, its search loop, its hypervolume, deduplication."""
 
 from __future__ import annotations
 
@@ -13,15 +13,14 @@ from pareto_rovers import evaluate_designs
 from pareto_rovers.analysis.indicators import bounds_of, hypervolume
 from pareto_rovers.front import nondominated_mask
 from pareto_rovers.solvers import (
-    EvolutionaryOptions,
     HybridOptions,
     OptionError,
     epsilon_constraint_front,
-    evolve_front,
     weighted_sum_front,
 )
 from pareto_rovers.solvers.budget import Clock
 from pareto_rovers.solvers.hybrid import hybrid_front
+from pareto_rovers.solvers.hybrid_loop import OPERATORS, LoopSettings, choice_probabilities
 from pareto_rovers.storage import load_front, read_parquet_with_meta
 from pareto_rovers.storage.sweep_results import load_sweep
 from pareto_rovers.sweep.executors import SerialExecutor
@@ -30,7 +29,7 @@ from pareto_rovers.sweep.spec import load_spec
 
 WS = {"n_weights": 3, "starts": 1}
 EPS = {"n_points": 3, "starts": 1}
-EVO = {"pop_size": 16, "n_gen": 10}
+EVO = {"pop_size": 16, "evaluations": 200}
 
 
 def untimed(meta: dict) -> dict:
@@ -105,8 +104,8 @@ def test_stage_reuse_holds_when_the_stage_options_differ():
     ws_opts, eps_opts = {"n_weights": 3, "starts": 1}, {"n_points": 3, "starts": 2}
     ws = weighted_sum_front(problem, seed=0, payoff_starts=2, **ws_opts)
     eps = epsilon_constraint_front(problem, seed=0, payoff_starts=2, **eps_opts)
-    opts = {"seed": 0, "pop_size": 16, "n_gen": 5, "payoff_starts": 2, "weighted_sum": ws_opts,
-            "epsilon": eps_opts}  # fmt: skip
+    opts = {"seed": 0, "pop_size": 16, "evaluations": 100, "payoff_starts": 2,
+            "weighted_sum": ws_opts, "epsilon": eps_opts}  # fmt: skip
     a = hybrid_front(problem, **opts)
     b = hybrid_front(problem, stages=(ws, eps), **opts)
     assert a.meta["stages"]["epsilon_points"] == len(eps)
@@ -120,7 +119,7 @@ def test_stored_stages_with_another_payoff_table_are_refused():
     problem = get_problem("zdt3")
     ws = weighted_sum_front(problem, seed=0, payoff_starts=1, **WS)
     eps = epsilon_constraint_front(problem, seed=0, payoff_starts=1, **EPS)
-    opts = {"pop_size": 8, "n_gen": 2, "weighted_sum": WS, "epsilon": EPS}
+    opts = {"pop_size": 8, "evaluations": 20, "weighted_sum": WS, "epsilon": EPS}
     with pytest.raises(ValueError, match="payoff table had 1 starts per objective, not .* 2"):
         hybrid_front(problem, stages=(ws, eps), payoff_starts=2, **opts)
     with pytest.raises(ValueError, match="computed with options"):
@@ -174,41 +173,71 @@ def test_meta_of_the_hybrid(by_itself, pure):
     st = m["stages"]
     assert st["weighted_sum_points"] == len(pure["weighted-sum"])
     assert st["epsilon_points"] == len(pure["epsilon-constraint"])
-    # every stage counted once: ws + eps (payoff shared) + NSGA-II + the focused run + the push
+    # every stage counted once: ws + eps (payoff shared), then the loop's steps
     shared = pure["weighted-sum"].meta["payoff"]["nfev"]
     slsqp = (
         pure["weighted-sum"].meta["evaluations"] + pure["epsilon-constraint"].meta["evaluations"]
     )
     assert st["slsqp_evaluations"] == slsqp - shared
-    assert st["nsga2_evaluations"] == by_itself.trace["evaluations"].iloc[-1]
-    assert m["evaluations"] == (
-        st["slsqp_evaluations"]
-        + st["nsga2_evaluations"]
-        + st["focus_evaluations"]
-        + st["push_evaluations"]
+    loop = m["loop"]
+    assert loop["settings"] == LoopSettings().to_dict()
+    ops = loop["operators"]
+    assert m["evaluations"] == st["slsqp_evaluations"] + sum(o["evaluations"] for o in ops.values())
+    # the loop ran until it had spent its evaluations: the last step crossed them
+    last = by_itself.trace["evaluations"].to_numpy()
+    assert last[-1] == m["evaluations"] and last[-2] < st["slsqp_evaluations"] + EVO["evaluations"]
+    assert last[-1] >= st["slsqp_evaluations"] + EVO["evaluations"]
+
+
+@pytest.mark.slow
+def test_the_loop_records_what_each_operator_did(by_itself):
+    m, tr = by_itself.meta, by_itself.trace
+    ops = m["loop"]["operators"]
+    assert set(ops) <= set(OPERATORS) and "nsga2" in ops
+    # one trace row per step, numbered, with its operator; the counts agree with the meta
+    assert (
+        tr["generation"].tolist()
+        == list(range(1, len(tr) + 1))
+        == list(range(1, m["loop"]["steps"] + 1))
     )
-    assert by_itself.trace["generation"].tolist() == list(range(1, EVO["n_gen"] + 1))
+    assert tr["operator"].value_counts().to_dict() == {k: v["steps"] for k, v in ops.items()}
+    steps = np.diff(np.concatenate([[m["stages"]["slsqp_evaluations"]], tr["evaluations"]]))
+    for op, row in ops.items():
+        assert steps[tr["operator"] == op].sum() == row["evaluations"], op
+    assert np.all(np.diff(tr["hv"]) >= -1e-12)  # the archive never loses hypervolume
+    # every front point names what brought it; the loop's count theirs
+    sources = m["sources"]
+    assert len(sources) == len(by_itself)
+    assert set(sources) <= set(OPERATORS) | {"weighted-sum", "epsilon-constraint"}
+    for op, row in ops.items():
+        assert row["points"] == sources.count(op), op
+    # the operators are tried in their order first: from a started archive (the payoff
+    # optima and both fronts are in it) every one is available
+    ran = tr["operator"].tolist()[: len(OPERATORS)]
+    assert ran == list(OPERATORS)[: len(ran)] and len(ran) >= 4
 
 
-@pytest.mark.parametrize("option", ["n_polish", "n_focus", "n_push", "payoff_starts"])
+@pytest.mark.parametrize("option", ["n_polish", "n_focus", "n_push", "n_gen", "payoff_starts"])
 def test_options_a_user_does_not_set_are_refused(sim1, option):
     with pytest.raises(OptionError, match=f"^{option} unknown option"):
         HybridOptions.from_mapping({option: 1})
 
 
-@pytest.mark.slow
-def test_the_side_stages_take_fixed_shares_of_the_generations(by_itself):
-    """Half and 3/8 of NSGA-II's generations, at half its population: 200 and 150 of the
-    default 400, and 5 and 4 (3.75 rounded) of the 10 here."""
-    from pareto_rovers.solvers.hybrid import _side
+def test_a_budgeted_hybrid_computes_everything_itself(half):
+    ws = weighted_sum_front(half, seed=0, payoff_starts=1, **WS)
+    with pytest.raises(ValueError, match="computes everything itself"):
+        hybrid_front(half, stages=(ws, ws), budget=1000)
 
-    d = HybridOptions()
-    assert (d.pop_size, d.n_gen) == (200, 400)
-    assert _side(d, "focus") == EvolutionaryOptions(pop_size=100, n_gen=200)
-    assert _side(d, "push") == EvolutionaryOptions(pop_size=100, n_gen=150)
-    st = by_itself.meta["stages"]
-    assert (st["focus_generations"], st["push_generations"]) == (5, 4)
-    assert _side(HybridOptions(n_gen=1, pop_size=4), "push") == EvolutionaryOptions(4, 1)
+
+def test_the_choice_probabilities_spend_each_share_by_hand():
+    # two operators: a gains 0.2 in 2 steps of 50 evaluations, b nothing in 1 step of 1,000.
+    # Credits 0.002 and 0: shares of the evaluations 0.05 + 0.9 * 1 and 0.05 + 0; per step,
+    # over mean costs 50 and 1,000: 0.95 / 50 = 0.019 and 0.05 / 1000 = 0.00005
+    p = choice_probabilities([[(0.1, 50), (0.1, 50)], [(0.0, 1000)]], floor=0.05)
+    np.testing.assert_allclose(p, np.array([0.019, 0.00005]) / 0.01905, rtol=1e-12)
+    # nobody gained: even shares, still spent by cost
+    p = choice_probabilities([[(0.0, 10)], [(0.0, 30)]], floor=0.05)
+    np.testing.assert_allclose(p, [0.75, 0.25], rtol=1e-12)
 
 
 # ---------------------------------------------------------------------------------------
@@ -262,7 +291,7 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
         "[payoff]\nstarts = 2\n"
         "[methods.weighted-sum]\nn_weights = 3\nstarts = 1\n"
         "[methods.epsilon-constraint]\nn_points = 3\nstarts = 2\n"
-        "[methods.hybrid]\npop_size = 16\nn_gen = 5\n",
+        "[methods.hybrid]\npop_size = 16\nevaluations = 100\n",
         encoding="utf-8",
     )
     with_stages = run_sweep(load_spec(spec), tmp_path / "all", SerialExecutor())
@@ -284,50 +313,9 @@ def test_sweep_hybrid_does_not_depend_on_the_other_methods_of_the_sweep(tmp_path
     assert rows.loc[rows["method"] == "hybrid", "seconds"].tolist() == [a.seconds(task)]
 
 
-@pytest.mark.slow
-def test_the_focused_stage_searches_the_largest_areas(by_itself):
-    m = by_itself.meta["stages"]
-    floor = m["focus_f1_floor"]
-    # the floor is inside the front's f1 range, near its top (FOCUS_SHARE of the range)
-    assert floor is not None and by_itself.f1.min() <= floor <= by_itself.f1.max()
-    assert m["focus_points"] > 0
-
-
-def test_the_push_starts_at_the_largest_area_found_before_it(sim1):
-    from pareto_rovers.solvers.hybrid import _focus
-    from pareto_rovers.solvers.search_models import search_model
-    from pareto_rovers.solvers.streams import Stream
-
-    model = search_model(sim1)
-    evo = evolve_front(model, pop_size=16, n_gen=5, seed=0)
-    opts = EvolutionaryOptions(pop_size=8, n_gen=5)
-    push = _focus(model, evo.X, evo.F, 0.0, opts, 0, Stream.PUSH, Clock(None, model.n_var))
-    # share 0: the floor is the largest area in the given front, every design it keeps is
-    # an evaluated feasible design, and it starts from the design(s) holding that area
-    assert push.floor == evo.f1.max() and push.evaluations > 0
-    assert len(push.X) and np.all(np.isfinite(push.F))
-    # its population starts with the largest-area design, so its front keeps that area
-    assert model.senses.signs[0] * push.F[:, 0].min() >= push.floor
-    # one design has no range to focus on: nothing runs
-    none = _focus(model, evo.X[:1], evo.F[:1], 0.0, opts, 0, Stream.PUSH, Clock(None, 1))
-    assert none.floor is None and len(none.X) == 0 and none.evaluations == 0
-
-
-@pytest.mark.slow
-def test_the_hybrid_records_its_push(by_itself):
-    m = by_itself.meta["stages"]
-    # the push's floor is the largest area of the main and the focused runs: at or above
-    # the focused run's floor, within the front's f1 range
-    assert m["push_f1_floor"] >= m["focus_f1_floor"]
-    assert by_itself.f1.min() <= m["push_f1_floor"] <= by_itself.f1.max()
-    # it starts from the design holding that area, a feasible design at its own floor
-    assert m["push_points"] >= 1
-
-
-def test_f1_floor_adds_one_scaled_constraint_and_stages_get_their_own_stream(sim1):
+def test_f1_floor_adds_one_scaled_constraint(sim1):
     from pareto_rovers import RoverProblem
-    from pareto_rovers.solvers.evolutionary import _evolve, _Floored, _pymoo_seed
-    from pareto_rovers.solvers.streams import Stream, child_rng
+    from pareto_rovers.solvers.evolutionary import _Floored
 
     p = RoverProblem(sim1)
     X = np.random.default_rng(2).uniform(p.xl, p.xu, (5, p.n_var))
@@ -336,13 +324,95 @@ def test_f1_floor_adds_one_scaled_constraint_and_stages_get_their_own_stream(sim
     np.testing.assert_array_equal(out["G"][:, :-1], inner["G"])
     np.testing.assert_array_equal(out["G"][:, -1], (inner["F"][:, 0] + 5000.0) / 5000.0)
     np.testing.assert_array_equal(out["F"], inner["F"])
-    # a method's own run takes its seed; a stage draws pymoo's seed from its own stream
-    assert _pymoo_seed(3, Stream.POPULATION) == 3
-    drawn = int(child_rng(3, Stream.FOCUS, 0, 1).integers(2**31))
-    assert _pymoo_seed(3, Stream.FOCUS) == drawn != _pymoo_seed(3, Stream.PUSH)
-    opts = EvolutionaryOptions(pop_size=8, n_gen=2)
-    a = _evolve(sim1, "nsga2", opts, 0, stream=Stream.FOCUS, f1_floor=5000.0)
-    b = _evolve(sim1, "nsga2", opts, 0, stream=Stream.FOCUS, f1_floor=5000.0)
-    c = evolve_front(sim1, pop_size=8, n_gen=2, seed=0)
-    np.testing.assert_array_equal(a.X, b.X)
-    assert a.meta["options"]["f1_floor"] == 5000.0 and not np.array_equal(a.X, c.X)
+
+
+def _population(half, n=12, floor=None, seed=0):
+    from pareto_rovers import RoverProblem
+    from pareto_rovers.model.repair import RoverRepair
+    from pareto_rovers.solvers.populations import SteppedNSGA2
+    from pareto_rovers.solvers.search_models import search_model
+
+    model = search_model(half)
+    X0 = model.population_starts(n, np.random.default_rng(seed))
+    return model, SteppedNSGA2(model, RoverProblem(half), RoverRepair(half, smooth=True), X0,
+                               seed, floor)  # fmt: skip
+
+
+def test_a_stepped_population_counts_each_generation_on_the_clock(half):
+    model, pop = _population(half)
+    clock = Clock(None, model.n_var)
+    first = pop.step(clock).get("X")  # the initial population
+    assert len(first) == 12 and clock.evaluations == 12
+    pop.step(clock)
+    assert clock.evaluations == 24 and len(pop.algo.pop) == 12
+    # the same seed, the same generations
+    _, again = _population(half)
+    other = Clock(None, model.n_var)
+    np.testing.assert_array_equal(again.step(other).get("X"), first)
+
+
+def test_a_floored_population_is_held_at_its_moving_floor(half):
+    model, pop = _population(half, floor=0.0)  # minimized F1 <= 0: every area counts
+    clock = Clock(None, model.n_var)
+    pop.step(clock)
+    F = pop.algo.pop.get("F")
+    bound = float(np.median(F[:, 0]))  # half of them above the floor now
+    pop.set_floor(bound)
+    G = pop.algo.pop.get("G")
+    np.testing.assert_array_equal(G[:, -1], (pop.algo.pop.get("F")[:, 0] - bound) / abs(bound))
+    assert pop.problem.bound == bound and clock.evaluations == 12  # nothing simulated again
+    # the survivors were ranked again: the CV pymoo ranks by is the new one
+    cv = pop.algo.pop.get("CV")[:, 0]
+    assert np.all((cv > 0) == (G.clip(0, None).sum(axis=1) > 0))
+
+
+def test_designs_found_elsewhere_join_a_population(half):
+    from pareto_rovers.solvers import weighted_sum_front
+
+    model, pop = _population(half)
+    clock = Clock(None, model.n_var)
+    pop.step(clock)
+    best = weighted_sum_front(half, seed=0, payoff_starts=1, **WS)
+    pop.inject(best.X, clock)
+    assert clock.evaluations == 12 + len(best)  # evaluated once more, as NSGA-II's own
+    X = pop.algo.pop.get("X")
+    assert len(X) == 12
+    # the SLSQP front dominates random designs: its designs survive
+    for x in best.X:
+        assert np.any(np.all(X == x, axis=1))
+
+
+@pytest.mark.slow
+def test_the_operators_figure_shows_what_built_the_front(sweeps, tmp_path):
+    from matplotlib.image import imread
+
+    from pareto_rovers.plots.operators import operator_data, plot_operators
+    from pareto_rovers.storage import save_figure
+
+    data = load_sweep(sweeps["a"])
+    d = operator_data(data, "half")
+    task = "half__hybrid__seed0"
+    front = data.front(task)
+    assert d.seed == 0 and len(d.sources) == len(front) == len(d.f1)
+    np.testing.assert_array_equal(d.f1, front.data["f1"])
+    assert list(d.sources) == data.tasks[task]["sources"]
+    steps = data.traces[data.traces["task_id"] == task]
+    assert list(d.operators) == steps["operator"].tolist() and len(d.operators) > 0
+    assert operator_data(data, "zdt1") is not None  # any problem the hybrid ran on
+    path = save_figure(plot_operators(d), tmp_path / "operators_half.png", 200)
+    img = imread(path)
+    assert img.shape[0] > 200 and img.reshape(-1, img.shape[-1]).std(axis=0).max() > 0.05
+
+
+def test_a_generation_is_read_exactly_off_nsga2s_own_values(half):
+    """No design is simulated twice: the objectives and feasibility a generation offers are
+    the model's exact ones, bit for bit (floored or not)."""
+    for floor in (None, -1e9):
+        model, pop = _population(half, floor=floor)
+        clock = Clock(None, model.n_var)
+        for _ in range(3):
+            infills = pop.step(clock)
+            F, ok = pop.exact(infills)
+            f1, f2, want = model.exact(infills.get("X"))
+            np.testing.assert_array_equal(F, model.senses.minimized_columns(f1, f2))
+            np.testing.assert_array_equal(ok, want)

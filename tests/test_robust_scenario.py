@@ -121,7 +121,7 @@ def test_the_hybrid_solves_nominal_stages_and_keeps_robust_values(half):
     robust1 = half.replace(robust=ROBUST)  # Simulation I on half the horizon: cheaper SLSQP
     front = hybrid_front(robust1, seed=0, payoff_starts=1, weighted_sum={"n_weights": 3,
                          "starts": 1}, epsilon={"n_points": 3, "starts": 1}, pop_size=16,
-                         n_gen=6)  # fmt: skip
+                         evaluations=100)  # fmt: skip
     assert len(front) > 0 and front.meta["robust"] == robust1.robust.to_dict()
     r = RobustRoverProblem(robust1).robust_values(front.X)
     np.testing.assert_array_equal(front.f1, r["f1"])
@@ -250,7 +250,7 @@ def test_fixed_weights_on_a_robust_scenario_holds_robust_values(sim1):
     robust1 = sim1.replace(robust={"trials": 8, "link_loss": 0.1, "min_share": 0.5})
     front = fixed_weights_front(
         robust1, seed=0, weights="uniform", payoff_starts=1,
-        hybrid={"pop_size": 12, "n_gen": 3, "weighted_sum": {"n_weights": 2, "starts": 1},
+        hybrid={"pop_size": 12, "evaluations": 60, "weighted_sum": {"n_weights": 2, "starts": 1},
                 "epsilon": {"n_points": 2, "starts": 1}},
     )  # fmt: skip
     assert len(front) > 0 and front.meta["robust"] == robust1.robust.to_dict()

@@ -171,9 +171,12 @@ def test_uninterrupted_run_writes_every_table(reference_run):
         counts.reindex(pd.MultiIndex.from_frame(runs[["scenario", "method", "seed"]])).to_numpy(),
         runs["n_points"].to_numpy(),
     )
-    # evolutionary tasks (nsga2 and hybrid) have traces: 10 generations each
-    assert len(data.traces) == len(SCENARIOS) * 2 * len(SEEDS) * 10
+    # evolutionary tasks (nsga2 and hybrid) have traces: NSGA-II's 10 generations each, the
+    # hybrid's loop steps
     assert set(data.traces["method"]) == {"nsga2", "hybrid"}
+    steps = data.traces.groupby(["scenario", "method", "seed"]).size()
+    assert steps.xs("nsga2", level="method").tolist() == [10] * (len(SCENARIOS) * len(SEEDS))
+    assert len(steps.xs("hybrid", level="method")) == len(SCENARIOS) * len(SEEDS)
 
 
 def test_twin_scenario_is_a_relabelled_copy(reference_run):

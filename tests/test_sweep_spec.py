@@ -95,7 +95,7 @@ BAD_SPECS = [
     ("n_gen-string", HEAD + M.format("moead", 'n_gen = "10"'), "methods.moead.n_gen",
      "must be an integer"),
     ("n_polish-removed", HEAD + M.format("hybrid", "n_polish = 1"),
-     "methods.hybrid.n_polish", "unknown option (allowed: pop_size, n_gen, budget)"),
+     "methods.hybrid.n_polish", "unknown option (allowed: pop_size, evaluations, budget)"),
     ("hybrid-foreign-option", HEAD + M.format("hybrid", "starts = 2"),
      "methods.hybrid.starts", "unknown option"),
     ("method-not-a-table", HEAD + "[methods]\nnsga2 = 5\n", "methods.nsga2", "table"),
@@ -293,7 +293,7 @@ starts = 2
 pop_size = 12
 
 [methods.hybrid]
-n_gen = 50
+evaluations = 50
 
 [payoff]
 starts = 3
@@ -323,7 +323,7 @@ def test_good_spec_expands_to_the_task_product(folder):
     assert (z2.kind, z2.ref) == ("import", "pymoo.problems.multi.zdt:ZDT2")
     assert z2.options == {"n_weights": 3, "starts": 2} and z2.payoff == {"starts": 3}
     h = by_id["zdt1__hybrid__seed1"]
-    assert h.options == {"n_gen": 50} and h.payoff == {"starts": 3}
+    assert h.options == {"evaluations": 50} and h.payoff == {"starts": 3}
     assert h.stage_options == {"weighted_sum": {"n_weights": 3, "starts": 2}, "epsilon": {}}
     # JSON-ready, and the same plan every time it is read
     assert json.loads(json.dumps(plan.to_dict())) == plan.to_dict()
@@ -364,7 +364,7 @@ def test_every_method_accepts_its_documented_options(folder, monkeypatch):
     )
     rest += M.format("weighted-sum", "n_weights = 2\nstarts = 1")
     rest += M.format("epsilon-constraint", "n_points = 2\nstarts = 1")
-    rest += M.format("hybrid", "pop_size = 8\nn_gen = 2")
+    rest += M.format("hybrid", "pop_size = 8\nevaluations = 2")
     rest += M.format("fixed-weights", 'weights = "uniform"')
     rest += "[payoff]\nstarts = 2\n"
     spec = folder / "all.toml"
@@ -373,7 +373,7 @@ def test_every_method_accepts_its_documented_options(folder, monkeypatch):
     assert [t.method for t in plan.tasks] == list(METHODS)
     by_method = {t.method: t for t in plan.tasks}
     hybrid, fixed = by_method["hybrid"], by_method["fixed-weights"]
-    assert hybrid.options == {"pop_size": 8, "n_gen": 2}
+    assert hybrid.options == {"pop_size": 8, "evaluations": 2}
     stages = {
         "weighted_sum": {"n_weights": 2, "starts": 1},
         "epsilon": {"n_points": 2, "starts": 1},
@@ -381,7 +381,7 @@ def test_every_method_accepts_its_documented_options(folder, monkeypatch):
     assert hybrid.stage_options == stages
     # the fixed-weights method runs the sweep's hybrid, with the hybrid's own stages
     assert fixed.options == {"weights": "uniform"}
-    assert fixed.stage_options == {"hybrid": {"pop_size": 8, "n_gen": 2, **stages}}
+    assert fixed.stage_options == {"hybrid": {"pop_size": 8, "evaluations": 2, **stages}}
     resolved = fixed.method_options()
     assert resolved.hybrid == hybrid.method_options() and resolved.weights == "uniform"
     # the payoff settings go to every method that computes a payoff table, and only to them

@@ -12,13 +12,14 @@ from .convergence import convergence_data, plot_convergence
 from .formats import FORMATS
 from .fronts import front_overlay_data, plot_front_overlay
 from .headings import heading_data, plot_headings
+from .operators import operator_data, plot_operators
 from .paths import path_data, plot_paths
 from .style import DPI
 from .weights import plot_weights, weights_data
 
 __all__ = ["FIGURE_KINDS", "FORMATS", "render_figures"]
 
-FIGURE_KINDS = ("paths", "headings", "fronts", "convergence", "weights")
+FIGURE_KINDS = ("paths", "headings", "fronts", "convergence", "weights", "operators")
 
 
 def render_figures(
@@ -49,7 +50,7 @@ def render_figures(
     -----
     Rover scenarios with a chosen solution get paths, headings and weights; every scenario
     gets its fronts (the chosen point marked) and, when evolutionary runs are stored, the
-    convergence figure.
+    convergence figure; a scenario with a hybrid run, its operators figure.
     """
     written: dict[str, list[Path]] = {}
     for scenario, pick in chosen.items():
@@ -65,6 +66,9 @@ def render_figures(
             front_overlay_data(data, s, chosen=p)
         )
         figs["convergence"] = lambda s=scenario: plot_convergence(convergence_data(data, s))
+        ops = operator_data(data, scenario)
+        if ops is not None:
+            figs["operators"] = lambda d=ops: plot_operators(d)
         files = []
         for kind in FIGURE_KINDS:
             if kind in figs and kind in kinds:

@@ -59,21 +59,28 @@ class Archive:
     def __init__(self, n_var: int) -> None:
         self.X = np.zeros((0, n_var))
         self.F = np.zeros((0, 2))
+        self.sources = np.zeros(0, object)
         self._arrivals: list[tuple[float, int, np.ndarray]] = []
 
     def add(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray, seconds: float,
-            evaluations: int) -> None:  # fmt: skip
-        """Offer designs ``X`` with minimized objectives ``F`` and their feasibility."""
+            evaluations: int, source: str = "") -> int:  # fmt: skip
+        """Offer designs ``X`` with minimized objectives ``F`` and their feasibility.
+
+        ``source`` names what found them (kept beside each design, :attr:`sources`).
+        Returns how many of them joined.
+        """
         ok = np.asarray(feasible, bool) & np.isfinite(F).all(axis=1)
         if not ok.any():
-            return
+            return 0
         X = np.vstack([self.X, np.asarray(X, float)[ok]])
         F = np.vstack([self.F, np.asarray(F, float)[ok]])
+        sources = np.concatenate([self.sources, np.full(int(ok.sum()), source, object)])
         keep = nondominated_mask(F)
         new = keep[len(self.F) :]
         if new.any():
             self._arrivals.append((seconds, evaluations, F[len(self.F) :][new]))
-        self.X, self.F = X[keep], F[keep]
+        self.X, self.F, self.sources = X[keep], F[keep], sources[keep]
+        return int(new.sum())
 
     def __len__(self) -> int:
         return len(self.F)
@@ -158,14 +165,15 @@ class Clock:
         """``with clock.stage(0.5):`` caps what runs inside at half the budget spent in all."""
         return _Stage(self, end)
 
-    def offer(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray) -> bool:
+    def offer(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray, source: str = "") -> bool:
         """Offer designs met (minimized objectives ``F``) to the run's archive.
 
         Designs met once the whole budget is spent (:meth:`late`: the work that was under
         way when it ran out, or that ended just as it did) are refused, so a run's archive
         holds what it met before its budget was spent, and a run given a larger budget held
         the same when it had spent this one (:meth:`progress` reads arrivals strictly before
-        each checkpoint). Each offer is stamped with the moment it is made.
+        each checkpoint). Each offer is stamped with the moment it is made; ``source``
+        names what found the designs (:attr:`Archive.sources`).
 
         Returns
         -------
@@ -178,7 +186,7 @@ class Clock:
         if self.valuer is not None and len(X):
             f1, f2, feasible = self.valuer.exact(X)
             F = self.valuer.senses.minimized_columns(f1, f2)
-        self.archive.add(X, F, feasible, now, self.evaluations)
+        self.archive.add(X, F, feasible, now, self.evaluations, source)
         return True
 
     def progress(self, senses) -> pd.DataFrame:

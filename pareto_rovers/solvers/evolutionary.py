@@ -88,7 +88,8 @@ def evolve_front(
         With ``meta`` (options, evaluations, seconds, message, generations), ``trace``: one
         row per generation with ``generation``, ``evaluations``, ``hv`` (hypervolume of the
         archive so far, normalized by the final archive's ideal and nadir, reference 1.1),
-        ``n_points``; and ``progress``: the archive at fixed fractions of the run.
+        ``n_points``, ``operator`` (the algorithm); and ``progress``: the archive at fixed
+        fractions of the run.
 
     Raises
     ------
@@ -110,27 +111,13 @@ def _evolve(
     seed: int,
     *,
     initial: np.ndarray | None = None,
-    method: str | None = None,
-    f1_floor: float | None = None,
-    stream: Stream = Stream.POPULATION,
-    clock: Clock | None = None,
 ) -> Front:
-    """:func:`evolve_front` with what the hybrid's stages set besides (not for users).
-
-    ``method`` labels the front (default: ``algorithm``); ``f1_floor`` (natural units)
-    holds selection where f1 is at least that good, one more inequality constraint, while the
-    front is still every feasible non-dominated design evaluated; ``stream`` is the run's
-    random stream (a stage of another method gets its own); ``clock`` the clock of the run
-    it is a stage of (its share of the budget, when that has one, ends it instead of
-    ``n_gen``).
-    """
+    """:func:`evolve_front` with its options resolved."""
     t0 = time.perf_counter()
     model = search_model(target)
-    clock = Clock(opts.spend, model.n_var) if clock is None else clock
+    clock = Clock(opts.spend, model.n_var)
     problem, repair = _pymoo_problem(model, target)
-    if f1_floor is not None:
-        problem = _Floored(problem, model.senses.signs[0] * float(f1_floor))
-    X0 = _initial_population(model, opts.pop_size, seed, initial, stream)
+    X0 = _initial_population(model, opts.pop_size, seed, initial)
     penalized = algorithm == "moead" and problem.has_constraints()
     run_problem = _Penalized(problem) if penalized else problem
     algo = _make_algorithm(algorithm, opts.pop_size, X0, repair, _crossover(model))
@@ -139,7 +126,7 @@ def _evolve(
         run_problem,
         algo,
         ("n_gen", opts.n_gen) if clock.budget is None else _UntilSpent(archive),
-        seed=_pymoo_seed(seed, stream),
+        seed=int(seed),
         callback=archive,
         verbose=False,
         copy_algorithm=False,
@@ -155,8 +142,6 @@ def _evolve(
     }
     if initial is not None:
         meta["options"]["n_initial"] = int(len(np.atleast_2d(initial)))
-    if f1_floor is not None:
-        meta["options"]["f1_floor"] = float(f1_floor)
     if not archive.rows and clock.late():
         meta["message"] = (
             f"the budget ran out before the first generation ended ({n_eval} evaluations "
@@ -166,10 +151,10 @@ def _evolve(
         meta["message"] = f"no feasible point found in {n_eval} evaluations"
     return model.front(
         archive.X,
-        method=method or algorithm,
+        method=algorithm,
         seed=seed,
         meta=meta,
-        trace=archive.trace(),
+        trace=archive.trace(algorithm),
         progress=clock.progress(model.senses),
     )
 
@@ -189,11 +174,9 @@ def _crossover(model: SearchModel):
     return None
 
 
-def _initial_population(
-    model: SearchModel, n: int, seed: int, initial, stream: Stream = Stream.POPULATION
-) -> np.ndarray:
+def _initial_population(model: SearchModel, n: int, seed: int, initial) -> np.ndarray:
     seeds = np.zeros((0, model.n_var)) if initial is None else np.atleast_2d(initial)[:n]
-    rest = model.population_starts(n - len(seeds), child_rng(seed, stream))
+    rest = model.population_starts(n - len(seeds), child_rng(seed, Stream.POPULATION))
     return np.vstack([seeds, rest]) if len(rest) else np.asarray(seeds, float)
 
 
@@ -219,15 +202,12 @@ def _make_algorithm(name: str, pop_size: int, X0: np.ndarray, repair, crossover=
     return MOEAD(ref_dirs=ref_dirs, n_neighbors=min(15, pop_size - 1), **common)
 
 
-def _pymoo_seed(seed: int, stream: Stream) -> int:
-    """pymoo's seed: the run's own for a method's run, one drawn from ``stream`` for a stage."""
-    if stream is Stream.POPULATION:
-        return int(seed)
-    return int(child_rng(seed, stream, 0, 1).integers(2**31))
-
-
 class _Floored(Problem):
-    """A problem with one more inequality: minimized ``F[:, 0] <= bound``, scaled by it."""
+    """A problem with one more inequality: minimized ``F[:, 0] <= bound``, scaled by it.
+
+    The hybrid's side populations hold their selection with it
+    (:class:`~pareto_rovers.solvers.populations.SteppedNSGA2`); ``bound`` may move.
+    """
 
     def __init__(self, inner: Problem, bound: float) -> None:
         super().__init__(
@@ -322,8 +302,8 @@ class _Archive(Callback):
         self._paid = n_eval
         return self.clock
 
-    def trace(self) -> pd.DataFrame:
-        """One row per generation: ``generation``, ``evaluations``, ``hv``, ``n_points``."""
+    def trace(self, algorithm: str) -> pd.DataFrame:
+        """One row per generation; its ``operator`` is ``algorithm``."""
         gens = [g for g, _, _ in self.rows]
         evals = [e for _, e, _ in self.rows]
         sizes = [len(F) for _, _, F in self.rows]
@@ -333,5 +313,11 @@ class _Archive(Callback):
         else:
             hv = [0.0] * len(self.rows)
         return pd.DataFrame(
-            {"generation": gens, "evaluations": evals, "hv": hv, "n_points": sizes}
+            {
+                "generation": gens,
+                "evaluations": evals,
+                "hv": hv,
+                "n_points": sizes,
+                "operator": [algorithm] * len(gens),
+            }  # fmt: skip
         ).astype({"generation": "int64", "evaluations": "int64", "n_points": "int64"})

@@ -1,8 +1,8 @@
 """Fixed weights: how much of the front the optimized weights add.
 
 The ``fixed-weights`` method holds the followers' weights at a matrix chosen by a rule and
-optimizes only the leader's path, with the hybrid (its SLSQP stages, seeded NSGA-II, the
-focused run and the push) on the scenario with ``fixed_weights``. Its
+optimizes only the leader's path, with the hybrid (its SLSQP stages, then its search loop)
+on the scenario with ``fixed_weights``. Its
 points are stored as designs of the original scenario (the fixed weights written out), so
 ``compare`` sets them against the methods that optimize the weights too.
 

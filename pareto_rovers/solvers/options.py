@@ -329,17 +329,17 @@ class EvolutionaryOptions(MethodOptions):
 
 @dataclasses.dataclass(frozen=True)
 class HybridOptions(MethodOptions):
-    """``hybrid``: NSGA-II seeded with the SLSQP fronts, then a focused run and a push.
+    """``hybrid``: the SLSQP fronts, then one search loop over SLSQP solves and NSGA-II.
 
     Attributes
     ----------
     budget : str, int or None
-        Seconds or evaluations the run may spend (:class:`MethodOptions`).
+        Seconds or evaluations the run may spend (:class:`MethodOptions`); with one, the
+        loop alone runs until it is spent (:mod:`~pareto_rovers.solvers.hybrid`).
     pop_size : int
-        Population of its NSGA-II run (the focused run and the push use half).
-    n_gen : int
-        Generations of its NSGA-II run; the focused run and the push get fixed shares of it
-        (:data:`~pareto_rovers.solvers.hybrid.STAGE_GENERATIONS`).
+        Population of its main NSGA-II population (the side ones hold half).
+    evaluations : int
+        Without a budget: the loop's evaluations after the SLSQP fronts.
     weighted_sum : WeightedSumOptions
         Options of its weighted-sum stage (a sweep passes its ``[methods.weighted-sum]``).
     epsilon : EpsilonOptions
@@ -347,8 +347,10 @@ class HybridOptions(MethodOptions):
         ``[methods.epsilon-constraint]``).
     """
 
-    pop_size: int = _option(200, _int_at_least(4), "population of its NSGA-II run")
-    n_gen: int = _option(400, _int_at_least(1), "generations of its NSGA-II run")
+    pop_size: int = _option(200, _int_at_least(4), "population of its main NSGA-II population")
+    evaluations: int = _option(
+        115_000, _int_at_least(1), "without a budget: the loop's evaluations after the SLSQP fronts"
+    )
     weighted_sum: WeightedSumOptions = dataclasses.field(default_factory=WeightedSumOptions)
     epsilon: EpsilonOptions = dataclasses.field(default_factory=EpsilonOptions)
 

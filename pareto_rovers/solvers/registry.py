@@ -158,7 +158,7 @@ _ENTRIES = (
     _evolutionary("nsga2", "pymoo's NSGA-II with the rover repair and path crossover"),
     Method(
         name="hybrid",
-        summary="NSGA-II seeded with both SLSQP fronts, a focused run and a push",
+        summary="both SLSQP fronts, then one adaptive loop of SLSQP solves and NSGA-II",
         options=HybridOptions,
         front=hybrid_front,
         stages={"weighted_sum": "weighted-sum", "epsilon": "epsilon-constraint"},

@@ -28,7 +28,8 @@ __all__ = ["Stream", "STREAM_NUMBERS", "OVERFLOW", "MAX_SEED", "stream_entropy",
 class Stream(enum.IntEnum):
     """What a random stream is for (its value enters the overflow entropy: never reused)."""
 
-    #: The payoff table; index: the objective optimized alone (0 or 1).
+    #: The payoff table; index: the objective optimized alone (0 or 1). Parts 2 on: the
+    #: hybrid loop's random starts of that objective alone, one each.
     PAYOFF = 0
     #: A lone weighted-sum solve (``solve_weighted_sum``, ``pareto-rovers solve``).
     SOLVE = 1
@@ -38,10 +39,9 @@ class Stream(enum.IntEnum):
     EPSILON = 3
     #: The initial population of an evolutionary run (one per run: index and part 0).
     POPULATION = 4
-    #: The hybrid's focused NSGA-II run on the largest-area end (one per run: index 0).
-    FOCUS = 6
-    #: The hybrid's push beyond the largest area found (one per run: index 0).
-    PUSH = 7
+    #: The hybrid's search loop; index 0: its operator choices and pymoo seeds, index k:
+    #: the random starts of the k-th population it starts.
+    LOOP = 8
 
 
 #: Per purpose: (first stream number, how many indices are numbered).
@@ -53,8 +53,7 @@ STREAM_NUMBERS: dict[Stream, tuple[int, int]] = {
     Stream.WEIGHTED_SUM: (11, 990),
     Stream.EPSILON: (1001, 999),
     Stream.POPULATION: (2000, 1),
-    Stream.FOCUS: (2001, 1),
-    Stream.PUSH: (2002, 1),
+    Stream.LOOP: (2003, 997),
 }
 #: Second entropy word of an index beyond its purpose's numbered range (no number is it).
 OVERFLOW = 2**32 - 1

@@ -45,7 +45,7 @@ __all__ = [
 
 FRONTS_FORMAT = "pareto_rovers.fronts/1"
 RUNS_FORMAT = "pareto_rovers.runs/1"
-TRACES_FORMAT = "pareto_rovers.traces/1"
+TRACES_FORMAT = "pareto_rovers.traces/2"
 PROGRESS_FORMAT = "pareto_rovers.progress/1"
 RUN_COLUMNS = [
     "task_id",
@@ -59,9 +59,13 @@ RUN_COLUMNS = [
     "message",
 ]
 RUN_DTYPES = {"seed": "int64", "seconds": "float64", "evaluations": "int64", "n_points": "int64"}
-#: A trace's per-generation columns.
-TRACE_COLUMNS = ["generation", "evaluations", "hv", "n_points"]
-TRACE_DTYPES = {"generation": "int64", "evaluations": "int64", "hv": "float64", "n_points": "int64"}
+#: A trace's columns: one row per generation (the hybrid: per step of its loop) and the
+#: operator that made it.
+TRACE_COLUMNS = ["generation", "evaluations", "hv", "n_points", "operator"]
+TRACE_DTYPES = {
+    "generation": "int64", "evaluations": "int64", "hv": "float64", "n_points": "int64",
+    "operator": "object",
+}  # fmt: skip
 #: The tables of a task's side file (its rows told apart by a ``kind`` column): the front's
 #: attribute, its columns and their types.
 _SIDE_TABLES = {
@@ -347,8 +351,8 @@ def _encode_side(front: Front) -> pd.DataFrame | None:
 
 def _decode_side(df: pd.DataFrame) -> dict[str, pd.DataFrame]:
     """The inverse of :func:`_encode_side`: the tables it holds, by attribute name."""
-    return {
-        name: df[df["kind"] == name][cols].reset_index(drop=True).astype(types)
+    return {  # a column a table gained since the file was written reads as empty
+        name: df[df["kind"] == name].reindex(columns=cols).reset_index(drop=True).astype(types)
         for name, (cols, types) in _SIDE_TABLES.items()
         if (df["kind"] == name).any()
     }
