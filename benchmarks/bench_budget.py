@@ -25,7 +25,7 @@ budget's runs may also sit in more folders named ``DIR/budget<B>-<anything>`` (s
 methods swept later), and every one of them is scored.
 
     python benchmarks/bench_budget.py [--budgets 10,30,120,300] [--seeds 0,1,2,3,4]
-        [--read-at] [--keep DIR] [--figure docs/budget.png]
+        [--read-at] [--calibrate] [--keep DIR] [--figure budget.png]
 """
 
 from __future__ import annotations

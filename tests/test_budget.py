@@ -128,7 +128,7 @@ def test_a_budget_spent_before_anything_ended_keeps_nothing_and_says_so():
 
     bnh = get_problem("bnh")
     for name, words in (("weighted-sum", "the payoff table was done"),
-                        ("hybrid", "the payoff table was done"),
+                        ("hybrid", "the loop's first step was done"),
                         ("nsga2", "the first generation ended")):  # fmt: skip
         front = run(bnh, name, 10)
         assert len(front) == 0 and front.meta["evaluations"] > 10
@@ -199,11 +199,14 @@ def test_a_budget_only_stops_the_run(half, name):
     run is the run without a budget (what it started after that is not kept). The hybrid
     without a budget starts its loop from both SLSQP fronts, with one from nothing: its B
     are two thirds and all of :data:`EVALS`, and its steps are a prefix of the 2B run's."""
-    plain = METHODS[name].run(half, METHODS[name].options.from_mapping(SMALL[name]), seed=0,
-                              payoff=PayoffOptions(starts=1))  # fmt: skip
-    n = plain.meta["evaluations"]
     key = {"weighted-sum": "a1", "epsilon-constraint": "eps"}.get(name)
-    budgets = (2 * EVALS // 3, EVALS) if name == "hybrid" else (round(0.6 * n), n + 1)
+    if name == "hybrid":
+        budgets = (2 * EVALS // 3, EVALS)
+    else:
+        plain = METHODS[name].run(half, METHODS[name].options.from_mapping(SMALL[name]),
+                                  seed=0, payoff=PayoffOptions(starts=1))  # fmt: skip
+        n = plain.meta["evaluations"]
+        budgets = (round(0.6 * n), n + 1)
     for b in budgets:  # stopped inside it (after the payoff table); past it
         small = run(half, name, b)
         large = run(half, name, 2 * b)
@@ -275,18 +278,6 @@ def test_progress_front_reads_the_last_checkpoint_within_a_budget():
     assert progress_front(p, Budget(seconds=0.5)).empty
 
 
-def test_a_clock_stage_caps_what_runs_inside_it():
-    clock = Clock(Budget(evaluations=100), n_var=1)
-    with clock.stage(0.3):
-        clock.spend(29)
-        assert not clock.exhausted()
-        clock.spend(1)
-        assert clock.exhausted()
-    assert not clock.exhausted()  # the rest of the budget is the next stage's
-    clock.spend(70)
-    assert clock.exhausted()
-
-
 # -- the commands --------------------------------------------------------------------------
 
 
@@ -307,7 +298,7 @@ def test_sweep_budget_reaches_every_task_and_its_progress_is_stored(budget_sweep
     for t, meta in data.tasks.items():
         assert meta["options"]["budget"] == 4000, t
         assert 0.95 * 4000 <= meta["evaluations"] <= 1.05 * 4000, t
-        assert "stages_from" not in meta  # a budgeted hybrid computes its stages
+        assert "stages_from" not in meta  # a budgeted hybrid starts from nothing
     assert set(data.progress["task_id"]) == set(data.tasks)
     assert (budget_sweep / "progress.parquet").exists()
     assert not (budget_sweep / "trace_points.parquet").exists()

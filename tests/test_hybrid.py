@@ -361,9 +361,15 @@ def test_a_floored_population_is_held_at_its_moving_floor(half):
     G = pop.algo.pop.get("G")
     np.testing.assert_array_equal(G[:, -1], (pop.algo.pop.get("F")[:, 0] - bound) / abs(bound))
     assert pop.problem.bound == bound and clock.evaluations == 12  # nothing simulated again
-    # the survivors were ranked again: the CV pymoo ranks by is the new one
+    # the survivors were ranked again: the CV pymoo ranks by is the new one, and the
+    # feasible ones (those at the floor among them) come first
+    from pymoo.core.individual import calc_cv
+
     cv = pop.algo.pop.get("CV")[:, 0]
-    assert np.all((cv > 0) == (G.clip(0, None).sum(axis=1) > 0))
+    want = [np.ravel(calc_cv(G=i.G, H=i.H, config=i.config))[0] for i in pop.algo.pop]
+    np.testing.assert_array_equal(cv, want)
+    assert (cv > 0).any()  # the floor left some out
+    assert np.all(np.diff((cv > 0).astype(int)) >= 0)
 
 
 def test_designs_found_elsewhere_join_a_population(half):

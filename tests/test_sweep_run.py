@@ -174,9 +174,13 @@ def test_uninterrupted_run_writes_every_table(reference_run):
     # evolutionary tasks (nsga2 and hybrid) have traces: NSGA-II's 10 generations each, the
     # hybrid's loop steps
     assert set(data.traces["method"]) == {"nsga2", "hybrid"}
-    steps = data.traces.groupby(["scenario", "method", "seed"]).size()
-    assert steps.xs("nsga2", level="method").tolist() == [10] * (len(SCENARIOS) * len(SEEDS))
-    assert len(steps.xs("hybrid", level="method")) == len(SCENARIOS) * len(SEEDS)
+    steps = data.traces.groupby("task_id").size()
+    for t in data.tasks:
+        method = data.method(t)
+        if method == "nsga2":
+            assert steps[t] == 10, t
+        elif method == "hybrid":
+            assert steps[t] == data.tasks[t]["loop"]["steps"] > 0, t
 
 
 def test_twin_scenario_is_a_relabelled_copy(reference_run):

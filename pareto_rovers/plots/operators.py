@@ -1,7 +1,7 @@
 """The hybrid's operators: which one built which part of the front, and what each spent.
 
 From a stored hybrid run: its front, each point coloured by what brought it to the archive
-(``meta["sources"]``: a loop operator, the payoff table or an SLSQP front it started from),
+(``meta["sources"]``: a loop operator or an SLSQP front it started from),
 and its trace (one row per loop step, with the operator), the share of the loop's
 evaluations each operator had spent by each moment of the run.
 """
@@ -22,7 +22,6 @@ __all__ = ["OperatorData", "operator_data", "plot_operators", "SOURCE_STYLES"]
 SOURCE_STYLES: dict[str, tuple[str, str]] = {
     "weighted-sum": (OKABE_ITO["blue"], "o"),
     "epsilon-constraint": (OKABE_ITO["orange"], "s"),
-    "payoff": (OKABE_ITO["black"], "*"),
     "reach": (OKABE_ITO["vermillion"], ">"),
     "settle": (OKABE_ITO["purple"], "<"),
     "gap": (OKABE_ITO["yellow"], "D"),
@@ -43,6 +42,7 @@ class OperatorData(NamedTuple):
     operators: np.ndarray  # per step
     evaluations: np.ndarray  # per step, at its end
     labels: tuple[str, str]
+    start: int  # evaluations spent when the loop began
 
 
 def operator_data(data: SweepData, scenario: str) -> OperatorData | None:
@@ -63,6 +63,7 @@ def operator_data(data: SweepData, scenario: str) -> OperatorData | None:
         steps["operator"].to_numpy(object),
         steps["evaluations"].to_numpy(),
         data.objective_names(scenario),
+        int(meta["loop"]["start"]),
     )
 
 
@@ -85,8 +86,7 @@ def plot_operators(d: OperatorData):
     top.set_ylabel(d.labels[1])
     top.set_title(f"{d.scenario}, hybrid seed {d.seed}: what brought each point")
     if len(d.evaluations):
-        cost = np.diff(np.concatenate([[d.evaluations[0]], d.evaluations]))
-        cost[0] = 0  # the first step's own cost is not in the trace: from its end on
+        cost = np.diff(np.concatenate([[d.start], d.evaluations]))
         total = np.maximum(np.cumsum(cost), 1)
         for op in dict.fromkeys(d.operators):
             color, marker = SOURCE_STYLES.get(op, (OKABE_ITO["grey"], "o"))

@@ -5,8 +5,8 @@ seconds of wall time (``"90s"``, ``"2min"``, ``"1.5h"``) or a number of evaluati
 (``200000``: designs simulated, as every method counts them in its ``meta``). A
 :class:`Clock` runs one method's run against its budget (or against none): it counts the
 evaluations the run pays, says when the budget is spent, and keeps the run's
-:class:`Archive`, every feasible non-dominated design any stage met, with the moment each
-arrived. From the arrivals, :meth:`Clock.progress` gives the front as it stood at
+:class:`Archive`, every feasible non-dominated design the run met, with the moment each
+arrived and what found it. From the arrivals, :meth:`Clock.progress` gives the front as it stood at
 :data:`CHECKPOINTS` even fractions of the budget (of the evaluations spent, without a
 budget): the run's front at any cost, for figures and for scoring methods at the same
 budget.
@@ -94,9 +94,6 @@ class Archive:
 class Clock:
     """One run against its budget: the time and evaluations spent, the archive it keeps.
 
-    A run's stages share one clock; :meth:`stage` caps the current stage at a fraction of
-    the budget (cumulative: a stage that ends early leaves the rest to the next).
-
     Parameters
     ----------
     budget : Budget or None
@@ -105,7 +102,7 @@ class Clock:
         Design length (for the archive).
     valuer : SearchModel, optional
         Values every offered design afresh (:meth:`SearchModel.exact`) instead of taking the
-        objectives it comes with: a robust run's nominal stages offer their designs at
+        objectives it comes with: a robust run's nominal designs (its SLSQP fronts) join at
         robust values.
     """
 
@@ -115,7 +112,6 @@ class Clock:
         self.t0 = time.perf_counter()
         self.evaluations = 0
         self.archive = Archive(n_var)
-        self._end = 1.0
         self._in_flight = 0
         self._ticks: list[tuple[int, float]] = [(0, 0.0)]
 
@@ -141,11 +137,11 @@ class Clock:
         return 0.0 if self.budget is None else self.spent() / self.budget.amount
 
     def exhausted(self) -> bool:
-        """Whether the current stage's share of the budget (all of it by default) is spent."""
-        return self.budget is not None and self.fraction() >= self._end
+        """Whether the budget is spent (with a budget in seconds, what is in flight counts)."""
+        return self.budget is not None and self.fraction() >= 1.0
 
     def late(self, seconds: float | None = None) -> bool:
-        """Whether the whole budget (not a stage's share) is spent (at ``seconds``: now).
+        """Whether the budget is spent, counting what was reported (at ``seconds``: now).
 
         What the run meets from then on came once its budget was spent and is not kept
         (:meth:`offer`): a run keeps what it met before its budget was spent.
@@ -160,10 +156,6 @@ class Clock:
     def in_flight(self, evaluations: int) -> None:
         """Evaluations a solver has made but not yet reported (checked against the budget)."""
         self._in_flight = int(evaluations)
-
-    def stage(self, end: float) -> _Stage:
-        """``with clock.stage(0.5):`` caps what runs inside at half the budget spent in all."""
-        return _Stage(self, end)
 
     def offer(self, X: np.ndarray, F: np.ndarray, feasible: np.ndarray, source: str = "") -> bool:
         """Offer designs met (minimized objectives ``F``) to the run's archive.
@@ -225,19 +217,6 @@ class Clock:
             else:
                 rows.append((k, secs, evals, math.nan, math.nan))
         return pd.DataFrame(rows, columns=PROGRESS_COLUMNS).astype(PROGRESS_DTYPES)
-
-
-class _Stage:
-    def __init__(self, clock: Clock, end: float) -> None:
-        self.clock, self.end = clock, float(end)
-
-    def __enter__(self) -> Clock:
-        self.saved = self.clock._end
-        self.clock._end = min(self.saved, self.end)
-        return self.clock
-
-    def __exit__(self, *exc) -> None:
-        self.clock._end = self.saved
 
 
 #: A checkpoint counts as within a budget up to this share beyond it (a run may finish its

@@ -144,8 +144,8 @@ def epsilon_constraint_front(
     payoff_starts : int
         SLSQP starts per objective of the payoff table computed when none is given.
     clock : Clock, optional
-        The clock of the run this front is a stage of (the hybrid's); its share of that run's
-        budget replaces ``budget``.
+        A clock to run on instead of one of its own: its budget replaces ``budget`` and its
+        archive takes every design met.
     **options
         :class:`~pareto_rovers.solvers.options.EpsilonOptions`.
 

@@ -25,6 +25,7 @@ operators only, on those.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Any, NamedTuple
 
@@ -86,12 +87,12 @@ def hybrid_front(
     -------
     Front
         Method ``"hybrid"``; ``meta`` holds the resolved options, evaluations and seconds,
-        ``loop`` (its settings, restarts, and per operator its steps, evaluations and the
-        front points it brought), ``sources`` (what brought each front point, in the
-        front's row order: an operator, ``"payoff"``, ``"weighted-sum"`` or
-        ``"epsilon-constraint"``) and, without a budget, the payoff table and ``stages``
-        (points and evaluations of the SLSQP fronts); ``trace`` has one row per loop step
-        (``generation`` is the step, ``operator`` what it applied).
+        ``loop`` (its settings, the evaluations spent when it began, restarts, and per
+        operator its steps, evaluations and the front points it brought), ``sources`` (what
+        brought each front point, in the front's row order: an operator,
+        ``"weighted-sum"`` or ``"epsilon-constraint"``) and, without a budget, the payoff
+        table and ``stages`` (points and evaluations of the SLSQP fronts); ``trace`` has
+        one row per loop step (``generation`` is the step, ``operator`` what it applied).
 
     Raises
     ------
@@ -121,21 +122,14 @@ def hybrid_front(
         model, target, clock, seed=seed, pop_size=opts.pop_size, evaluations=opts.evaluations,
         settings=settings, started=clock.budget is None,
     )  # fmt: skip
-    front = model.front(clock.archive.X, method="hybrid", seed=seed)
-    sources = _sources(clock, front, model)
-    meta.update(
-        evaluations=int(clock.evaluations),
-        seconds=time.perf_counter() - t0,
-        loop=_loop_meta(record, settings, sources),
-        sources=sources,
-    )
-    if not len(front) and clock.late():
+    meta.update(evaluations=int(clock.evaluations), seconds=time.perf_counter() - t0)
+    if not len(clock.archive) and clock.late():
         meta["message"] = (
-            f"the budget ran out before the payoff table was done ({clock.evaluations} "
-            "evaluations spent): nothing of a cut solve is kept; a larger budget keeps what "
+            f"the budget ran out before the loop's first step was done ({clock.evaluations} "
+            "evaluations spent): nothing of a cut step is kept; a larger budget keeps what "
             "it finds"
         )
-    return model.front(
+    front = model.front(
         clock.archive.X,
         method="hybrid",
         seed=seed,
@@ -143,6 +137,9 @@ def hybrid_front(
         trace=_trace(record),
         progress=clock.progress(model.senses),
     )
+    sources = _sources(clock, front)
+    loop = _loop_meta(record, settings, sources)
+    return dataclasses.replace(front, meta={**front.meta, "loop": loop, "sources": sources})
 
 
 def _slsqp_stages(
@@ -194,11 +191,10 @@ def _slsqp_stages(
     return st
 
 
-def _sources(clock: Clock, front: Front, model: SearchModel) -> list[str]:
-    """What brought each front point, in the front's row order (matched by objectives)."""
-    F = model.senses.minimized_columns(front.data["f1"], front.data["f2"])
-    found = {tuple(f): s for f, s in zip(clock.archive.F, clock.archive.sources, strict=True)}
-    return [str(found.get(tuple(f), "")) for f in F]
+def _sources(clock: Clock, front: Front) -> list[str]:
+    """What brought each front point, in the front's row order (matched by design)."""
+    found = {x.tobytes(): s for x, s in zip(clock.archive.X, clock.archive.sources, strict=True)}
+    return [str(found[np.ascontiguousarray(x, float).tobytes()]) for x in front.X]
 
 
 def _loop_meta(record: LoopRecord, settings: LoopSettings, sources: list[str]) -> dict:
@@ -215,6 +211,7 @@ def _loop_meta(record: LoopRecord, settings: LoopSettings, sources: list[str]) -
             ops[s]["points"] += 1
     return {
         "settings": settings.to_dict(),
+        "start": record.start,
         "restarts": record.restarts,
         "steps": len(record.operators),
         "operators": {op: ops[op] for op in OPERATORS if op in ops},

@@ -15,7 +15,7 @@ Each step applies one operator and offers what it found to the run's archive (th
 ``nsga2``
     One generation of the main NSGA-II population (today's repair and operators), started
     from the archive's designs and random ones, and restarted from a spread of the archive
-    when :attr:`LoopSettings.stall` of its generations in a row gain less than
+    when its last :attr:`LoopSettings.stall` generations together gain less than
     :attr:`LoopSettings.stall_gain`.
 ``focus``
     One generation of a population of half the size held at f1 within the top
@@ -78,10 +78,11 @@ class LoopSettings:
     focus_share : float
         The ``focus`` population's f1 range: the top share of the archive's.
     stall : int
-        Main-population generations in a row that gain less than ``stall_gain``, then a
-        restart.
+        Main-population generations whose gains together are less than ``stall_gain``,
+        then a restart.
     stall_gain : float
-        Hypervolume gain (archive range, reference 1.1) under which a generation stalls.
+        Hypervolume gain (archive range, reference 1.1) that ``stall`` generations of the
+        main population must add together, or it restarts.
     end_starts : int
         Archive designs nearest an end that start ``reach`` / ``settle`` before random
         starts do.
@@ -248,10 +249,9 @@ class _Loop:
         if self.model.robust:  # nominal answers: the clock values them robustly
             F, ok = np.zeros((len(X), 2)), np.ones(len(X), bool)
         self.offer(X, F, ok, source)
-        if not self.clock.late():
-            for pop in self.pops.values():
-                if pop is not None:
-                    pop.inject(X, self.clock)
+        for pop in self.pops.values():
+            if pop is not None and not self.clock.late():  # nothing joins once it is spent
+                pop.inject(X, self.clock)
 
     # -- choosing ----------------------------------------------------------------------
     def available(self) -> list[str]:
@@ -322,7 +322,9 @@ class _Loop:
         if self.clock.late():
             return
         X, known = infills.get("X"), pop.exact(infills)
-        if known is None:
+        if known is None and self.model.robust:  # the clock values them robustly, once
+            known = np.zeros((len(X), 2)), np.ones(len(X), bool)
+        elif known is None:
             f1, f2, ok = self.model.exact(X)
             known = self.model.senses.minimized_columns(f1, f2), ok
         self.offer(X, *known, op)
@@ -369,6 +371,8 @@ class _Loop:
         ideal, nadir = self.model.senses.natural(np.vstack([F.min(axis=0), F.max(axis=0)]))
         scales = SimpleNamespace(ideal=ideal, nadir=nadir)
         eps = float(self.model.senses.signs[0] * 0.5 * (F[i, 0] + F[i + 1, 0]))
+        # one start, warm: the epsilon solve draws nothing from its stream (the index only
+        # names the solve)
         stream = (Stream.EPSILON, self.solves)
         self.solves += 1
         res = epsilon_solve(self.grad, eps, scales, X[i], 1, self.seed, stream, self.clock)

@@ -351,11 +351,14 @@ def _encode_side(front: Front) -> pd.DataFrame | None:
 
 def _decode_side(df: pd.DataFrame) -> dict[str, pd.DataFrame]:
     """The inverse of :func:`_encode_side`: the tables it holds, by attribute name."""
-    return {  # a column a table gained since the file was written reads as empty
+    out = {  # a column a table gained since the file was written reads as empty
         name: df[df["kind"] == name].reindex(columns=cols).reset_index(drop=True).astype(types)
         for name, (cols, types) in _SIDE_TABLES.items()
         if (df["kind"] == name).any()
     }
+    if "trace" in out:
+        out["trace"]["operator"] = out["trace"]["operator"].fillna("")
+    return out
 
 
 def _provenance(r: TaskRecord) -> dict[str, Any]:
