@@ -42,7 +42,7 @@ class OperatorData(NamedTuple):
     operators: np.ndarray  # per step
     evaluations: np.ndarray  # per step, at its end
     labels: tuple[str, str]
-    start: int  # evaluations spent when the loop began
+    start: int  # evaluations spent when the loop began (its SLSQP stages')
 
 
 def operator_data(data: SweepData, scenario: str) -> OperatorData | None:
@@ -63,7 +63,7 @@ def operator_data(data: SweepData, scenario: str) -> OperatorData | None:
         steps["operator"].to_numpy(object),
         steps["evaluations"].to_numpy(),
         data.objective_names(scenario),
-        int(meta["loop"]["start"]),
+        int(meta.get("stages", {}).get("slsqp_evaluations", 0)),
     )
 
 
@@ -91,11 +91,10 @@ def plot_operators(d: OperatorData):
         for op in dict.fromkeys(d.operators):
             color, marker = SOURCE_STYLES.get(op, (OKABE_ITO["grey"], "o"))
             share = np.cumsum(np.where(d.operators == op, cost, 0)) / total
-            bottom.plot(d.evaluations, share, color=color, label=op)
-        bottom.set_xscale("log")
+            bottom.plot(d.evaluations - d.start, share, color=color, label=op)
         bottom.set_ylim(0, 1)
         bottom.legend(loc="upper right", ncol=3, fontsize=6)
-    bottom.set_xlabel("evaluations (log scale)")
+    bottom.set_xlabel("evaluations since the loop began")
     bottom.set_ylabel("share of the loop's evaluations")
     legend(fig, top, True, ncol=3)
     return fig

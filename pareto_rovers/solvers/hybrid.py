@@ -87,12 +87,12 @@ def hybrid_front(
     -------
     Front
         Method ``"hybrid"``; ``meta`` holds the resolved options, evaluations and seconds,
-        ``loop`` (its settings, the evaluations spent when it began, restarts, and per
-        operator its steps, evaluations and the front points it brought), ``sources`` (what
-        brought each front point, in the front's row order: an operator,
-        ``"weighted-sum"`` or ``"epsilon-constraint"``) and, without a budget, the payoff
-        table and ``stages`` (points and evaluations of the SLSQP fronts); ``trace`` has
-        one row per loop step (``generation`` is the step, ``operator`` what it applied).
+        ``loop`` (its settings, restarts, and per operator its steps, evaluations and the
+        front points it brought), ``sources`` (what brought each front point, in the front's
+        row order: an operator, ``"weighted-sum"`` or ``"epsilon-constraint"``) and,
+        without a budget, the payoff table and ``stages`` (points and evaluations of the
+        SLSQP fronts); ``trace`` has one row per loop step (``generation`` is the step,
+        ``operator`` what it applied).
 
     Raises
     ------
@@ -211,7 +211,6 @@ def _loop_meta(record: LoopRecord, settings: LoopSettings, sources: list[str]) -
             ops[s]["points"] += 1
     return {
         "settings": settings.to_dict(),
-        "start": record.start,
         "restarts": record.restarts,
         "steps": len(record.operators),
         "operators": {op: ops[op] for op in OPERATORS if op in ops},
