@@ -262,19 +262,14 @@ CHUNK_SCENARIOS = [
 ]
 
 
-@pytest.mark.parametrize("chunk", [1, 500, 2**20])
 @pytest.mark.parametrize("k", range(len(CHUNK_SCENARIOS)))
-def test_rover_problem_in_chunks_gives_the_same_bits(monkeypatch, chunk, k):
-    # RoverProblem fills G chunk by chunk (constraint-major, handed over transposed); any
-    # chunk size, down to one design per chunk, gives the bits of one whole-batch evaluation
-    # (and of one design alone, test_batch_invariance)
-    import pareto_rovers.model.problem as problem_module
-
+def test_rover_problem_gives_evaluate_designs_bits(k):
+    # RoverProblem evaluates with the fused kernel (no trajectories), evaluate_designs from
+    # the trajectory: the same bits (and those of one design alone, test_batch_invariance)
     s = CHUNK_SCENARIOS[k]
     lay = DesignLayout(s)
     X = repair_weights(s, np.random.default_rng(3).uniform(lay.lower, lay.upper, (7, lay.n_var)))
     ev = evaluate_designs(s, X)
-    monkeypatch.setattr(problem_module, "EVAL_CHUNK", chunk)
     out = RoverProblem(s).evaluate(X, return_as_dictionary=True)
     for key, want in (("F", ev.F), ("G", ev.constraints.G), ("H", ev.constraints.H)):
         np.testing.assert_array_equal(out[key], want)

@@ -8,16 +8,14 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from ..senses import ROVER_SENSES
-from .constraints import Constraints, constraint_names, constraints
+from .batch_values import aggregates, batch_values, column_names
+from .constraints import Constraints, constraints
 from .design import DesignLayout
 from .objectives import Objectives, objectives
 from .scenario import Scenario
 from .swarm import Trajectory, simulate
 
-__all__ = ["Evaluation", "evaluate_designs", "RoverProblem", "EVAL_CHUNK"]
-
-#: RoverProblem evaluates a batch in chunks of about this many agent positions.
-EVAL_CHUNK = 2**20
+__all__ = ["Evaluation", "evaluate_designs", "RoverProblem"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,21 +90,28 @@ class RoverProblem(Problem):
     spacing constraints (columns named by :attr:`constraint_names`), ``H = 0`` the follower
     weight rows summing to one. Bounds: weights in ``[weight_min, weight_max]``, headings in
     ``[-pi, pi]``. Pair it with :class:`~pareto_rovers.model.repair.WeightRepair` so that ``H``
-    holds by construction.
+    holds by construction. The population is evaluated by the compiled kernel
+    (:func:`~pareto_rovers.model.batch_values.batch_values`), its designs in parallel.
 
     Parameters
     ----------
     scenario : Scenario
         The mission.
+    aggregate : bool, optional
+        One ``G`` column per spacing family (the sum of its positive parts) instead of one per
+        time step and follower: the same feasibility and the same total violation, in
+        bounded memory. Default: from
+        :data:`~pareto_rovers.model.batch_values.AGGREGATE_FROM` spacing constraints on.
     **kwargs
         Passed to :class:`pymoo.core.problem.Problem` (e.g. ``elementwise_runner`` is not
         used; ``parallelization`` settings of pymoo are accepted).
     """
 
-    def __init__(self, scenario: Scenario, **kwargs) -> None:
+    def __init__(self, scenario: Scenario, aggregate: bool | None = None, **kwargs) -> None:
         self.scenario = scenario
         self.layout = DesignLayout(scenario)
-        self.constraint_names = constraint_names(scenario)
+        self.aggregated = aggregates(scenario) if aggregate is None else bool(aggregate)
+        self.constraint_names = column_names(scenario, self.aggregated)
         super().__init__(
             n_var=self.layout.n_var,
             n_obj=2,
@@ -123,17 +128,6 @@ class RoverProblem(Problem):
         return self.layout.names
 
     def _evaluate(self, x, out, *args, **kwargs):  # noqa: D102 - pymoo hook
-        s = self.scenario
-        step = max(1, EVAL_CHUNK // (s.n_agents * (s.steps + 1)))
-        # a large batch in chunks that stay in cache (a design's bits do not depend on it);
-        # G is filled constraint-major, chunk by chunk, and handed over as its transpose
-        F = np.empty((len(x), 2))
-        Gt = np.empty((self.n_ieq_constr, len(x)))
-        H = np.empty((len(x), self.n_eq_constr))
-        for k in range(0, len(x), step):
-            xk = x[k : k + step]
-            traj = simulate(s, xk)
-            obj = objectives(s, traj, margin=False)
-            F[k : k + step] = ROVER_SENSES.minimized_columns(obj.f1, obj.f2)
-            H[k : k + step] = constraints(s, traj, xk, out=Gt[:, k : k + step]).H
-        out["F"], out["G"], out["H"] = F, Gt.T, H
+        v = batch_values(self.scenario, x, aggregate=self.aggregated)
+        out["F"] = ROVER_SENSES.minimized_columns(v.f1, v.f2)
+        out["G"], out["H"] = v.G, v.H

@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 
+from . import kernel
 from .design import DesignLayout
 from .scenario import Scenario
 
@@ -65,9 +66,11 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     """Run the consensus dynamics and kinematics for every design in ``X``.
 
     For ``t = 0 .. T-1``: follower ``i`` takes ``h_i(t+1) = sum_j w_ij h_j(t)``, summed over
-    ``j`` in agent order; the leader takes its design heading ``h_L(t+1)``. Then every agent
-    steps ``X(t+1) = X(t) + alpha sin h(t+1)``, ``Y(t+1) = Y(t) + alpha cos h(t+1)``,
-    accumulated in time order from ``start``.
+    ``j`` in agent order (its neighbour slots, :func:`neighbour_slots`, left to right); the
+    leader takes its design heading ``h_L(t+1)``. Then every agent steps
+    ``X(t+1) = X(t) + alpha sin h(t+1)``, ``Y(t+1) = Y(t) + alpha cos h(t+1)``, accumulated in
+    time order from ``start``. Computed by the compiled kernel
+    (:func:`~pareto_rovers.model.kernel.simulate_batch`), designs in parallel.
 
     Parameters
     ----------
@@ -84,10 +87,10 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     X = layout.as_batch(X)
     n, T, m = X.shape[0], scenario.steps, scenario.n_agents
     W = layout.weights(X)
-    h = np.zeros((T + 1, m, n))
-    h[1:, m - 1] = layout.headings(X).T
-    _consensus(h, W, scenario.neighbours)
-    x, y = integrate_positions(scenario, h)
+    h, x, y = (np.empty((T + 1, m, n)) for _ in range(3))
+    idx, used = kernel_slots(scenario)
+    HL, start, alpha = leader_headings(layout, X), scenario.start_array, scenario.step_length
+    kernel.simulate_batch(W, HL, idx, used, start, float(alpha), h, x, y)
     return Trajectory(h=h, x=x, y=y, weights=W)
 
 
@@ -134,35 +137,15 @@ def neighbour_slots(neighbours: np.ndarray, f: int) -> tuple[np.ndarray, np.ndar
     return idx, used
 
 
-def _consensus(h: np.ndarray, W: np.ndarray, neighbours: np.ndarray) -> None:
-    """Fill the followers' headings of ``h`` (``(T+1, m, n)``, leader's row given) in place.
+def kernel_slots(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`neighbour_slots` of the scenario's followers as the compiled kernel reads them."""
+    idx, used = neighbour_slots(scenario.neighbours, scenario.n_followers)
+    return np.ascontiguousarray(idx, dtype=np.int64), np.ascontiguousarray(used)
 
-    ``h_i(t+1) = sum_j w_ij h_j(t)`` over ``j`` in ``N_i``, in ascending agent order. The sum
-    runs over neighbour slots: slot ``s`` holds every follower's ``s``-th neighbour (a follower
-    with fewer neighbours repeats itself with weight 0), so each step costs the largest
-    neighbourhood, not ``m``. Terms outside ``N_i`` are exact zeros and adding them changes
-    no bit, so the result is that of the plain sum over ``N_i`` (or over every ``j``).
 
-    ``W`` is ``(n, m-1, m)``.
-    """
-    f = W.shape[1]
-    idx, used = neighbour_slots(neighbours, f)
-    D = len(idx)
-    rows = np.arange(f)
-    # (D, f, n) weights per slot; a padding slot weighs 0
-    w = np.where(used[:, :, None], W[:, rows[None, :], idx].transpose(1, 2, 0), 0.0)
-    # a slot where every follower hears the same agent (the complete graph) reads a row view
-    same = [int(idx[k, 0]) if (idx[k] == idx[k, 0]).all() else None for k in range(D)]
-
-    def heard(prev: np.ndarray, k: int) -> np.ndarray:
-        return prev[idx[k]] if same[k] is None else prev[same[k]]
-
-    for t in range(h.shape[0] - 1):
-        prev = h[t]
-        acc = w[0] * heard(prev, 0)
-        for k in range(1, D):  # each follower's neighbours in agent order, left to right
-            acc += w[k] * heard(prev, k)
-        h[t + 1, :f] = acc
+def leader_headings(layout: DesignLayout, X: np.ndarray) -> np.ndarray:
+    """``(n, T)`` C-contiguous leader headings of a batch (the kernel's input)."""
+    return np.ascontiguousarray(layout.headings(X), dtype=float)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import os
 import signal
 import threading
 from collections.abc import Iterator, Sequence
@@ -72,8 +73,9 @@ class ProcessExecutor:
         # after.
         with _stop_signals_blocked():
             pool = ProcessPoolExecutor(
-                max_workers=self.workers, mp_context=ctx, initializer=_worker_signals
-            )
+                max_workers=self.workers, mp_context=ctx, initializer=_worker_init,
+                initargs=(kernel_threads(self.workers),),
+            )  # fmt: skip
         try:
             with _stop_signals_blocked():
                 futures = {pool.submit(run_task, t, st): t for t, st in jobs}
@@ -170,11 +172,23 @@ class DaskExecutor:
 _SPAWN_BLOCKED = set(STOP_SIGNALS)
 
 
-def _worker_signals() -> None:
-    """Worker initializer: Ctrl-C is the parent's to handle; a stop signal ends the worker."""
+def kernel_threads(workers: int) -> int:
+    """Threads each of ``workers`` local processes gives the compiled kernel: the cores shared."""
+    return max(1, (os.cpu_count() or 1) // max(1, workers))
+
+
+def _worker_init(threads: int) -> None:
+    """Worker initializer: Ctrl-C is the parent's to handle; a stop signal ends the worker.
+
+    The mission kernel runs on ``threads`` threads here (:func:`kernel_threads`), so that
+    the workers together do not ask for more cores than the machine has.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if hasattr(signal, "pthread_sigmask"):
         signal.pthread_sigmask(signal.SIG_UNBLOCK, _SPAWN_BLOCKED - {signal.SIGINT})
+    import numba
+
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
 
 
 @contextlib.contextmanager

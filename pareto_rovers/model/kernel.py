@@ -1,0 +1,305 @@
+"""The mission's compiled kernel (numba): one design's simulation, objectives and constraints.
+
+Every function here runs one design at a time and, in the batch entry points, every design of
+a batch in parallel over the machine's cores (``numba.prange``; a design's numbers never depend
+on the batch, the thread count or the order the threads take the designs in). The arithmetic
+is the model's convention operation for operation, in the same order as
+:mod:`~pareto_rovers.model.swarm`, :mod:`~pareto_rovers.model.objectives` and
+:mod:`~pareto_rovers.model.constraints` state it: the consensus sum over neighbour slots left
+to right, positions accumulated in time order, f2 and the value-map sum added the way numpy
+reduces a contiguous row (pairwise, :func:`pairwise_sum`), so the kernel gives the numpy
+formulation's bits (tests/test_kernel.py holds it to them).
+
+Compiled functions are cached on disk (numba's ``cache=True``, next to this file or in
+numba's user cache when that is not writable): a process pays the compile once per machine,
+then about a second to load.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = [
+    "pairwise_sum",
+    "simulate_batch",
+    "evaluate_batch",
+    "FAMILIES_EUCLIDEAN",
+    "FAMILIES_AXIS",
+]
+
+#: Constraint families of the aggregated form (``spacing_norm = "euclidean"``), in order.
+FAMILIES_EUCLIDEAN = ("min_spacing", "max_spacing_x", "max_spacing_y")
+#: Constraint families of the aggregated form (``spacing_norm = "axis"``), in order.
+FAMILIES_AXIS = ("min_spacing_x", "min_spacing_y", "max_spacing_x", "max_spacing_y")
+
+#: A design's visited cells are marked on a grid over its bounding box when that box has at
+#: most this many cells per position (else its cell keys are sorted).
+_GRID_PER_POSITION = 64
+
+_jit = numba.njit(cache=True, nogil=True)
+_pjit = numba.njit(cache=True, nogil=True, parallel=True)
+
+
+@_jit
+def _block_sum(a, lo, n):
+    """numpy's sum of a short run (at most 128): left to right below 8, else 8 partial sums."""
+    if n < 8:
+        res = 0.0
+        for i in range(lo, lo + n):
+            res += a[i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    i = 8
+    stop = n - n % 8
+    while i < stop:
+        j = lo + i
+        r0 += a[j]
+        r1 += a[j + 1]
+        r2 += a[j + 2]
+        r3 += a[j + 3]
+        r4 += a[j + 4]
+        r5 += a[j + 5]
+        r6 += a[j + 6]
+        r7 += a[j + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res
+
+
+@_jit
+def _first_half(n):
+    """Length of the first half numpy splits a run of ``n > 128`` into (a multiple of 8)."""
+    n2 = n // 2
+    return n2 - n2 % 8
+
+
+@_jit
+def pairwise_sum(a, lo, n):
+    """Sum of ``a[lo:lo+n]`` in numpy's order for a contiguous row (pairwise, 8 lanes).
+
+    numpy adds up to 8 numbers left to right, up to 128 in 8 interleaved partial sums, and
+    a longer run as the sum of its two halves (the first a multiple of 8 long). The halves
+    are walked with an explicit stack: numba's disk cache does not hold recursive functions.
+    """
+    if n <= 128:
+        return _block_sum(a, lo, n)
+    los = np.empty(64, np.int64)
+    ns = np.empty(64, np.int64)
+    right = np.zeros(64, np.bool_)  # the node's left half is summed, its right half is next
+    left = np.empty(64)
+    top = 0
+    los[0], ns[0] = lo, n
+    while True:
+        if ns[top] > 128:  # descend into the left half
+            los[top + 1], ns[top + 1], right[top + 1] = los[top], _first_half(ns[top]), False
+            top += 1
+            continue
+        res = _block_sum(a, los[top], ns[top])
+        top -= 1
+        while top >= 0 and right[top]:  # both halves done: add them, go up
+            res = left[top] + res
+            top -= 1
+        if top < 0:
+            return res
+        left[top], right[top] = res, True
+        n2 = _first_half(ns[top])
+        los[top + 1], ns[top + 1], right[top + 1] = los[top] + n2, ns[top] - n2, False
+        top += 1
+
+
+@_jit
+def _headings_step(W, d, idx, used, prev, new, lead):
+    """Followers' ``h(t+1)`` from ``prev = h(t)`` (slots left to right), the leader's given."""
+    D, f = idx.shape
+    for i in range(f):
+        j = idx[0, i]
+        acc = (W[d, i, j] if used[0, i] else 0.0) * prev[j]
+        for k in range(1, D):
+            j = idx[k, i]
+            acc += (W[d, i, j] if used[k, i] else 0.0) * prev[j]
+        new[i] = acc
+    new[f] = lead
+
+
+@_pjit
+def simulate_batch(W, HL, idx, used, start, alpha, h, x, y):  # pragma: no cover - compiled
+    """Fill ``h``, ``x``, ``y`` (``(T+1, m, n)``) for designs ``W`` (``(n, m-1, m)``), ``HL``.
+
+    ``HL`` is ``(n, T)`` the leader's headings; ``idx``/``used`` the neighbour slots
+    (:func:`~pareto_rovers.model.swarm.neighbour_slots`); ``start`` ``(m, 2)``.
+    """
+    n, T = HL.shape
+    m = start.shape[0]
+    for d in numba.prange(n):
+        prev = np.zeros(m)
+        new = np.empty(m)
+        for a in range(m):
+            h[0, a, d] = 0.0
+            x[0, a, d] = start[a, 0]
+            y[0, a, d] = start[a, 1]
+        for t in range(T):
+            _headings_step(W, d, idx, used, prev, new, HL[d, t])
+            for a in range(m):
+                ha = new[a]
+                h[t + 1, a, d] = ha
+                x[t + 1, a, d] = x[t, a, d] + math.sin(ha) * alpha
+                y[t + 1, a, d] = y[t, a, d] + math.cos(ha) * alpha
+                prev[a] = ha
+
+
+@_jit
+def _cells(xs, ys, cell_size, grid, cx0, cy0, default, use_map):
+    """Distinct cells of one design's positions, and their value (numpy's bits for the sum).
+
+    Returns ``(count, value)``; without a map the value is the count.
+    """
+    K = xs.shape[0]
+    cx = np.empty(K)
+    cy = np.empty(K)
+    for p in range(K):
+        cx[p] = np.floor(xs[p] if cell_size == 1.0 else xs[p] / cell_size)
+        cy[p] = np.floor(ys[p] if cell_size == 1.0 else ys[p] / cell_size)
+    xmin, xmax, ymin, ymax = cx[0], cx[0], cy[0], cy[0]
+    for p in range(1, K):
+        xmin = min(xmin, cx[p])
+        xmax = max(xmax, cx[p])
+        ymin = min(ymin, cy[p])
+        ymax = max(ymax, cy[p])
+    ny = ymax - ymin + 1.0
+    box = (xmax - xmin + 1.0) * ny
+    if not use_map and box <= _GRID_PER_POSITION * K + 4096.0:
+        marks = np.zeros(int(box), dtype=np.uint8)
+        count = 0
+        for p in range(K):
+            c = int((cx[p] - xmin) * ny + (cy[p] - ymin))
+            if marks[c] == 0:
+                marks[c] = 1
+                count += 1
+        return count, float(count)
+    keys = np.empty(K)
+    for p in range(K):
+        keys[p] = (cx[p] - xmin) * ny + (cy[p] - ymin)
+    keys.sort()
+    count = 1
+    for p in range(1, K):
+        if keys[p] != keys[p - 1]:
+            count += 1
+    if not use_map:
+        return count, float(count)
+    # the value of each distinct cell in key order, 0 at repeats, summed as numpy sums a row
+    nx_map, ny_map = grid.shape
+    vals = np.zeros(K)
+    w = int(ny)
+    for p in range(K):
+        if p == 0 or keys[p] != keys[p - 1]:
+            k = int(keys[p])
+            i = int(k // w + xmin) - cx0
+            j = int(k % w + ymin) - cy0
+            inside = i >= 0 and i < nx_map and j >= 0 and j < ny_map
+            vals[p] = grid[i, j] if inside else default
+    return count, pairwise_sum(vals, 0, K)
+
+
+@_pjit
+def evaluate_batch(  # pragma: no cover - compiled
+    W, HL, idx, used, start, alpha, consts, euclid, aggregate,
+    grid, cx0, cy0, default, use_map,
+    area, n_cells, value, f2, G,
+):  # fmt: skip
+    """Objectives and constraints of every design, without keeping the trajectories.
+
+    ``consts`` is ``(target_x, target_y, target_tol, min_spacing, max_spacing, cell_size)``.
+    Fills ``area``, ``n_cells``, ``value``, ``f2`` (``(n,)``) and ``G`` (``(n, columns)``):
+    the two target columns, then the spacing ones. Element by element
+    (``aggregate = False``) they are those of
+    :func:`~pareto_rovers.model.constraints.constraints`, block by block, time-major within a
+    block; aggregated, one column per family (:data:`FAMILIES_EUCLIDEAN` or
+    :data:`FAMILIES_AXIS`) holding the sum of its positive parts in that order (0 when the
+    family holds).
+    """
+    n, T = HL.shape
+    m = start.shape[0]
+    f = m - 1
+    tx, ty, tol, lo_sp, hi_sp, cell_size = consts
+    k = T * f
+    for d in numba.prange(n):
+        prev = np.zeros(m)
+        new = np.empty(m)
+        K = (T + 1) * m
+        xs = np.empty(K)
+        ys = np.empty(K)
+        sq = np.empty(k)
+        for a in range(m):
+            xs[a] = start[a, 0]
+            ys[a] = start[a, 1]
+        agg0 = agg1 = agg2 = agg3 = 0.0
+        for t in range(T):
+            _headings_step(W, d, idx, used, prev, new, HL[d, t])
+            base = (t + 1) * m
+            for a in range(m):
+                ha = new[a]
+                xs[base + a] = xs[base - m + a] + math.sin(ha) * alpha
+                ys[base + a] = ys[base - m + a] + math.cos(ha) * alpha
+                prev[a] = ha
+            xl, yl, hl = xs[base + f], ys[base + f], new[f]
+            for i in range(f):
+                r = t * f + i
+                e = new[i] - hl
+                e *= e
+                sq[r] = e
+                dx = xs[base + i] - xl
+                dy = ys[base + i] - yl
+                ax, ay = abs(dx), abs(dy)
+                if euclid:
+                    g = dx * dx
+                    g += dy * dy
+                    g0 = lo_sp - math.sqrt(g)
+                    g2, g3 = ax - hi_sp, ay - hi_sp
+                    if aggregate:
+                        agg0 += max(g0, 0.0)
+                        agg1 += max(g2, 0.0)
+                        agg2 += max(g3, 0.0)
+                    else:
+                        G[d, 2 + r] = g0
+                        G[d, 2 + k + r] = g2
+                        G[d, 2 + 2 * k + r] = g3
+                else:
+                    g0, g1 = lo_sp - ax, lo_sp - ay
+                    g2, g3 = ax - hi_sp, ay - hi_sp
+                    if aggregate:
+                        agg0 += max(g0, 0.0)
+                        agg1 += max(g1, 0.0)
+                        agg2 += max(g2, 0.0)
+                        agg3 += max(g3, 0.0)
+                    else:
+                        G[d, 2 + r] = g0
+                        G[d, 2 + k + r] = g1
+                        G[d, 2 + 2 * k + r] = g2
+                        G[d, 2 + 3 * k + r] = g3
+        end = T * m + f
+        G[d, 0] = abs(xs[end] - tx) - tol
+        G[d, 1] = abs(ys[end] - ty) - tol
+        if aggregate:
+            G[d, 2] = agg0
+            G[d, 3] = agg1
+            G[d, 4] = agg2
+            if not euclid:
+                G[d, 5] = agg3
+        f2[d] = pairwise_sum(sq, 0, k)
+        xmin, xmax, ymin, ymax = xs[0], xs[0], ys[0], ys[0]
+        for p in range(1, K):
+            xmin = min(xmin, xs[p])
+            xmax = max(xmax, xs[p])
+            ymin = min(ymin, ys[p])
+            ymax = max(ymax, ys[p])
+        area[d] = (xmax - xmin) * (ymax - ymin)
+        c, v = _cells(xs, ys, cell_size, grid, cx0, cy0, default, use_map)
+        n_cells[d] = c
+        value[d] = v
