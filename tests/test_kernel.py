@@ -20,8 +20,9 @@ from pareto_rovers import (
     repair_weights,
     simulate,
 )
-from pareto_rovers.model.batch_values import batch_values, column_names
+from pareto_rovers.model.batch_values import batch_values, column_names, n_columns
 from pareto_rovers.model.kernel import pairwise_sum
+from pareto_rovers.model.swarm import trig
 
 KERNEL_SCENARIOS = [
     *SCENARIOS,
@@ -78,7 +79,8 @@ def test_aggregated_constraints_keep_feasibility_and_the_violation(k):
     X = repair_weights(s, rng.uniform(lay.lower, lay.upper, (40, lay.n_var)))
     full, agg = batch_values(s, X), batch_values(s, X, aggregate=True)
     names = column_names(s, True)
-    assert agg.G.shape == (len(X), len(names))
+    assert agg.G.shape == (len(X), len(names)) == (len(X), n_columns(s, True))
+    assert full.G.shape[1] == n_columns(s, False) == len(column_names(s, False))
     np.testing.assert_array_equal(agg.G[:, :2], full.G[:, :2])  # the target, as it is
     np.testing.assert_array_equal((agg.G <= 0).all(axis=1), (full.G <= 0).all(axis=1))
     pos = np.clip(full.G, 0, None)
@@ -89,9 +91,9 @@ def test_aggregated_constraints_keep_feasibility_and_the_violation(k):
     families = names[2 : len(names) - n_diag]
     per = (full.G.shape[1] - 2 - n_diag) // len(families)
     for j in range(len(families)):  # each family: the sum of its positive parts, in order
-        block = pos[:, 2 + j * per : 2 + (j + 1) * per]
-        want = np.array([sum(row.tolist(), 0.0) for row in block])
-        np.testing.assert_array_equal(agg.G[:, 2 + j], want)
+        block = pos[:, 2 + j * per : 2 + (j + 1) * per].reshape(len(X), s.steps, -1)
+        steps = np.ascontiguousarray(block).sum(axis=2)  # each step over the followers
+        np.testing.assert_array_equal(agg.G[:, 2 + j], np.cumsum(steps, axis=1)[:, -1])
 
 
 def _ring(m: int, steps: int, radius: float, max_spacing: float):
@@ -132,3 +134,24 @@ def test_the_thread_count_does_not_change_a_bit(threads):
     np.testing.assert_array_equal(got.f1, want.f1)
     np.testing.assert_array_equal(alone.f1[0], want.f1[7])
     np.testing.assert_array_equal(alone.G[0], want.G[7])
+
+
+def test_sincos_is_within_an_ulp_and_the_numpy_twin_gives_its_bits():
+    rng = np.random.default_rng(0)
+    h = np.concatenate(
+        [
+            rng.uniform(-3.5, 3.5, 200_000),
+            [0.0, -0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2, np.pi / 4, 1e-300, 5e-324],
+            np.nextafter(np.pi, [0.0, 4.0]),
+            np.linspace(-np.pi, np.pi, 10_001),
+        ]
+    )
+    s, c = trig(h)
+    ns, nc = numpy_model.sincos(h)
+    np.testing.assert_array_equal(s, ns)
+    np.testing.assert_array_equal(c, nc)
+    exact_s, exact_c = np.sin(h.astype(np.longdouble)), np.cos(h.astype(np.longdouble))
+    for got, want in ((s, exact_s), (c, exact_c)):
+        ulp = np.spacing(np.abs(want.astype(float)))
+        assert np.max(np.abs(got - want).astype(float) / ulp) < 1.0
+    assert trig(np.array([0.0]))[1][0] == 1.0 and trig(np.array([0.0]))[0][0] == 0.0

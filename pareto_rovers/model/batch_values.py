@@ -19,7 +19,14 @@ from .design import DesignLayout
 from .scenario import Scenario
 from .swarm import kernel_slots, leader_headings
 
-__all__ = ["BatchValues", "batch_values", "aggregates", "column_names", "AGGREGATE_FROM"]
+__all__ = [
+    "BatchValues",
+    "batch_values",
+    "aggregates",
+    "column_names",
+    "n_columns",
+    "AGGREGATE_FROM",
+]
 
 #: From this many spacing constraints on, the MOEAs see them aggregated per family.
 AGGREGATE_FROM = 10_000
@@ -64,7 +71,8 @@ def column_names(scenario: Scenario, aggregated: bool) -> tuple[str, ...]:
     One by one: :func:`~pareto_rovers.model.constraints.constraint_names`. Aggregated:
     ``target_x``, ``target_y``, one column per spacing family
     (:data:`~pareto_rovers.model.kernel.FAMILIES_EUCLIDEAN` or ``FAMILIES_AXIS``: the sum of
-    the family's positive parts over every time step and follower), then the symmetric
+    the family's positive parts: each time step's over the followers, added as numpy adds a
+    row, then the steps' sums in time order), then the symmetric
     diagonals as :func:`~pareto_rovers.model.constraints.constraint_names` has them.
     """
     names = constraint_names(scenario)
@@ -73,6 +81,13 @@ def column_names(scenario: Scenario, aggregated: bool) -> tuple[str, ...]:
     euclid = scenario.spacing_norm == "euclidean"
     families = kernel.FAMILIES_EUCLIDEAN if euclid else kernel.FAMILIES_AXIS
     return (*names[:2], *families, *names[2 + spacing_rows(scenario) :])
+
+
+def n_columns(scenario: Scenario, aggregated: bool) -> int:
+    """``len(column_names(scenario, aggregated))``, without building the names."""
+    s = scenario
+    families = (3 if s.spacing_norm == "euclidean" else 4) if aggregated else spacing_rows(s)
+    return 2 + families + (2 * s.n_followers if s.symmetric_weights else 0)
 
 
 def batch_values(scenario: Scenario, X: np.ndarray, *, aggregate: bool = False) -> BatchValues:
@@ -97,7 +112,7 @@ def batch_values(scenario: Scenario, X: np.ndarray, *, aggregate: bool = False) 
     n, L = X.shape[0], s.leader
     W = layout.weights(X)
     idx, used = kernel_slots(s)
-    G = np.empty((n, len(column_names(s, aggregate))))
+    G = np.empty((n, n_columns(s, aggregate)))
     area, f2, value = np.empty(n), np.empty(n), np.empty(n)
     n_cells = np.empty(n, dtype=np.int64)
     vm = s.value_map

@@ -39,8 +39,65 @@ FAMILIES_AXIS = ("min_spacing_x", "min_spacing_y", "max_spacing_x", "max_spacing
 #: most this many cells per position (else its cell keys are sorted).
 _GRID_PER_POSITION = 64
 
+
+# fdlibm's (musl's) kernels of sin and cos on [-pi/4, pi/4] and its reduction by pi/2 in two
+# rounds (good to 118 bits), for |x| up to a few pi: every heading is a convex combination of
+# the leader's, in [-pi, pi].
+_S1 = -1.66666666666666324348e-01
+_S2 = 8.33333333332248946124e-03
+_S3 = -1.98412698298579493134e-04
+_S4 = 2.75573137070700676789e-06
+_S5 = -2.50507602534068634195e-08
+_S6 = 1.58969099521155010221e-10
+_C1 = 4.16666666666666019037e-02
+_C2 = -1.38888888888741095749e-03
+_C3 = 2.48015872894767294178e-05
+_C4 = -2.75573143513906633035e-07
+_C5 = 2.08757232129817482790e-09
+_C6 = -1.13596475577881948265e-11
+_INVPIO2 = 6.36619772367581382433e-01
+_PIO2_1 = 1.57079632673412561417e00  # pi/2: its first 33 bits, the next 33, the rest
+_PIO2_2 = 6.07710050630396597660e-11
+_PIO2_2T = 2.02226624879595063154e-21
+
 _jit = numba.njit(cache=True, nogil=True)
 _pjit = numba.njit(cache=True, nogil=True, parallel=True)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def sincos(x):
+    """``(sin x, cos x)`` to within an ulp, in plain IEEE arithmetic (the same bits anywhere)."""
+    fn = np.rint(x * _INVPIO2)
+    r = x - fn * _PIO2_1
+    w = fn * _PIO2_2
+    t = r
+    r = t - w
+    w = fn * _PIO2_2T - ((t - r) - w)
+    y0 = r - w
+    y1 = (r - y0) - w
+    z = y0 * y0
+    ww = z * z
+    rs = _S2 + z * (_S3 + z * _S4) + z * ww * (_S5 + z * _S6)
+    v = z * y0
+    s = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * _S1)
+    rc = z * (_C1 + z * (_C2 + z * _C3)) + ww * ww * (_C4 + z * (_C5 + z * _C6))
+    hz = 0.5 * z
+    w1 = 1.0 - hz
+    c = w1 + (((1.0 - w1) - hz) + (z * rc - y0 * y1))
+    q = fn - 4.0 * np.floor(fn * 0.25)  # the quadrant, 0 .. 3
+    odd = q == 1.0 or q == 3.0
+    sn = c if odd else s
+    cs = s if odd else c
+    sn = -sn if q >= 2.0 else sn
+    cs = -cs if (q == 1.0 or q == 2.0) else cs
+    return sn, cs
+
+
+@_jit
+def sincos_array(h, sin_out, cos_out):  # pragma: no cover - compiled
+    """:func:`sincos` of every element of the 1-d array ``h``, into ``sin_out``, ``cos_out``."""
+    for i in range(h.shape[0]):
+        sin_out[i], cos_out[i] = sincos(h[i])
 
 
 @_jit
@@ -115,16 +172,25 @@ def pairwise_sum(a, lo, n):
 
 
 @_jit
-def _headings_step(W, d, idx, used, prev, new, lead):
-    """Followers' ``h(t+1)`` from ``prev = h(t)`` (slots left to right), the leader's given."""
+def _slot_weights(W, d, idx, used):
+    """``(D, m-1)`` design ``d``'s weight in every neighbour slot (0 in a padding slot)."""
+    D, f = idx.shape
+    w = np.empty((D, f))
+    for k in range(D):
+        for i in range(f):
+            w[k, i] = W[d, i, idx[k, i]] if used[k, i] else 0.0
+    return w
+
+
+@_jit
+def _headings_step(w, idx, prev, new, lead):
+    """Followers' ``h(t+1)`` from ``prev = h(t)``: slots left to right; the leader's given."""
     D, f = idx.shape
     for i in range(f):
-        j = idx[0, i]
-        acc = (W[d, i, j] if used[0, i] else 0.0) * prev[j]
-        for k in range(1, D):
-            j = idx[k, i]
-            acc += (W[d, i, j] if used[k, i] else 0.0) * prev[j]
-        new[i] = acc
+        new[i] = w[0, i] * prev[idx[0, i]]
+    for k in range(1, D):
+        for i in range(f):
+            new[i] += w[k, i] * prev[idx[k, i]]
     new[f] = lead
 
 
@@ -138,20 +204,24 @@ def simulate_batch(W, HL, idx, used, start, alpha, h, x, y):  # pragma: no cover
     n, T = HL.shape
     m = start.shape[0]
     for d in numba.prange(n):
+        w = _slot_weights(W, d, idx, used)
         prev = np.zeros(m)
         new = np.empty(m)
+        sn = np.empty(m)
+        cs = np.empty(m)
         for a in range(m):
             h[0, a, d] = 0.0
             x[0, a, d] = start[a, 0]
             y[0, a, d] = start[a, 1]
         for t in range(T):
-            _headings_step(W, d, idx, used, prev, new, HL[d, t])
+            _headings_step(w, idx, prev, new, HL[d, t])
             for a in range(m):
-                ha = new[a]
-                h[t + 1, a, d] = ha
-                x[t + 1, a, d] = x[t, a, d] + math.sin(ha) * alpha
-                y[t + 1, a, d] = y[t, a, d] + math.cos(ha) * alpha
-                prev[a] = ha
+                sn[a], cs[a] = sincos(new[a])
+            for a in range(m):
+                h[t + 1, a, d] = new[a]
+                x[t + 1, a, d] = x[t, a, d] + sn[a] * alpha
+                y[t + 1, a, d] = y[t, a, d] + cs[a] * alpha
+                prev[a] = new[a]
 
 
 @_jit
@@ -221,8 +291,8 @@ def evaluate_batch(  # pragma: no cover - compiled
     (``aggregate = False``) they are those of
     :func:`~pareto_rovers.model.constraints.constraints`, block by block, time-major within a
     block; aggregated, one column per family (:data:`FAMILIES_EUCLIDEAN` or
-    :data:`FAMILIES_AXIS`) holding the sum of its positive parts in that order (0 when the
-    family holds).
+    :data:`FAMILIES_AXIS`) holding the sum of its positive parts (each time step's over
+    the followers as numpy adds a row, those added in time order; 0 when the family holds).
     """
     n, T = HL.shape
     m = start.shape[0]
@@ -230,68 +300,78 @@ def evaluate_batch(  # pragma: no cover - compiled
     tx, ty, tol, lo_sp, hi_sp, cell_size = consts
     k = T * f
     for d in numba.prange(n):
+        w = _slot_weights(W, d, idx, used)
         prev = np.zeros(m)
         new = np.empty(m)
         K = (T + 1) * m
         xs = np.empty(K)
         ys = np.empty(K)
         sq = np.empty(k)
+        sn = np.empty(m)
+        cs = np.empty(m)
         for a in range(m):
             xs[a] = start[a, 0]
             ys[a] = start[a, 1]
-        agg0 = agg1 = agg2 = agg3 = 0.0
+        # aggregated: each family's positive parts of a time step, summed over the followers
+        # as numpy sums a row, then the steps' sums added in time order
+        pos = np.empty((4 if aggregate else 0, f))
+        family = np.zeros(4)
         for t in range(T):
-            _headings_step(W, d, idx, used, prev, new, HL[d, t])
+            _headings_step(w, idx, prev, new, HL[d, t])
             base = (t + 1) * m
             for a in range(m):
-                ha = new[a]
-                xs[base + a] = xs[base - m + a] + math.sin(ha) * alpha
-                ys[base + a] = ys[base - m + a] + math.cos(ha) * alpha
-                prev[a] = ha
+                sn[a], cs[a] = sincos(new[a])
+            for a in range(m):
+                xs[base + a] = xs[base - m + a] + sn[a] * alpha
+                ys[base + a] = ys[base - m + a] + cs[a] * alpha
+                prev[a] = new[a]
             xl, yl, hl = xs[base + f], ys[base + f], new[f]
+            r0 = t * f
             for i in range(f):
-                r = t * f + i
                 e = new[i] - hl
                 e *= e
-                sq[r] = e
-                dx = xs[base + i] - xl
-                dy = ys[base + i] - yl
-                ax, ay = abs(dx), abs(dy)
-                if euclid:
+                sq[r0 + i] = e
+            if euclid:
+                for i in range(f):
+                    dx = xs[base + i] - xl
+                    dy = ys[base + i] - yl
                     g = dx * dx
                     g += dy * dy
                     g0 = lo_sp - math.sqrt(g)
-                    g2, g3 = ax - hi_sp, ay - hi_sp
+                    g2, g3 = abs(dx) - hi_sp, abs(dy) - hi_sp
                     if aggregate:
-                        agg0 += max(g0, 0.0)
-                        agg1 += max(g2, 0.0)
-                        agg2 += max(g3, 0.0)
+                        pos[0, i] = max(g0, 0.0)
+                        pos[1, i] = max(g2, 0.0)
+                        pos[2, i] = max(g3, 0.0)
                     else:
-                        G[d, 2 + r] = g0
-                        G[d, 2 + k + r] = g2
-                        G[d, 2 + 2 * k + r] = g3
-                else:
+                        G[d, 2 + r0 + i] = g0
+                        G[d, 2 + k + r0 + i] = g2
+                        G[d, 2 + 2 * k + r0 + i] = g3
+            else:
+                for i in range(f):
+                    ax = abs(xs[base + i] - xl)
+                    ay = abs(ys[base + i] - yl)
                     g0, g1 = lo_sp - ax, lo_sp - ay
                     g2, g3 = ax - hi_sp, ay - hi_sp
                     if aggregate:
-                        agg0 += max(g0, 0.0)
-                        agg1 += max(g1, 0.0)
-                        agg2 += max(g2, 0.0)
-                        agg3 += max(g3, 0.0)
+                        pos[0, i] = max(g0, 0.0)
+                        pos[1, i] = max(g1, 0.0)
+                        pos[2, i] = max(g2, 0.0)
+                        pos[3, i] = max(g3, 0.0)
                     else:
-                        G[d, 2 + r] = g0
-                        G[d, 2 + k + r] = g1
-                        G[d, 2 + 2 * k + r] = g2
-                        G[d, 2 + 3 * k + r] = g3
+                        G[d, 2 + r0 + i] = g0
+                        G[d, 2 + k + r0 + i] = g1
+                        G[d, 2 + 2 * k + r0 + i] = g2
+                        G[d, 2 + 3 * k + r0 + i] = g3
+            if aggregate:
+                for j in range(3 if euclid else 4):
+                    family[j] += pairwise_sum(pos[j], 0, f)
         end = T * m + f
         G[d, 0] = abs(xs[end] - tx) - tol
         G[d, 1] = abs(ys[end] - ty) - tol
         if aggregate:
-            G[d, 2] = agg0
-            G[d, 3] = agg1
-            G[d, 4] = agg2
-            if not euclid:
-                G[d, 5] = agg3
+            for j in range(3 if euclid else 4):
+                G[d, 2 + j] = family[j]
         f2[d] = pairwise_sum(sq, 0, k)
         xmin, xmax, ymin, ymax = xs[0], xs[0], ys[0], ys[0]
         for p in range(1, K):

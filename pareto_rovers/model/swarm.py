@@ -17,6 +17,7 @@ __all__ = [
     "tangents",
     "neighbour_slots",
     "integrate_positions",
+    "trig",
 ]
 
 
@@ -105,12 +106,12 @@ def integrate_positions(
     """
     T, m, n = h.shape[0] - 1, h.shape[1], h.shape[2]
     start, alpha = scenario.start_array, scenario.step_length
+    steps = trig(h[1:])
     coords = []
-    for k, trig in ((0, np.sin), (1, np.cos)):
+    for k in (0, 1):
         inc = np.empty((T + 1, m, n))
         inc[0] = start[:, k, None]
-        trig(h[1:], out=inc[1:])
-        inc[1:] *= alpha  # alpha * trig(h), in place (the same product)
+        np.multiply(steps[k], alpha, out=inc[1:])  # trig(h) * alpha, as the kernel has it
         if moving is not None:
             inc[1:] *= moving
         # P(t+1) = P(t) + step, accumulated in time order. Both branches do the same
@@ -122,6 +123,19 @@ def integrate_positions(
         else:
             coords.append(np.cumsum(inc, axis=0))
     return coords[0], coords[1]
+
+
+def trig(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(sin h, cos h)`` of an array of headings, as the model computes them.
+
+    The model's own sine and cosine (:func:`~pareto_rovers.model.kernel.sincos`: fdlibm's
+    polynomials in plain IEEE arithmetic, within an ulp), not the platform's: the same bits on
+    every machine and every library version.
+    """
+    flat = np.ascontiguousarray(h, dtype=float).ravel()
+    s, c = np.empty_like(flat), np.empty_like(flat)
+    kernel.sincos_array(flat, s, c)
+    return s.reshape(np.shape(h)), c.reshape(np.shape(h))
 
 
 def neighbour_slots(neighbours: np.ndarray, f: int) -> tuple[np.ndarray, np.ndarray]:
@@ -211,8 +225,9 @@ def tangents(scenario: Scenario, x: np.ndarray, trajectory: Trajectory | None = 
     a = scenario.step_length
     dx, dy = np.empty_like(dh), np.empty_like(dh)
     dx[0] = dy[0] = 0.0  # the start does not move
-    np.multiply(dh[1:], (a * np.cos(h[1:]))[:, :, None], out=dx[1:])
-    np.multiply(dh[1:], (-a * np.sin(h[1:]))[:, :, None], out=dy[1:])
+    sin_h, cos_h = trig(h[1:])
+    np.multiply(dh[1:], (a * cos_h)[:, :, None], out=dx[1:])
+    np.multiply(dh[1:], (-a * sin_h)[:, :, None], out=dy[1:])
     np.cumsum(dx[1:], axis=0, out=dx[1:])
     np.cumsum(dy[1:], axis=0, out=dy[1:])
     return Tangents(trajectory=tr, dh=dh, dx=dx, dy=dy)
