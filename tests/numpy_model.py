@@ -19,6 +19,12 @@ from pareto_rovers.model.swarm import Trajectory, neighbour_slots
 def sincos(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The model's sine and cosine (``kernel.sincos``) as numpy array operations."""
     k = kernel
+    x = np.asarray(x, dtype=float)
+    with np.errstate(invalid="ignore", over="ignore"):  # far values are replaced below
+        return _sincos(x, k)
+
+
+def _sincos(x, k):
     fn = np.rint(x * k._INVPIO2)
     r = x - fn * k._PIO2_1
     w = fn * k._PIO2_2
@@ -39,7 +45,9 @@ def sincos(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     q = fn - 4.0 * np.floor(fn * 0.25)
     odd = (q == 1.0) | (q == 3.0)
     sn, cs = np.where(odd, c, s), np.where(odd, s, c)
-    return np.where(q >= 2.0, -sn, sn), np.where((q == 1.0) | (q == 2.0), -cs, cs)
+    sn, cs = np.where(q >= 2.0, -sn, sn), np.where((q == 1.0) | (q == 2.0), -cs, cs)
+    far = np.abs(x) > k._REDUCED_UP_TO  # the platform's beyond the reduction's range
+    return np.where(far, np.sin(x), sn), np.where(far, np.cos(x), cs)
 
 
 def libm_sincos(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

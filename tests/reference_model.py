@@ -1,8 +1,9 @@
 """Plain per-candidate reference implementation of the rover model.
 
 Written from the project's conventions (the scenario keys, the model and the design-vector
-layout), not from the ``pareto_rovers`` code: Python loops, ``math.sin``/``math.cos``, sets of
-cell tuples, one design at a time. It never imports ``pareto_rovers`` and builds every
+layout), not from the ``pareto_rovers`` code: Python loops, the model's sine and cosine as
+docs/model.md states them (:func:`model_sincos`), sets of cell tuples, one design at a time.
+It never imports ``pareto_rovers`` and builds every
 neighbour set from the topology itself, so it can re-check the vectorized toolkit and, later,
 stored results.
 
@@ -22,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 __all__ = [
+    "model_sincos",
     "AMBIGUITY_CELLS",
     "DEFAULTS",
     "ROW_SUM_TOL",
@@ -83,6 +85,53 @@ KEYS = (
 # --------------------------------------------------------------------------------------
 # Scenario access
 # --------------------------------------------------------------------------------------
+
+
+# docs/model.md, "Positions": fdlibm's kernels after a reduction by pi/2 in two rounds
+_SIN = (
+    -1.66666666666666324348e-01,
+    8.33333333332248946124e-03,
+    -1.98412698298579493134e-04,
+    2.75573137070700676789e-06,
+    -2.50507602534068634195e-08,
+    1.58969099521155010221e-10,
+)
+_COS = (
+    4.16666666666666019037e-02,
+    -1.38888888888741095749e-03,
+    2.48015872894767294178e-05,
+    -2.75573143513906633035e-07,
+    2.08757232129817482790e-09,
+    -1.13596475577881948265e-11,
+)
+_PIO2 = (1.57079632673412561417e00, 6.07710050630396597660e-11, 2.02226624879595063154e-21)
+
+
+def model_sincos(x: float) -> tuple[float, float]:
+    """The model's ``(sin x, cos x)``; the platform's beyond ``|x| = 2**19 pi/2``."""
+    if abs(x) > 2.0**19 * (math.pi / 2):
+        return math.sin(x), math.cos(x)
+    fn = float(round(x * 6.36619772367581382433e-01))  # ties to even, as rint
+    r = x - fn * _PIO2[0]
+    w = fn * _PIO2[1]
+    t = r
+    r = t - w
+    w = fn * _PIO2[2] - ((t - r) - w)
+    y0 = r - w
+    y1 = (r - y0) - w
+    s1, s2, s3, s4, s5, s6 = _SIN
+    c1, c2, c3, c4, c5, c6 = _COS
+    z = y0 * y0
+    zz = z * z
+    rs = s2 + z * (s3 + z * s4) + z * zz * (s5 + z * s6)
+    v = z * y0
+    sin_r = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * s1)
+    rc = z * (c1 + z * (c2 + z * c3)) + zz * zz * (c4 + z * (c5 + z * c6))
+    hz = 0.5 * z
+    w1 = 1.0 - hz
+    cos_r = w1 + (((1.0 - w1) - hz) + (z * rc - y0 * y1))
+    q = int(fn) % 4
+    return [(sin_r, cos_r), (cos_r, -sin_r), (-sin_r, -cos_r), (-cos_r, sin_r)][q]
 
 
 def scenario_values(scenario: Any) -> dict[str, Any]:
@@ -238,7 +287,8 @@ def reference_simulate(scenario: Any, x: Sequence[float]) -> dict[str, Any]:
         for i in range(m):
             h = headings[t + 1][i]
             px, py = positions[t][i]
-            row.append((px + alpha * math.sin(h), py + alpha * math.cos(h)))
+            sin_h, cos_h = model_sincos(h)
+            row.append((px + alpha * sin_h, py + alpha * cos_h))
             ex_x, ex_y = exact[t][i]
             ex.append((ex_x and h == 0.0, ex_y and h == 0.0))
         positions.append(row)

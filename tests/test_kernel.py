@@ -144,6 +144,8 @@ def test_sincos_is_within_an_ulp_and_the_numpy_twin_gives_its_bits():
             [0.0, -0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2, np.pi / 4, 1e-300, 5e-324],
             np.nextafter(np.pi, [0.0, 4.0]),
             np.linspace(-np.pi, np.pi, 10_001),
+            rng.uniform(-8e5, 8e5, 10_000),  # far beyond any heading a design has
+            [2.0**19 * math.pi / 2, np.nextafter(2.0**19 * math.pi / 2, 1e6), 2e7, -1e300],
         ]
     )
     s, c = trig(h)

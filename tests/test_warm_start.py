@@ -16,7 +16,7 @@ from pareto_rovers.solvers.weighted_sum import _better_design
 
 #: The weights the second pass solves again on Simulation I on half its horizon (conftest's
 #: ``half``), seed 0, 5 weights, 2 starts.
-REVISITED = [1.0, 0.25, 0.0]
+REVISITED = [0.75, 0.5, 0.25, 0.0]
 
 
 class Curve(Problem):
@@ -60,7 +60,7 @@ def test_a_later_design_that_beats_an_answer_on_its_own_scalar_is_chosen_again()
 @pytest.mark.slow
 def test_weighted_sum_front_solves_beaten_weights_again_and_keeps_both_answers(half):
     front = weighted_sum_front(half, seed=0, n_weights=5, starts=2, payoff_starts=2)
-    # pinned: on this run the second pass solves a1 = 1, 0.25 and 0 again (that a front is
+    # pinned: on this run the second pass solves a1 = 0.75, 0.5, 0.25 and 0 again (that a front is
     # the same bits run again is test_hybrid's: the sweep's stages against the hybrid's own)
     assert front.meta["revisited"] == REVISITED
 

@@ -51,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
     """Validate, solve, print the report, write solution.json, solution.parquet, the plan."""
     from ..errors import InputError
     from ..export.plan import build_plan
+    from ..model import kernel
     from ..model.design import DesignLayout
     from ..model.scenario import load_scenario
     from ..solvers import payoff_table, solve_weighted_sum
@@ -64,6 +65,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(str(args.scenario), "robust", why)
     out = args.out if args.out is not None else Path("results") / "solve" / scenario.name
     check_writable_dir(out)
+    kernel.warm()  # the compiled model loaded before the budget's clock starts
     clock = Clock(args.budget, DesignLayout(scenario).n_var)
     payoff = payoff_table(scenario, starts=args.starts, seed=args.seed, clock=clock)
     try:  # the scalarization's own checks, before the solve

@@ -23,9 +23,12 @@ import numba
 import numpy as np
 
 __all__ = [
+    "sincos",
+    "sincos_array",
     "pairwise_sum",
     "simulate_batch",
     "evaluate_batch",
+    "warm",
     "FAMILIES_EUCLIDEAN",
     "FAMILIES_AXIS",
 ]
@@ -59,6 +62,10 @@ _INVPIO2 = 6.36619772367581382433e-01
 _PIO2_1 = 1.57079632673412561417e00  # pi/2: its first 33 bits, the next 33, the rest
 _PIO2_2 = 6.07710050630396597660e-11
 _PIO2_2T = 2.02226624879595063154e-21
+#: Beyond this ``|x|`` (2**19 pi/2) the reduction's first product is not exact: the platform's
+#: ``sin``/``cos`` take over. No design within its bounds comes near (headings stay in [-pi, pi]
+#: while the weight rows sum to one).
+_REDUCED_UP_TO = 2.0**19 * (math.pi / 2)
 
 _jit = numba.njit(cache=True, nogil=True)
 _pjit = numba.njit(cache=True, nogil=True, parallel=True)
@@ -95,9 +102,24 @@ def sincos(x):
 
 @_jit
 def sincos_array(h, sin_out, cos_out):  # pragma: no cover - compiled
-    """:func:`sincos` of every element of the 1-d array ``h``, into ``sin_out``, ``cos_out``."""
-    for i in range(h.shape[0]):
-        sin_out[i], cos_out[i] = sincos(h[i])
+    """The model's sine and cosine of every element of the 1-d array ``h``.
+
+    :func:`sincos` up to ``|h| = 2**19 pi/2``, the platform's beyond (never a design within
+    its bounds). Vectorized where no element is beyond.
+    """
+    n = h.shape[0]
+    far = False
+    for i in range(n):
+        far |= abs(h[i]) > _REDUCED_UP_TO
+    if not far:
+        for i in range(n):
+            sin_out[i], cos_out[i] = sincos(h[i])
+        return
+    for i in range(n):
+        if abs(h[i]) > _REDUCED_UP_TO:
+            sin_out[i], cos_out[i] = math.sin(h[i]), math.cos(h[i])
+        else:
+            sin_out[i], cos_out[i] = sincos(h[i])
 
 
 @_jit
@@ -215,8 +237,7 @@ def simulate_batch(W, HL, idx, used, start, alpha, h, x, y):  # pragma: no cover
             y[0, a, d] = start[a, 1]
         for t in range(T):
             _headings_step(w, idx, prev, new, HL[d, t])
-            for a in range(m):
-                sn[a], cs[a] = sincos(new[a])
+            sincos_array(new, sn, cs)
             for a in range(m):
                 h[t + 1, a, d] = new[a]
                 x[t + 1, a, d] = x[t, a, d] + sn[a] * alpha
@@ -319,8 +340,7 @@ def evaluate_batch(  # pragma: no cover - compiled
         for t in range(T):
             _headings_step(w, idx, prev, new, HL[d, t])
             base = (t + 1) * m
-            for a in range(m):
-                sn[a], cs[a] = sincos(new[a])
+            sincos_array(new, sn, cs)
             for a in range(m):
                 xs[base + a] = xs[base - m + a] + sn[a] * alpha
                 ys[base + a] = ys[base - m + a] + cs[a] * alpha
@@ -383,3 +403,25 @@ def evaluate_batch(  # pragma: no cover - compiled
         c, v = _cells(xs, ys, cell_size, grid, cx0, cy0, default, use_map)
         n_cells[d] = c
         value[d] = v
+
+
+def warm() -> None:
+    """Load every compiled function (compiling it on a machine's first use), on tiny inputs.
+
+    A process pays this once, about a second from numba's disk cache; a caller that is about
+    to start a time budget calls it first, so that the budget is not spent loading code.
+    """
+    W = np.full((1, 1, 2), 0.5)
+    HL = np.zeros((1, 1))
+    idx = np.zeros((1, 1), dtype=np.int64)
+    used = np.ones((1, 1), dtype=np.bool_)
+    start = np.array([[1.0, 0.0], [0.0, 0.0]])
+    h, x, y = (np.empty((2, 2, 1)) for _ in range(3))
+    simulate_batch(W, HL, idx, used, start, 1.0, h, x, y)
+    out = [np.empty(1) for _ in range(4)]
+    consts = np.array([0.0, 1.0, 1e-3, 0.1, 5.0, 1.0])
+    evaluate_batch(
+        W, HL, idx, used, start, 1.0, consts, True, False, np.zeros((1, 1)), 0, 0, 0.0, False,
+        out[0], np.empty(1, dtype=np.int64), out[1], out[2], np.empty((1, 5)),
+    )  # fmt: skip
+    sincos_array(np.zeros(1), out[0], out[1])

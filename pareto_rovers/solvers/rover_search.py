@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from ..model import kernel
 from ..model.constraints import (
     constraint_jacobian,
     constraints,
@@ -93,6 +94,7 @@ class RoverSearchModel(SearchModel):
         self.lower = self.layout.lower
         self.upper = self.layout.upper
         self._leader_ward = leader_ward_weights(scenario.neighbours)
+        kernel.warm()  # loaded now, before a method starts its clock
         self.scaled = spacing_rows(scenario) >= WORKING_SET_MIN_ROWS if scaled is None else scaled
         if self.scaled:
             self.working_margin = WORKING_MARGIN * scenario.step_length
