@@ -147,3 +147,18 @@ def test_values_without_an_anchor_smooth_like_a_round_starting_at_row_0(sim2):
     np.testing.assert_array_equal(free.F_smooth[1:], held.F[1:])
     np.testing.assert_array_equal(free.F_smooth[0], free.F[0])
     assert free.F_smooth[0, 0] == pytest.approx(held.F[0, 0], rel=1e-15)
+
+
+@pytest.mark.parametrize("craters", [False, True])
+def test_the_compiled_spread_gives_the_numpy_formulations_bits(sim2, craters):
+    from pareto_rovers.solvers.cell_spread import _shares
+
+    s = load_scenario(CONFIGS_DIR / "sim2_craters.toml") if craters else sim2
+    m = RoverSearchModel(s)
+    X = m.random_starts(30, np.random.default_rng(7))
+    tr = simulate(s, X)
+    for k in (0, 11):  # anchors at two designs, each with its own watched pairs
+        anchor = m.anchor(X[k])
+        crowd, _ = _shares(s, tr, anchor)
+        want = np.ascontiguousarray((anchor.weights[:, None] / crowd).T).sum(axis=1)
+        np.testing.assert_array_equal(cell_spread(s, tr, anchor), want)

@@ -415,6 +415,8 @@ def warm() -> None:
     HL = np.zeros((1, 1))
     idx = np.zeros((1, 1), dtype=np.int64)
     used = np.ones((1, 1), dtype=np.bool_)
+    idx.setflags(write=False)  # as Scenario.slots hands them over
+    used.setflags(write=False)
     start = np.array([[1.0, 0.0], [0.0, 0.0]])
     h, x, y = (np.empty((2, 2, 1)) for _ in range(3))
     simulate_batch(W, HL, idx, used, start, 1.0, h, x, y)

@@ -32,7 +32,7 @@ from .scenario_rules import (
     value_map_rule,
     weight_bounds,
 )
-from .topology import neighbour_matrix
+from .topology import neighbour_matrix, neighbour_slots
 from .trial_settings import RobustSettings
 from .value_map import ValueMap
 
@@ -169,6 +169,19 @@ class Scenario:
         a = neighbour_matrix(self.topology, self.n_agents)
         a.setflags(write=False)
         return a
+
+    @cached_property
+    def slots(self) -> tuple[np.ndarray, np.ndarray]:
+        """Read-only :func:`~pareto_rovers.model.topology.neighbour_slots` of the followers.
+
+        ``(D, m-1)`` int64 agent indices and bools, C-contiguous (the compiled kernel's input).
+        """
+        idx, used = neighbour_slots(self.neighbours, self.n_followers)
+        idx = np.ascontiguousarray(idx, dtype=np.int64)
+        used = np.ascontiguousarray(used, dtype=np.bool_)
+        idx.setflags(write=False)
+        used.setflags(write=False)
+        return idx, used
 
     @property
     def start_array(self) -> np.ndarray:

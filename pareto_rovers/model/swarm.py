@@ -9,6 +9,7 @@ import numpy as np
 from . import kernel
 from .design import DesignLayout
 from .scenario import Scenario
+from .topology import neighbour_slots
 
 __all__ = [
     "Trajectory",
@@ -138,23 +139,9 @@ def trig(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return s.reshape(np.shape(h)), c.reshape(np.shape(h))
 
 
-def neighbour_slots(neighbours: np.ndarray, f: int) -> tuple[np.ndarray, np.ndarray]:
-    """The consensus sum's neighbour slots: ``(D, f)`` agent indices and whether each is used.
-
-    Slot ``k`` holds every follower's ``k``-th neighbour in agent order (its own heading
-    included); a follower with fewer than ``D`` neighbours repeats itself, unused.
-    """
-    slots = [np.flatnonzero(neighbours[i]) for i in range(f)]
-    D = max(len(sl) for sl in slots)
-    idx = np.array([[sl[k] if k < len(sl) else i for i, sl in enumerate(slots)] for k in range(D)])
-    used = np.array([[k < len(sl) for sl in slots] for k in range(D)])
-    return idx, used
-
-
 def kernel_slots(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     """:func:`neighbour_slots` of the scenario's followers as the compiled kernel reads them."""
-    idx, used = neighbour_slots(scenario.neighbours, scenario.n_followers)
-    return np.ascontiguousarray(idx, dtype=np.int64), np.ascontiguousarray(used)
+    return scenario.slots
 
 
 def leader_headings(layout: DesignLayout, X: np.ndarray) -> np.ndarray:

@@ -14,6 +14,7 @@ import numpy as np
 __all__ = [
     "NAMED_TOPOLOGIES",
     "neighbour_matrix",
+    "neighbour_slots",
     "unreachable_followers",
     "leader_hops",
     "leader_ward_weights",
@@ -123,3 +124,16 @@ def leader_ward_weights(neighbours: np.ndarray) -> np.ndarray | None:
         nearer = [j for j in np.flatnonzero(neighbours[i]) if hops[j] == hops[i] - 1]
         W[i, nearer] = 1.0 / len(nearer)
     return W
+
+
+def neighbour_slots(neighbours: np.ndarray, f: int) -> tuple[np.ndarray, np.ndarray]:
+    """The consensus sum's neighbour slots: ``(D, f)`` agent indices and whether each is used.
+
+    Slot ``k`` holds every follower's ``k``-th neighbour in agent order (its own heading
+    included); a follower with fewer than ``D`` neighbours repeats itself, unused.
+    """
+    slots = [np.flatnonzero(neighbours[i]) for i in range(f)]
+    D = max(len(sl) for sl in slots)
+    idx = np.array([[sl[k] if k < len(sl) else i for i, sl in enumerate(slots)] for k in range(D)])
+    used = np.array([[k < len(sl) for sl in slots] for k in range(D)])
+    return idx, used

@@ -29,6 +29,7 @@ from scipy.spatial import cKDTree
 
 from ..model.scenario import Scenario
 from ..model.swarm import Tangents, Trajectory
+from .spread_kernel import spread_batch
 
 __all__ = ["RADIUS", "CellAnchor", "cell_anchor", "cell_spread", "cell_spread_gradient"]
 
@@ -99,6 +100,9 @@ def cell_anchor(scenario: Scenario, trajectory: Trajectory, value: float) -> Cel
     incidence = scipy.sparse.csr_matrix(
         (np.ones(2 * P), (pairs.T.ravel(), np.concatenate([cols, cols]))), shape=(K, P)
     )
+    # int64 indices, the compiled spread's input (spread_kernel), whatever scipy chose
+    incidence.indptr = incidence.indptr.astype(np.int64)
+    incidence.indices = incidence.indices.astype(np.int64)
     vm = scenario.value_map
     weights = np.ones(K) if vm is None else vm.lookup(np.floor(pts[:, 0]), np.floor(pts[:, 1]))
     anchor = CellAnchor(float(value), 0.0, pairs, weights, incidence)
@@ -116,10 +120,20 @@ def _shares(scenario: Scenario, trajectory: Trajectory, anchor: CellAnchor):
 
 
 def cell_spread(scenario: Scenario, trajectory: Trajectory, anchor: CellAnchor) -> np.ndarray:
-    """``(n,)`` the cell spread ``S`` of every design of a batch, on the anchor's pairs."""
-    crowd, _ = _shares(scenario, trajectory, anchor)
-    # sum each design along a contiguous row: the same bits whatever the batch
-    return np.ascontiguousarray((anchor.weights[:, None] / crowd).T).sum(axis=1)
+    """``(n,)`` the cell spread ``S`` of every design of a batch, on the anchor's pairs.
+
+    Computed by :func:`~.spread_kernel.spread_batch` (the numbers of the numpy formulation
+    in :func:`_shares`, designs in parallel).
+    """
+    tr = trajectory
+    K = tr.x.shape[0] * tr.x.shape[1]
+    inc = anchor.incidence
+    out = np.empty(tr.n)
+    spread_batch(
+        np.ascontiguousarray(tr.x.reshape(K, tr.n)), np.ascontiguousarray(tr.y.reshape(K, tr.n)),
+        float(scenario.cell_size), anchor.pairs, inc.indptr, inc.indices, anchor.weights, out,
+    )  # fmt: skip
+    return out
 
 
 def cell_spread_gradient(scenario: Scenario, tg: Tangents, anchor: CellAnchor) -> np.ndarray:
