@@ -16,8 +16,13 @@ import tomllib
 from collections.abc import Callable
 from pathlib import Path
 
-import pytest
-from filelock import FileLock
+# The suite runs three pytest-xdist workers on two cores: the compiled kernel takes one thread
+# in each (and in the processes they start) instead of one per core; a design's numbers do not
+# depend on it (test_kernel runs a batch on two threads in a process of its own).
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+import pytest  # noqa: E402
+from filelock import FileLock  # noqa: E402
 from hypothesis import HealthCheck, settings
 from hypothesis.configuration import set_hypothesis_home_dir
 

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 
-import numba
 import numpy as np
 import numpy_model
 import pytest
+from conftest import cli_env
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_model_properties import CONFIGS, SCENARIOS, designs
@@ -117,23 +119,29 @@ def test_a_large_scenario_is_aggregated_by_default():
     assert not RoverProblem(load_scenario(CONFIGS / "swarm16.toml")).aggregated
 
 
-@pytest.mark.parametrize("threads", [1, 2])
-def test_the_thread_count_does_not_change_a_bit(threads):
+def test_the_thread_count_does_not_change_a_bit(tmp_path):
+    # the same batch on two threads (a process of its own: the suite's take one) and here
     s = load_scenario(CONFIGS / "swarm8.toml")
     lay = DesignLayout(s)
     X = repair_weights(s, np.random.default_rng(5).uniform(lay.lower, lay.upper, (33, lay.n_var)))
-    want = batch_values(s, X)
-    before = numba.get_num_threads()
-    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-    try:
-        got = batch_values(s, X)
-        alone = batch_values(s, X[7])
-    finally:
-        numba.set_num_threads(before)
-    np.testing.assert_array_equal(got.G, want.G)
-    np.testing.assert_array_equal(got.f1, want.f1)
-    np.testing.assert_array_equal(alone.f1[0], want.f1[7])
-    np.testing.assert_array_equal(alone.G[0], want.G[7])
+    np.save(tmp_path / "X.npy", X)
+    code = (
+        "import numba, numpy as np; from pareto_rovers import load_scenario; "
+        "from pareto_rovers.model.batch_values import batch_values; "
+        f"s = load_scenario({str(CONFIGS / 'swarm8.toml')!r}); "
+        f"v = batch_values(s, np.load({str(tmp_path / 'X.npy')!r})); "
+        "assert numba.get_num_threads() == 2; "
+        f"np.savez({str(tmp_path / 'two.npz')!r}, G=v.G, f1=v.f1, f2=v.f2)"
+    )
+    env = {**cli_env(), "NUMBA_NUM_THREADS": "2"}
+    subprocess.run([sys.executable, "-c", code], check=True, env=env, timeout=120)
+    two = np.load(tmp_path / "two.npz")
+    here = batch_values(s, X)
+    for name in ("G", "f1", "f2"):
+        np.testing.assert_array_equal(two[name], getattr(here, name))
+    alone = batch_values(s, X[7])
+    np.testing.assert_array_equal(alone.G[0], here.G[7])
+    np.testing.assert_array_equal(alone.f1[0], here.f1[7])
 
 
 def test_sincos_is_within_an_ulp_and_the_numpy_twin_gives_its_bits():

@@ -264,9 +264,11 @@ class _UntilSpent(Termination):
 class _Archive(Callback):
     """Every generation: fold the evaluated designs into a feasible non-dominated archive.
 
-    The designs are evaluated exactly (the model's feasibility rule) and offered to the run's
-    clock too, with the generation's evaluations spent on it; a generation that ends once
-    the run's whole budget is spent is not kept (:meth:`Clock.offer`).
+    The designs are evaluated exactly (the model's feasibility rule), each once where pymoo
+    hands over the offspring (the first population, then every generation's offspring), and
+    offered to the run's clock too, with the generation's evaluations spent on it; a
+    generation that ends once the run's whole budget is spent is not kept
+    (:meth:`Clock.offer`).
     """
 
     def __init__(self, model: SearchModel, clock: Clock) -> None:
@@ -277,13 +279,21 @@ class _Archive(Callback):
         self.F = np.zeros((0, 2))
         self.rows: list[tuple[int, int, np.ndarray]] = []
         self._paid = 0
+        self._offered = False
 
     def notify(self, algorithm) -> None:  # noqa: D102 - pymoo hook
         self.spend(algorithm)
         if self.clock.late():  # a generation past the whole budget: not kept (Clock.offer)
             return
+        # each design once where pymoo hands over a generation's offspring: the first
+        # population, then the offspring (a later population holds only designs offered
+        # before: the same archive, the same arrivals); else (MOEA/D) the population
         off = algorithm.off
-        parts = [algorithm.pop] + ([off] if isinstance(off, Population) else [])
+        if not isinstance(off, Population):
+            parts = [algorithm.pop]
+        else:
+            parts = ([] if self._offered else [algorithm.pop]) + [off]
+            self._offered = True
         X = np.vstack([p.get("X") for p in parts if len(p)])
         f1, f2, ok = self.model.exact(X)
         F_all = self.model.senses.minimized_columns(f1, f2)

@@ -13,7 +13,9 @@ from typing import Any
 import numpy as np
 
 from ..model import kernel
+from ..model.batch_values import aggregates, batch_values
 from ..model.constraints import (
+    Constraints,
     constraint_jacobian,
     constraints,
     row_sum_jacobian,
@@ -33,6 +35,7 @@ from ..model.scenario import Scenario
 from ..model.swarm import simulate, tangents
 from ..model.topology import leader_ward_weights
 from ..senses import ROVER_SENSES
+from . import spread_kernel
 from .cell_spread import CellAnchor, cell_anchor, cell_spread, cell_spread_gradient
 from .search import SearchDerivatives, SearchModel, SearchValues
 
@@ -94,7 +97,8 @@ class RoverSearchModel(SearchModel):
         self.lower = self.layout.lower
         self.upper = self.layout.upper
         self._leader_ward = leader_ward_weights(scenario.neighbours)
-        kernel.warm()  # loaded now, before a method starts its clock
+        kernel.warm()  # the compiled code loaded now, before a method starts its clock
+        spread_kernel.warm()
         self.scaled = spacing_rows(scenario) >= WORKING_SET_MIN_ROWS if scaled is None else scaled
         if self.scaled:
             self.working_margin = WORKING_MARGIN * scenario.step_length
@@ -186,9 +190,18 @@ class RoverSearchModel(SearchModel):
         x = np.clip(x, self.lower, self.upper)
         return close_leader_path(self.scenario, repair_weights(self.scenario, x))
 
-    def exact(self, X):  # noqa: D102
-        ev = evaluate_designs(self.scenario, X, margin=False)
-        return ev.f1, ev.f2, ev.feasible
+    def exact(self, X):
+        """Exact ``(f1, f2, feasible)`` of a batch: the fused kernel, no trajectories kept.
+
+        The bits of :func:`~pareto_rovers.model.problem.evaluate_designs`; the spacing
+        constraints are aggregated per family where the MOEAs see them so (the same
+        feasibility decision, bounded memory).
+        """
+        s = self.scenario
+        X = self.layout.as_batch(X)
+        v = batch_values(s, X, aggregate=aggregates(s))
+        ok = np.all((X >= self.lower) & (X <= self.upper), axis=1)
+        return v.f1, v.f2, Constraints(G=v.G, H=v.H, bounds_ok=ok).feasible
 
     def initial_guess(self, rng: np.random.Generator) -> np.ndarray:
         """The paper's guess (equal weights, headings 0), headings dithered by N(0, 0.01)."""

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..model.kernel import pairwise_sum
 
-__all__ = ["spread_batch"]
+__all__ = ["spread_batch", "warm"]
 
 
 @numba.njit(cache=True, nogil=True, parallel=True)
@@ -42,3 +42,12 @@ def spread_batch(xs, ys, cell_size, pairs, indptr, indices, weights, out):  # pr
                 acc += 1.0 * kern[indices[jj]]
             share[p] = weights[p] / (1.0 + acc)
         out[d] = pairwise_sum(share, 0, K)
+
+
+def warm() -> None:
+    """Load :func:`spread_batch` (compiling it on a machine's first use), on tiny inputs."""
+    xs = np.zeros((2, 1))
+    pairs = np.array([[0, 1]], dtype=np.int64)
+    indptr = np.array([0, 1, 2], dtype=np.int64)
+    indices = np.zeros(2, dtype=np.int64)
+    spread_batch(xs, xs, 1.0, pairs, indptr, indices, np.ones(2), np.empty(1))
