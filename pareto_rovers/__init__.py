@@ -10,7 +10,7 @@ The public names load on first use (``from pareto_rovers import RoverProblem``),
 
 from ._lazy import lazy_exports
 
-__version__ = "0.5.0.dev0"
+__version__ = "0.5.0.dev1"
 
 __all__ = [
     "Constraints",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib.metadata
+
 import json
 from collections.abc import Mapping
 from pathlib import Path
@@ -124,4 +126,5 @@ def versions() -> dict[str, str]:
         "scipy": scipy.__version__,
         "pandas": pd.__version__,
         "pyarrow": pa.__version__,
+        "numba": importlib.metadata.version("numba"),  # compiles the model's kernel
     }
