@@ -8,7 +8,8 @@ Prints, on this machine:
    differences), the baseline, run in a subprocess with a time limit;
 2. a whole ``pareto-rovers solve --starts 2`` for 16 x 120, as a user runs it;
 3. NSGA-II, population 100 x 200 generations, for 16 x 120;
-4. evaluation throughput (agent-steps per second) at 32 x 240 against 4 x 30;
+4. evaluation throughput (designs and rover-steps a second, and the share of the limit of
+   one sine and one cosine per rover-step) at 4 x 30 and 32 x 240;
 
 and draws ``docs/scale.png``: time of one start against m x T (log-log).
 
@@ -36,6 +37,7 @@ sys.path.insert(0, str(ROOT))
 from figures_json import add_json_flag, write_figures  # noqa: E402
 
 from pareto_rovers import RoverProblem, load_scenario, parse_scenario  # noqa: E402
+from pareto_rovers.model import kernel  # noqa: E402
 from pareto_rovers.solvers import evolve_front  # noqa: E402
 from pareto_rovers.solvers._slsqp import slsqp_run  # noqa: E402
 from pareto_rovers.solvers.rover_search import RoverSearchModel  # noqa: E402
@@ -120,11 +122,13 @@ def solve_cli(path: Path) -> float:
     return time.perf_counter() - t0
 
 
-def throughput(scenarios, n: int = 1000, repeats: int = 7) -> list[float]:
-    """Agent-steps per second of ``RoverProblem.evaluate`` (objectives and constraints).
+def throughput(scenarios, n: int = 1000, repeats: int = 7) -> list[dict]:
+    """Designs and rover-steps a second of ``RoverProblem.evaluate`` at each size, and the limit.
 
     The scenarios' repeats are interleaved (a, b, a, b, ...) and the best of each kept, so a
-    drift of the machine's speed during the run does not favour one of them.
+    drift of the machine's speed during the run does not favour one of them. The limit is one
+    sine and one cosine per rover-step (the model's own, compiled, one core), timed here on as
+    many headings as a batch has rover-steps.
     """
     problems = [RoverProblem(s) for s in scenarios]
     designs = [RoverSearchModel(s).random_starts(n, np.random.default_rng(0)) for s in scenarios]
@@ -134,7 +138,23 @@ def throughput(scenarios, n: int = 1000, repeats: int = 7) -> list[float]:
             t0 = time.perf_counter()
             problem.evaluate(X)
             best[k] = min(best[k], time.perf_counter() - t0)
-    return [n * s.n_agents * s.steps / b for s, b in zip(scenarios, best, strict=True)]
+    out = []
+    for s, b in zip(scenarios, best, strict=True):
+        steps = n * s.n_agents * s.steps
+        h = np.random.default_rng(1).uniform(-np.pi, np.pi, steps)
+        sin_h, cos_h = np.empty_like(h), np.empty_like(h)
+        kernel.sincos_array(h, sin_h, cos_h)
+        t_trig = math.inf
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            kernel.sincos_array(h, sin_h, cos_h)
+            t_trig = min(t_trig, time.perf_counter() - t0)
+        out.append({
+            "name": s.name, "m": s.n_agents, "T": s.steps, "designs_per_s": n / b,
+            "rover_steps_per_s": steps / b, "limit_rover_steps_per_s": steps / t_trig,
+            "share_of_limit": t_trig / b,
+        })  # fmt: skip
+    return out
 
 
 def figure(rows: list[dict], path: Path) -> None:
@@ -212,13 +232,21 @@ def main() -> None:
     t_nsga = time.perf_counter() - t0
     print(f"3. NSGA-II 100 x 200 on swarm16: {t_nsga:.1f} s (goal <= 30 s), "
           f"{front.meta['evaluations']} evaluations, {len(front)} feasible points")  # fmt: skip
-    small, large = throughput([load_scenario(CONFIGS / "sim2.toml"), swarm32()])
-    print(f"4. throughput: 4 x 30 {small:.3g} agent-steps/s, 32 x 240 {large:.3g} "
-          f"agent-steps/s: ratio {large / small:.2f} (goal >= 0.5)")  # fmt: skip
+    rates = throughput([load_scenario(CONFIGS / "sim2.toml"), swarm32()])
+    print("4. evaluation throughput, 1,000 designs (RoverProblem.evaluate, every core):")
+    for r in rates:
+        print(
+            f"   {r['name']:<8} {r['m']} x {r['T']}: {r['designs_per_s']:,.0f} designs/s, "
+            f"{r['rover_steps_per_s']:.3g} rover-steps/s; limit (one sine and one cosine per "
+            f"rover-step, one core) {r['limit_rover_steps_per_s']:.3g}: {r['share_of_limit']:.2f}"
+        )
+    small, large = (r["rover_steps_per_s"] for r in rates)
+    print(f"   ratio 32 x 240 / 4 x 30 {large / small:.2f} (goal >= 0.5)")
     write_figures(
         args.json,
         {"starts": rows, "solve_swarm16_seconds": t_solve, "nsga2_swarm16_seconds": t_nsga,
-         "nsga2_swarm16_points": len(front), "throughput_ratio": large / small},
+         "nsga2_swarm16_points": len(front), "throughput_ratio": large / small,
+         "throughput": rates},
     )  # fmt: skip
     if not args.no_figure:
         figure(rows, ROOT / "docs" / "scale.png")

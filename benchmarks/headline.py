@@ -150,11 +150,13 @@ def paper_folder(work: Path) -> str:
 
 
 def evaluate(work: Path) -> str:
-    got = bench(work, "bench_evaluate.py")
-    name = SCENARIOS.get(got["scenario"], got["scenario"])
+    got = bench(work, "bench_evaluate.py", "--sizes", "4x20,64x480")
+    rows = {r["size"]: r for r in got["rows"]}
+    big, small = rows["64x480"], rows["4x20"]
     return (
-        f"{got['designs']:,} designs of {name} in {got['seconds']:.3f} s, "
-        f"{got['speedup']:.0f}x the plain per-candidate loop"
+        f"64 x 480: {big['rate_kernel_all']:,.0f} designs/s on {big['cores']} cores, "
+        f"{big['ratio_all']:.1f}x the numpy formulation ({big['ratio_1']:.1f}x on one core); "
+        f"4 x 20: {small['ratio_1']:.1f}x on one core"
     )
 
 
@@ -270,7 +272,7 @@ def explore(work: Path) -> str:
 ROWS = (
     Row(
         "evaluate",
-        "evaluation, 10,000 designs of a paper scenario",
+        "evaluation (objectives and every constraint), the compiled kernel",
         "`python benchmarks/bench_evaluate.py`",
         evaluate,
     ),

@@ -121,3 +121,26 @@ def problem_values(scenario, X, trig=sincos) -> dict:
         G.append(c.G)
         H.append(c.H)
     return {"F": np.concatenate(F), "G": np.concatenate(G), "H": np.concatenate(H)}
+
+
+def tangents(scenario, x):
+    """``(dh, dx, dy)`` of one design, with numpy: one matrix product per step."""
+    layout = DesignLayout(scenario)
+    tr = simulate(scenario, x)
+    T, m, L = scenario.steps, scenario.n_agents, scenario.leader
+    nv, nw = layout.n_var, layout.n_weights
+    h = tr.h[:, :, 0]
+    dh = np.zeros((T + 1, m, nv))
+    dh[1 + np.arange(T), L, nw + layout.heading_of_time] = 1.0
+    var, row, col, coef = layout.weight_jacobian()
+    forcing = np.zeros((T, m - 1, nv))
+    np.add.at(forcing, (slice(None), row, var), coef * h[:-1, col])
+    W = tr.weights[0]
+    for t in range(T):
+        dh[t + 1, : m - 1] = W @ dh[t] + forcing[t]
+    sin_h, cos_h = sincos(h[1:])
+    a = scenario.step_length
+    dx, dy = np.zeros_like(dh), np.zeros_like(dh)
+    dx[1:] = np.cumsum(dh[1:] * (a * cos_h)[:, :, None], axis=0)
+    dy[1:] = np.cumsum(dh[1:] * (-a * sin_h)[:, :, None], axis=0)
+    return dh, dx, dy

@@ -27,8 +27,11 @@ def stored(work: Path) -> None:
     """Figures as each benchmark writes them with ``--json`` (made-up numbers)."""
     hv = {"sim1": [0.9, 0.92], "sim2": [0.8, 0.82]}
     figures = {
-        "bench_evaluate": {"scenario": "sim2", "designs": 10000, "seconds": 0.1234,
-                           "speedup": 57.6, "agree": True},
+        "bench_evaluate": {"rows": [
+            {"size": "4x20", "cores": 2, "ratio_1": 2.06, "ratio_all": 4.1,
+             "rate_kernel_all": 496008.0},
+            {"size": "64x480", "cores": 2, "ratio_1": 5.94, "ratio_all": 8.62,
+             "rate_kernel_all": 2087.4}]},
         "bench_slsqp": {"starts": 6, "median_seconds": 0.244, "per_iteration_ratio": 16.54,
                         "feasible": 6, "baseline_feasible": 3},
         "main_job": {"fresh_clone": 89.4, "installed": 61.2},
@@ -64,7 +67,8 @@ def test_every_row_is_made_from_the_stored_figures(headline, tmp_path):
     figures = {r.key: r.measure(tmp_path) for r in headline.ROWS}
     assert set(figures) == set(headline.MEASURE_ORDER)
     assert figures["evaluate"] == (
-        "10,000 designs of Simulation II in 0.123 s, 58x the plain per-candidate loop"
+        "64 x 480: 2,087 designs/s on 2 cores, 8.6x the numpy formulation (5.9x on one core); "
+        "4 x 20: 2.1x on one core"
     )
     assert figures["slsqp"] == (
         "median 0.24 s, 16.5x faster per iteration than plain SLSQP, feasible 6/6 against 3/6"

@@ -24,7 +24,7 @@ from pareto_rovers import (
 )
 from pareto_rovers.model.batch_values import batch_values, column_names, n_columns
 from pareto_rovers.model.kernel import pairwise_sum
-from pareto_rovers.model.swarm import trig
+from pareto_rovers.model.swarm import tangents, trig
 
 KERNEL_SCENARIOS = [
     *SCENARIOS,
@@ -165,3 +165,14 @@ def test_sincos_is_within_an_ulp_and_the_numpy_twin_gives_its_bits():
         ulp = np.spacing(np.abs(want.astype(float)))
         assert np.max(np.abs(got - want).astype(float) / ulp) < 1.0
     assert trig(np.array([0.0]))[1][0] == 1.0 and trig(np.array([0.0]))[0][0] == 0.0
+
+
+@pytest.mark.parametrize("k", range(len(KERNEL_SCENARIOS)))
+def test_the_compiled_tangents_are_the_numpy_formulations_to_1e_12(k):
+    s = KERNEL_SCENARIOS[k]
+    lay = DesignLayout(s)
+    x = repair_weights(s, np.random.default_rng(k).uniform(lay.lower, lay.upper, lay.n_var))
+    tg = tangents(s, x)
+    for got, want in zip((tg.dh, tg.dx, tg.dy), numpy_model.tangents(s, x), strict=True):
+        scale = max(1.0, float(np.abs(want).max()))
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)

@@ -28,6 +28,7 @@ __all__ = [
     "pairwise_sum",
     "simulate_batch",
     "evaluate_batch",
+    "tangents_one",
     "warm",
     "FAMILIES_EUCLIDEAN",
     "FAMILIES_AXIS",
@@ -405,6 +406,49 @@ def evaluate_batch(  # pragma: no cover - compiled
         value[d] = v
 
 
+@_jit
+def tangents_one(W, h, idx, used, var, row, col, coef, lead_var, alpha, sin_h, cos_h, dh, dx, dy):
+    """Forward-mode derivatives of one design's trajectory, into ``dh``, ``dx``, ``dy``.
+
+    ``(T+1, m, n_var)`` each: ``dh(t+1)`` of a follower is its slots' weighted ``dh(t)`` plus
+    the weight variables' forcing ``coef * h_col(t)`` (``var``, ``row``, ``col``, ``coef``:
+    the layout's weight Jacobian); the leader's is 1 at ``lead_var[t]``. Then
+    ``dX(t+1) = dX(t) + alpha cos h(t+1) dh(t+1)`` and ``dY`` with ``-alpha sin``
+    (``sin_h``, ``cos_h``: ``(T, m)`` of ``h[1:]``). Derivatives need no fixed summation order.
+    """
+    T1, m, nv = dh.shape
+    f = m - 1
+    w = _slot_weights(W[None], 0, idx, used)
+    D = idx.shape[0]
+    for a in range(m):
+        for v in range(nv):
+            dh[0, a, v] = 0.0
+            dx[0, a, v] = 0.0
+            dy[0, a, v] = 0.0
+    for t in range(T1 - 1):
+        for i in range(f):
+            j = idx[0, i]
+            for v in range(nv):
+                dh[t + 1, i, v] = w[0, i] * dh[t, j, v]
+            for k in range(1, D):
+                j = idx[k, i]
+                wk = w[k, i]
+                for v in range(nv):
+                    dh[t + 1, i, v] += wk * dh[t, j, v]
+        for e in range(var.shape[0]):
+            dh[t + 1, row[e], var[e]] += coef[e] * h[t, col[e]]
+        for v in range(nv):
+            dh[t + 1, f, v] = 0.0
+        dh[t + 1, f, lead_var[t]] = 1.0
+        for a in range(m):
+            c = alpha * cos_h[t, a]
+            s = -alpha * sin_h[t, a]
+            for v in range(nv):
+                g = dh[t + 1, a, v]
+                dx[t + 1, a, v] = dx[t, a, v] + g * c
+                dy[t + 1, a, v] = dy[t, a, v] + g * s
+
+
 def warm() -> None:
     """Load every compiled function (compiling it on a machine's first use), on tiny inputs.
 
@@ -427,3 +471,9 @@ def warm() -> None:
         out[0], np.empty(1, dtype=np.int64), out[1], out[2], np.empty((1, 5)),
     )  # fmt: skip
     sincos_array(np.zeros(1), out[0], out[1])
+    d = np.empty((2, 2, 2))
+    ij = np.zeros(1, dtype=np.int64)
+    tangents_one(
+        W[0], np.zeros((2, 2)), idx, used, ij, ij, ij, np.ones(1), ij, 1.0, np.zeros((1, 2)),
+        np.ones((1, 2)), d, d.copy(), d.copy(),
+    )  # fmt: skip

@@ -171,8 +171,9 @@ def tangents(scenario: Scenario, x: np.ndarray, trajectory: Trajectory | None = 
     """Simulate one design and differentiate its trajectory exactly (forward mode).
 
     The headings are linear in the leader's headings and bilinear in weights and headings:
-    ``dh_i(t+1) = sum_j w_ij dh_j(t) + sum_j (dw_ij/dx) h_j(t)`` (one matrix product per
-    step: derivatives need no fixed summation order); the leader's ``dh_L(t)`` is 1 for the
+    ``dh_i(t+1) = sum_j w_ij dh_j(t) + sum_j (dw_ij/dx) h_j(t)`` (over the neighbour slots,
+    compiled: :func:`~pareto_rovers.model.kernel.tangents_one`; derivatives need no fixed
+    summation order); the leader's ``dh_L(t)`` is 1 for the
     variable that sets ``h_L(t)``. Positions follow as
     ``dX(t) = alpha sum_{s <= t} cos h(s) dh(s)`` and
     ``dY(t) = -alpha sum_{s <= t} sin h(s) dh(s)``. Costs about one simulation of ``n_var``
@@ -193,28 +194,17 @@ def tangents(scenario: Scenario, x: np.ndarray, trajectory: Trajectory | None = 
     """
     layout = DesignLayout(scenario)
     tr = simulate(scenario, x) if trajectory is None else trajectory
-    T, m, L = scenario.steps, scenario.n_agents, scenario.leader
+    T, m = scenario.steps, scenario.n_agents
     nv, nw = layout.n_var, layout.n_weights
-    h = tr.h[:, :, 0]  # (T+1, m)
-    dh = np.zeros((T + 1, m, nv))
-    dh[1 + np.arange(T), L, nw + layout.heading_of_time] = 1.0
-    var, row, col, coef = layout.weight_jacobian()
-    forcing = np.zeros((T, m - 1, nv))
-    if len(set(zip(row.tolist(), var.tolist(), strict=True))) == len(row):  # one per (row, var)
-        forcing[:, row, var] = coef * h[:-1, col]
-    else:
-        np.add.at(forcing, (slice(None), row, var), coef * h[:-1, col])
-    # derivatives need no fixed summation order: one matrix product per step
-    W = tr.weights[0]
-    for t in range(T):
-        np.matmul(W, dh[t], out=dh[t + 1, : m - 1])
-        dh[t + 1, : m - 1] += forcing[t]
-    a = scenario.step_length
-    dx, dy = np.empty_like(dh), np.empty_like(dh)
-    dx[0] = dy[0] = 0.0  # the start does not move
+    h = np.ascontiguousarray(tr.h[:, :, 0])  # (T+1, m)
+    var, row, col, coef = (np.ascontiguousarray(c) for c in layout.weight_jacobian())
+    lead = np.ascontiguousarray(nw + layout.heading_of_time, dtype=np.int64)
     sin_h, cos_h = trig(h[1:])
-    np.multiply(dh[1:], (a * cos_h)[:, :, None], out=dx[1:])
-    np.multiply(dh[1:], (-a * sin_h)[:, :, None], out=dy[1:])
-    np.cumsum(dx[1:], axis=0, out=dx[1:])
-    np.cumsum(dy[1:], axis=0, out=dy[1:])
+    dh, dx, dy = (np.empty((T + 1, m, nv)) for _ in range(3))
+    idx, used = kernel_slots(scenario)
+    kernel.tangents_one(
+        np.ascontiguousarray(tr.weights[0]), h, idx, used, var.astype(np.int64),
+        row.astype(np.int64), col.astype(np.int64), coef.astype(float), lead,
+        float(scenario.step_length), sin_h, cos_h, dh, dx, dy,
+    )  # fmt: skip
     return Tangents(trajectory=tr, dh=dh, dx=dx, dy=dy)
