@@ -29,6 +29,7 @@ import sys
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -130,7 +131,8 @@ def throughput(scenarios, n: int = 1000, repeats: int = 7) -> list[dict]:
     sine and one cosine per rover-step (the model's own, compiled, one core), timed here on as
     many headings as a batch has rover-steps.
     """
-    problems = [RoverProblem(s) for s in scenarios]
+    # every constraint its own column at every size (the same work per rover-step)
+    problems = [RoverProblem(s, aggregate=False) for s in scenarios]
     designs = [RoverSearchModel(s).random_starts(n, np.random.default_rng(0)) for s in scenarios]
     best = [math.inf] * len(scenarios)
     for _ in range(repeats):
@@ -152,7 +154,7 @@ def throughput(scenarios, n: int = 1000, repeats: int = 7) -> list[dict]:
         out.append({
             "name": s.name, "m": s.n_agents, "T": s.steps, "designs_per_s": n / b,
             "rover_steps_per_s": steps / b, "limit_rover_steps_per_s": steps / t_trig,
-            "share_of_limit": t_trig / b,
+            "share_of_limit": t_trig / b / numba.get_num_threads(),  # per core
         })  # fmt: skip
     return out
 
@@ -238,7 +240,8 @@ def main() -> None:
         print(
             f"   {r['name']:<8} {r['m']} x {r['T']}: {r['designs_per_s']:,.0f} designs/s, "
             f"{r['rover_steps_per_s']:.3g} rover-steps/s; limit (one sine and one cosine per "
-            f"rover-step, one core) {r['limit_rover_steps_per_s']:.3g}: {r['share_of_limit']:.2f}"
+            f"rover-step, one core) {r['limit_rover_steps_per_s']:.3g}: "
+            f"{r['share_of_limit']:.2f} of it per core"
         )
     small, large = (r["rover_steps_per_s"] for r in rates)
     print(f"   ratio 32 x 240 / 4 x 30 {large / small:.2f} (goal >= 0.5)")

@@ -202,8 +202,8 @@ def test_nsga2_on_zdt1_reaches_95_percent_of_the_analytic_hypervolume():
 
 
 def test_moead_penalty_is_the_same_whatever_the_batch():
-    # RoverProblem hands G over constraint-major; the penalty sums each row contiguously, so
-    # a design's penalized objectives do not depend on what it is evaluated with
+    # the penalty sums each row contiguously, so a design's penalized objectives do not
+    # depend on what it is evaluated with
     from pareto_rovers import DesignLayout, RoverProblem
     from pareto_rovers.solvers.evolutionary import _Penalized
 

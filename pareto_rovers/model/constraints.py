@@ -108,8 +108,7 @@ def constraints(
         The designs (for the weight rows and bounds).
     out : numpy.ndarray, optional
         ``(n_constraints, n)`` float64 array to write ``G`` into, constraint-major (``G`` is then
-        ``out.T``, a view); a fresh one by default. Lets a caller fill one large ``G`` chunk
-        by chunk without copying.
+        ``out.T``, a view); a fresh one by default.
 
     Returns
     -------

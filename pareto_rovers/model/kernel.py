@@ -12,7 +12,7 @@ formulation's bits (tests/test_kernel.py holds it to them).
 
 Compiled functions are cached on disk (numba's ``cache=True``, next to this file or in
 numba's user cache when that is not writable): a process pays the compile once per machine,
-then about a second to load.
+then about 0.6 s to load.
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ __all__ = [
     "simulate_batch",
     "evaluate_batch",
     "tangents_one",
+    "spread_batch",
     "warm",
     "FAMILIES_EUCLIDEAN",
     "FAMILIES_AXIS",
@@ -449,10 +450,43 @@ def tangents_one(W, h, idx, used, var, row, col, coef, lead_var, alpha, sin_h, c
                 dy[t + 1, a, v] = dy[t, a, v] + g * s
 
 
+@_pjit
+def spread_batch(xs, ys, cell_size, pairs, indptr, indices, weights, out):  # pragma: no cover
+    """The solvers' cell spread of every column of ``xs``, ``ys`` (``(K, n)``), into ``out``.
+
+    The numbers of :func:`~pareto_rovers.solvers.cell_spread.cell_spread`'s numpy
+    formulation: each watched pair's kernel ``b(dx) b(dy)``, each position's crowd ``1 +``
+    its pairs' kernels in the incidence matrix's stored order (as scipy's sparse product adds
+    them), the shares summed as numpy sums a row. ``pairs`` ``(P, 2)``, ``indptr``/``indices``
+    the CSR incidence (positions x pairs) and ``weights`` ``(K,)`` are the anchor's
+    (:class:`~pareto_rovers.solvers.cell_spread.CellAnchor`). Here, beside
+    :func:`pairwise_sum`, so that numba's cache sees a change of either.
+    """
+    K, n = xs.shape
+    P = pairs.shape[0]
+    for d in numba.prange(n):
+        kern = np.empty(P)
+        for q in range(P):
+            i, j = pairs[q, 0], pairs[q, 1]
+            u = xs[i, d] / cell_size - xs[j, d] / cell_size
+            v = max(1.0 - u * u, 0.0)
+            bx = v * v
+            u = ys[i, d] / cell_size - ys[j, d] / cell_size
+            v = max(1.0 - u * u, 0.0)
+            kern[q] = bx * (v * v)
+        share = np.empty(K)
+        for p in range(K):
+            acc = 0.0
+            for jj in range(indptr[p], indptr[p + 1]):
+                acc += 1.0 * kern[indices[jj]]
+            share[p] = weights[p] / (1.0 + acc)
+        out[d] = pairwise_sum(share, 0, K)
+
+
 def warm() -> None:
     """Load every compiled function (compiling it on a machine's first use), on tiny inputs.
 
-    A process pays this once, about a second from numba's disk cache; a caller that is about
+    A process pays this once, about 0.6 s from numba's disk cache; a caller that is about
     to start a time budget calls it first, so that the budget is not spent loading code.
     """
     W = np.full((1, 1, 2), 0.5)
@@ -476,4 +510,9 @@ def warm() -> None:
     tangents_one(
         W[0], np.zeros((2, 2)), idx, used, ij, ij, ij, np.ones(1), ij, 1.0, np.zeros((1, 2)),
         np.ones((1, 2)), d, d.copy(), d.copy(),
+    )  # fmt: skip
+    pairs = np.array([[0, 1]], dtype=np.int64)
+    spread_batch(
+        np.zeros((2, 1)), np.zeros((2, 1)), 1.0, pairs, np.array([0, 1, 2], dtype=np.int64),
+        np.zeros(2, dtype=np.int64), np.ones(2), np.empty(1),
     )  # fmt: skip

@@ -27,9 +27,9 @@ import numpy as np
 import scipy.sparse
 from scipy.spatial import cKDTree
 
+from ..model.kernel import spread_batch
 from ..model.scenario import Scenario
 from ..model.swarm import Tangents, Trajectory
-from .spread_kernel import spread_batch
 
 __all__ = ["RADIUS", "CellAnchor", "cell_anchor", "cell_spread", "cell_spread_gradient"]
 
@@ -100,7 +100,7 @@ def cell_anchor(scenario: Scenario, trajectory: Trajectory, value: float) -> Cel
     incidence = scipy.sparse.csr_matrix(
         (np.ones(2 * P), (pairs.T.ravel(), np.concatenate([cols, cols]))), shape=(K, P)
     )
-    # int64 indices, the compiled spread's input (spread_kernel), whatever scipy chose
+    # int64 indices, the compiled spread's input (kernel.spread_batch), whatever scipy chose
     incidence.indptr = incidence.indptr.astype(np.int64)
     incidence.indices = incidence.indices.astype(np.int64)
     vm = scenario.value_map
@@ -122,8 +122,8 @@ def _shares(scenario: Scenario, trajectory: Trajectory, anchor: CellAnchor):
 def cell_spread(scenario: Scenario, trajectory: Trajectory, anchor: CellAnchor) -> np.ndarray:
     """``(n,)`` the cell spread ``S`` of every design of a batch, on the anchor's pairs.
 
-    Computed by :func:`~.spread_kernel.spread_batch` (the numbers of the numpy formulation
-    in :func:`_shares`, designs in parallel).
+    Computed by :func:`~pareto_rovers.model.kernel.spread_batch` (the numbers of the numpy
+    formulation in :func:`_shares`, designs in parallel).
     """
     tr = trajectory
     K = tr.x.shape[0] * tr.x.shape[1]

@@ -236,8 +236,7 @@ class _Penalized(Problem):
         r = self.inner.evaluate(x, return_as_dictionary=True)
         cv = np.zeros(len(x))
         if r.get("G") is not None:
-            # summed along contiguous rows: the same bits whatever the batch (G may arrive
-            # constraint-major, as RoverProblem hands it over)
+            # summed along contiguous rows: the same bits whatever the batch and G's layout
             cv += np.ascontiguousarray(np.clip(r["G"], 0, None)).sum(axis=1)
         if r.get("H") is not None:
             cv += np.abs(r["H"]).sum(axis=1)
@@ -289,11 +288,11 @@ class _Archive(Callback):
         # population, then the offspring (a later population holds only designs offered
         # before: the same archive, the same arrivals); else (MOEA/D) the population
         off = algorithm.off
-        if not isinstance(off, Population):
-            parts = [algorithm.pop]
+        if not isinstance(off, Population) or not self._offered:
+            parts = [algorithm.pop]  # pymoo's first offspring are the first population
         else:
-            parts = ([] if self._offered else [algorithm.pop]) + [off]
-            self._offered = True
+            parts = [off]
+        self._offered = True
         X = np.vstack([p.get("X") for p in parts if len(p)])
         f1, f2, ok = self.model.exact(X)
         F_all = self.model.senses.minimized_columns(f1, f2)

@@ -35,7 +35,6 @@ from ..model.scenario import Scenario
 from ..model.swarm import simulate, tangents
 from ..model.topology import leader_ward_weights
 from ..senses import ROVER_SENSES
-from . import spread_kernel
 from .cell_spread import CellAnchor, cell_anchor, cell_spread, cell_spread_gradient
 from .search import SearchDerivatives, SearchModel, SearchValues
 
@@ -98,7 +97,6 @@ class RoverSearchModel(SearchModel):
         self.upper = self.layout.upper
         self._leader_ward = leader_ward_weights(scenario.neighbours)
         kernel.warm()  # the compiled code loaded now, before a method starts its clock
-        spread_kernel.warm()
         self.scaled = spacing_rows(scenario) >= WORKING_SET_MIN_ROWS if scaled is None else scaled
         if self.scaled:
             self.working_margin = WORKING_MARGIN * scenario.step_length

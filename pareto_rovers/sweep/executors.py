@@ -142,7 +142,7 @@ class DaskExecutor:
         futures: dict = {}
         try:
             for t, st in jobs:
-                futures[self.client.submit(run_task, t, st, key=t.task_id, pure=False)] = t
+                futures[self.client.submit(run_task_on_dask, t, st, key=t.task_id, pure=False)] = t
             # the client is not the process default (no global state): give its loop
             for fut in dask_completed(list(futures), loop=self.client.loop):
                 try:
@@ -172,9 +172,34 @@ class DaskExecutor:
 _SPAWN_BLOCKED = set(STOP_SIGNALS)
 
 
+def usable_cores() -> int:
+    """Cores this process may run on (its CPU affinity: a batch system's share, say)."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
+
+
 def kernel_threads(workers: int) -> int:
-    """Threads each of ``workers`` local processes gives the compiled kernel: the cores shared."""
-    return max(1, (os.cpu_count() or 1) // max(1, workers))
+    """Threads each of ``workers`` concurrent tasks gives the compiled kernel: the cores shared."""
+    return max(1, usable_cores() // max(1, workers))
+
+
+def _set_kernel_threads(threads: int) -> None:
+    import numba
+
+    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+
+
+def run_task_on_dask(task: TaskSpec, stages: dict | None) -> TaskOutcome:
+    """:func:`run_task` in a Dask worker's thread, the kernel given its share of the cores.
+
+    A worker runs as many tasks at once as it has threads; numba's thread count is per
+    calling thread, so each task's kernel takes ``cores // nthreads``.
+    """
+    from distributed import get_worker
+
+    _set_kernel_threads(kernel_threads(get_worker().state.nthreads))
+    return run_task(task, stages)
 
 
 def _worker_init(threads: int) -> None:
@@ -186,9 +211,7 @@ def _worker_init(threads: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if hasattr(signal, "pthread_sigmask"):
         signal.pthread_sigmask(signal.SIG_UNBLOCK, _SPAWN_BLOCKED - {signal.SIGINT})
-    import numba
-
-    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    _set_kernel_threads(threads)
 
 
 @contextlib.contextmanager
