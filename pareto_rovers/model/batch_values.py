@@ -119,12 +119,13 @@ def batch_values(scenario: Scenario, X: np.ndarray, *, aggregate: bool = False) 
     grid = np.zeros((1, 1)) if vm is None else np.array(vm.grid, dtype=float)
     cx0, cy0 = (0, 0) if vm is None else vm.first_cell
     consts = np.array([*s.target, s.target_tol, s.min_spacing, s.max_spacing, s.cell_size])
-    kernel.evaluate_batch(
-        W, leader_headings(layout, X), idx, used, s.start_array, float(s.step_length), consts,
-        s.spacing_norm == "euclidean", aggregate, grid, int(cx0), int(cy0),
-        0.0 if vm is None else float(vm.default), vm is not None,
-        area, n_cells, value, f2, G,
-    )  # fmt: skip
+    with kernel.threads_for(n * s.n_agents * s.steps):
+        kernel.evaluate_batch(
+            W, leader_headings(layout, X), idx, used, s.start_array, float(s.step_length),
+            consts, s.spacing_norm == "euclidean", aggregate, grid, int(cx0), int(cy0),
+            0.0 if vm is None else float(vm.default), vm is not None,
+            area, n_cells, value, f2, G,
+        )  # fmt: skip
     if s.symmetric_weights:  # weight_min - w_ii, w_ii - weight_max: the last 2 (m-1) columns
         diag = np.diagonal(W[:, :, :L], axis1=1, axis2=2)
         np.subtract(s.weight_min, diag, out=G[:, -2 * L : -L])

@@ -17,7 +17,9 @@ then about 0.6 s to load.
 
 from __future__ import annotations
 
+import contextlib
 import math
+from collections.abc import Iterator
 
 import numba
 import numpy as np
@@ -31,6 +33,8 @@ __all__ = [
     "tangents_one",
     "spread_batch",
     "warm",
+    "threads_for",
+    "PARALLEL_FROM",
     "FAMILIES_EUCLIDEAN",
     "FAMILIES_AXIS",
 ]
@@ -39,6 +43,10 @@ __all__ = [
 FAMILIES_EUCLIDEAN = ("min_spacing", "max_spacing_x", "max_spacing_y")
 #: Constraint families of the aggregated form (``spacing_norm = "axis"``), in order.
 FAMILIES_AXIS = ("min_spacing_x", "min_spacing_y", "max_spacing_x", "max_spacing_y")
+
+#: A batch runs on several threads only with at least this many rover-steps for each: below,
+#: starting the threads and sharing the cores with other processes cost more than they save.
+PARALLEL_FROM = 100_000
 
 #: A design's visited cells are marked on a grid over its bounding box when that box has at
 #: most this many cells per position (else its cell keys are sorted).
@@ -481,6 +489,26 @@ def spread_batch(xs, ys, cell_size, pairs, indptr, indices, weights, out):  # pr
                 acc += 1.0 * kern[indices[jj]]
             share[p] = weights[p] / (1.0 + acc)
         out[d] = pairwise_sum(share, 0, K)
+
+
+@contextlib.contextmanager
+def threads_for(work: int) -> Iterator[None]:
+    """Run the enclosed batch call on as many threads as ``work`` rover-steps pay for.
+
+    At most the calling thread's numba thread count (the cores by default; a sweep's worker
+    sets its share), one per :data:`PARALLEL_FROM` rover-steps: the paper's populations run
+    on one, so that two processes side by side do not fight over the cores.
+    """
+    before = numba.get_num_threads()
+    want = max(1, min(before, int(work) // PARALLEL_FROM))
+    if want == before:
+        yield
+        return
+    numba.set_num_threads(want)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
 
 
 def warm() -> None:

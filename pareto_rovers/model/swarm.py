@@ -92,7 +92,8 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     h, x, y = (np.empty((T + 1, m, n)) for _ in range(3))
     idx, used = kernel_slots(scenario)
     HL, start, alpha = leader_headings(layout, X), scenario.start_array, scenario.step_length
-    kernel.simulate_batch(W, HL, idx, used, start, float(alpha), h, x, y)
+    with kernel.threads_for(n * m * T):
+        kernel.simulate_batch(W, HL, idx, used, start, float(alpha), h, x, y)
     return Trajectory(h=h, x=x, y=y, weights=W)
 
 

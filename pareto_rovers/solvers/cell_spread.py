@@ -27,7 +27,7 @@ import numpy as np
 import scipy.sparse
 from scipy.spatial import cKDTree
 
-from ..model.kernel import spread_batch
+from ..model.kernel import spread_batch, threads_for
 from ..model.scenario import Scenario
 from ..model.swarm import Tangents, Trajectory
 
@@ -129,10 +129,12 @@ def cell_spread(scenario: Scenario, trajectory: Trajectory, anchor: CellAnchor) 
     K = tr.x.shape[0] * tr.x.shape[1]
     inc = anchor.incidence
     out = np.empty(tr.n)
-    spread_batch(
-        np.ascontiguousarray(tr.x.reshape(K, tr.n)), np.ascontiguousarray(tr.y.reshape(K, tr.n)),
-        float(scenario.cell_size), anchor.pairs, inc.indptr, inc.indices, anchor.weights, out,
-    )  # fmt: skip
+    with threads_for(tr.n * K):
+        spread_batch(
+            np.ascontiguousarray(tr.x.reshape(K, tr.n)),
+            np.ascontiguousarray(tr.y.reshape(K, tr.n)), float(scenario.cell_size),
+            anchor.pairs, inc.indptr, inc.indices, anchor.weights, out,
+        )  # fmt: skip
     return out
 
 
