@@ -126,6 +126,19 @@ def session_processes(sid: int) -> list[int]:
     return found
 
 
+def pytest_configure(config) -> None:
+    """Compile the model's kernel once, before the xdist workers start (not in each).
+
+    On a fresh install numba compiles it on first use (tens of seconds) and caches it on
+    disk; compiled here, every worker and every process a test starts loads it from there.
+    """
+    if hasattr(config, "workerinput"):  # an xdist worker: the controller did it
+        return
+    from pareto_rovers.model import kernel
+
+    kernel.warm()
+
+
 def cli_env(cwd: Path | None = None) -> dict[str, str]:
     """The environment of the CLI in a subprocess: this checkout and ``tests/`` (for
     ``timed_problem``) first on ``PYTHONPATH``; with ``cwd``, matplotlib's cache in it."""
