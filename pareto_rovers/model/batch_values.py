@@ -17,7 +17,7 @@ from . import kernel
 from .constraints import constraint_names, spacing_rows
 from .design import DesignLayout
 from .scenario import Scenario
-from .swarm import kernel_slots, leader_headings
+from .swarm import leader_headings
 
 __all__ = [
     "BatchValues",
@@ -111,7 +111,7 @@ def batch_values(scenario: Scenario, X: np.ndarray, *, aggregate: bool = False) 
     X = layout.as_batch(X)
     n, L = X.shape[0], s.leader
     W = layout.weights(X)
-    idx, used = kernel_slots(s)
+    idx, used = s.slots
     G = np.empty((n, n_columns(s, aggregate)))
     area, f2, value = np.empty(n), np.empty(n), np.empty(n)
     n_cells = np.empty(n, dtype=np.int64)

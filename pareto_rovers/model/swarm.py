@@ -90,7 +90,7 @@ def simulate(scenario: Scenario, X: np.ndarray) -> Trajectory:
     n, T, m = X.shape[0], scenario.steps, scenario.n_agents
     W = layout.weights(X)
     h, x, y = (np.empty((T + 1, m, n)) for _ in range(3))
-    idx, used = kernel_slots(scenario)
+    idx, used = scenario.slots
     HL, start, alpha = leader_headings(layout, X), scenario.start_array, scenario.step_length
     with kernel.threads_for(n * m * T):
         kernel.simulate_batch(W, HL, idx, used, start, float(alpha), h, x, y)
@@ -138,11 +138,6 @@ def trig(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     s, c = np.empty_like(flat), np.empty_like(flat)
     kernel.sincos_array(flat, s, c)
     return s.reshape(np.shape(h)), c.reshape(np.shape(h))
-
-
-def kernel_slots(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`neighbour_slots` of the scenario's followers as the compiled kernel reads them."""
-    return scenario.slots
 
 
 def leader_headings(layout: DesignLayout, X: np.ndarray) -> np.ndarray:
@@ -202,7 +197,7 @@ def tangents(scenario: Scenario, x: np.ndarray, trajectory: Trajectory | None = 
     lead = np.ascontiguousarray(nw + layout.heading_of_time, dtype=np.int64)
     sin_h, cos_h = trig(h[1:])
     dh, dx, dy = (np.empty((T + 1, m, nv)) for _ in range(3))
-    idx, used = kernel_slots(scenario)
+    idx, used = scenario.slots
     kernel.tangents_one(
         np.ascontiguousarray(tr.weights[0]), h, idx, used, var.astype(np.int64),
         row.astype(np.int64), col.astype(np.int64), coef.astype(float), lead,
